@@ -1,0 +1,33 @@
+# Top-level build of rgbt-rig: the RGB-thermal tracking rig's firmware, tracker and evaluation toolkit.
+cmake_minimum_required(VERSION 3.25)
+project(rgbt-rig VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RGBT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(RGBT_BUILD_TESTS "Build the unit tests and benchmarks" ON)
+
+include(cmake/rgbt_target.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio tracking)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+add_subdirectory(rt)
+add_subdirectory(drivers)
+add_subdirectory(calibration)
+add_subdirectory(tracker)
+add_subdirectory(app)
+
+if(RGBT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,10 @@
+// The rgbt-rig subcommands, each registered on the command line by its own file.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rgbt::app {
+
+void add_eval_command(CLI::App& app);
+
+}  // namespace rgbt::app

@@ -1,0 +1,21 @@
+// The rgbt-rig executable: parses the command line and runs one subcommand.
+#include <exception>
+#include <iostream>
+
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rgbt-rig: RGB-thermal tracking rig, tracker and benchmark toolkit"};
+  app.set_version_flag("--version", RGBT_VERSION);
+  app.require_subcommand(1);
+  rgbt::app::add_eval_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  } catch (const std::exception& error) {
+    std::cerr << "rgbt-rig: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

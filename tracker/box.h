@@ -1,0 +1,34 @@
+// Target boxes as the benchmarks write them: 1-based top-left corner, width and height in pixels.
+#pragma once
+
+#include <cmath>
+
+namespace rgbt {
+
+struct Box {
+  double x = 0.0;
+  double y = 0.0;
+  double w = 0.0;
+  double h = 0.0;
+
+  bool operator==(const Box&) const = default;
+};
+
+inline bool is_finite(const Box& box) {
+  return std::isfinite(box.x) && std::isfinite(box.y) && std::isfinite(box.w) &&
+         std::isfinite(box.h);
+}
+
+// A box a tracker can be initialised with or scored against: finite and not empty.
+inline bool is_valid(const Box& box) { return is_finite(box) && box.w > 0.0 && box.h > 0.0; }
+
+// The box ground truth holds where the target is out of view: it matches nothing.
+inline Box absent_target() {
+  const double nan = std::nan("");
+  return Box{nan, nan, nan, nan};
+}
+
+inline double centre_x(const Box& box) { return box.x + box.w / 2.0; }
+inline double centre_y(const Box& box) { return box.y + box.h / 2.0; }
+
+}  // namespace rgbt

@@ -1,0 +1,55 @@
+// Benchmark datasets: ground truth, sequence lists and attributes in the RGBT234, GTOT and LasHeR layouts.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tracker/box.h"
+
+namespace rgbt::eval {
+
+enum class Protocol { rgbt234, gtot, lasher };
+
+std::string to_string(Protocol protocol);
+Protocol protocol_from_string(const std::string& name);
+
+// One sequence's ground truth. RGBT234 and GTOT annotate each modality on its own; LasHeR and
+// single-modality sequences have one box per frame, held in `visible` with `infrared` empty.
+struct SequenceTruth {
+  std::string name;
+  std::filesystem::path directory;  // where the sequence's files live
+  std::vector<Box> visible;
+  std::vector<Box> infrared;
+
+  // The longer modality's count: RGBT234's kite2 has one infrared row fewer than visible rows,
+  // and the toolkit scores that frame on the visible box alone.
+  std::size_t frames() const;
+};
+
+struct Dataset {
+  Protocol protocol = Protocol::rgbt234;
+  std::filesystem::path root;
+  std::vector<SequenceTruth> sequences;
+  // Attribute name → the sequences that carry it.
+  std::map<std::string, std::set<std::string>> attributes;
+};
+
+struct DatasetOptions {
+  std::optional<Protocol> protocol;                 // detected from the layout when absent
+  std::optional<std::filesystem::path> sequences;   // a list of names, one per line
+  std::optional<std::filesystem::path> attributes;  // <ATTR>.txt + SequencesName.txt
+};
+
+// Accepts the dataset folder itself or one holding a `gt/` folder of annotations.
+Dataset load_dataset(const std::filesystem::path& directory, const DatasetOptions& options = {});
+
+// Reads one sequence folder in the RGBT234 layout (visible.txt, optional infrared.txt).
+SequenceTruth load_rgbt234_sequence(const std::filesystem::path& directory);
+
+std::optional<Protocol> detect_protocol(const std::filesystem::path& annotations);
+
+}  // namespace rgbt::eval

@@ -1,0 +1,166 @@
+// Turns result folders into scores and writes them as a ranked table and as JSON.
+#include "tracker/eval/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "tracker/eval/json.h"
+
+namespace rgbt::eval {
+namespace {
+
+struct MetricKey {
+  const char* name;
+  double Score::*field;
+};
+
+std::vector<MetricKey> metric_keys(Protocol protocol) {
+  switch (protocol) {
+    case Protocol::rgbt234: return {{"mpr", &Score::pr}, {"msr", &Score::sr}};
+    case Protocol::gtot: return {{"pr", &Score::pr}, {"sr", &Score::sr}};
+    case Protocol::lasher: return {{"pr", &Score::pr}, {"npr", &Score::npr}, {"sr", &Score::sr}};
+  }
+  return {};
+}
+
+std::string score_members(Protocol protocol, const Score& score) {
+  std::string out;
+  for (const MetricKey& key : metric_keys(protocol)) {
+    if (!out.empty()) out += ",";
+    out += json_string(key.name) + ":" + json_number(score.*key.field);
+  }
+  return out;
+}
+
+std::string json_curve(const std::vector<double>& curve) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < curve.size(); ++i) out += (i ? "," : "") + json_number(curve[i]);
+  return out + "]";
+}
+
+std::string tracker_json(Protocol protocol, const TrackerReport& r) {
+  std::ostringstream out;
+  out << "{\"name\":" << json_string(r.name) << ",\"sequences\":" << r.sequences;
+  if (r.overall) {
+    out << ",\"frames\":" << r.overall->frames << "," << score_members(protocol, *r.overall)
+        << ",\"precision_curve\":" << json_curve(r.overall->curves.precision)
+        << ",\"success_curve\":" << json_curve(r.overall->curves.success);
+    out << ",\"per_sequence\":{";
+    for (std::size_t i = 0; i < r.per_sequence.size(); ++i) {
+      out << (i ? "," : "") << json_string(r.per_sequence[i].first) << ":{"
+          << score_members(protocol, r.per_sequence[i].second) << "}";
+    }
+    out << "},\"attributes\":{";
+    bool first = true;
+    for (const auto& [attribute, entry] : r.attributes) {
+      out << (first ? "" : ",") << json_string(attribute) << ":{"
+          << score_members(protocol, entry.score) << ",\"sequences\":" << entry.sequences << "}";
+      first = false;
+    }
+    out << "}";
+  }
+  if (r.reset) {
+    out << ",\"accuracy\":" << json_number(r.reset->accuracy)
+        << ",\"robustness\":" << json_number(r.reset->robustness)
+        << ",\"failures\":" << r.reset->failures
+        << ",\"failures_per_100_frames\":" << json_number(r.reset->failures_per_100_frames)
+        << ",\"eao\":" << json_number(r.reset->eao) << ",\"eao_interval\":["
+        << r.reset->interval.low << "," << r.reset->interval.high << "]";
+  }
+  if (!r.skipped.empty()) {
+    out << ",\"skipped\":[";
+    for (std::size_t i = 0; i < r.skipped.size(); ++i) {
+      out << (i ? "," : "") << "{\"sequence\":" << json_string(r.skipped[i].sequence)
+          << ",\"reason\":" << json_string(r.skipped[i].reason) << "}";
+    }
+    out << "]";
+  }
+  out << "}";
+  return out.str();
+}
+
+double ranking_key(const TrackerReport& r) {
+  if (r.overall) return r.overall->sr + 1e-6 * r.overall->pr;
+  return r.reset ? r.reset->eao - 10.0 : -100.0;
+}
+
+}  // namespace
+
+TrackerReport score_tracker(const Dataset& dataset, const TrackerResults& results) {
+  TrackerReport report;
+  report.name = results.name;
+  report.skipped = results.skipped;
+  std::map<std::string, SequenceCurves> curves;
+  std::vector<const SequenceTruth*> reset_truths;
+  std::vector<const std::vector<ResultRow>*> reset_rows;
+  for (const SequenceTruth& truth : dataset.sequences) {
+    if (const auto boxes = results.boxes.find(truth.name); boxes != results.boxes.end()) {
+      curves[truth.name] = count_hits(dataset.protocol, measure_frames(dataset.protocol, truth, boxes->second));
+      report.per_sequence.emplace_back(truth.name, score_sequence(dataset.protocol, curves[truth.name]));
+    }
+    if (const auto rows = results.trajectories.find(truth.name); rows != results.trajectories.end()) {
+      reset_truths.push_back(&truth);
+      reset_rows.push_back(&rows->second);
+    }
+  }
+  report.sequences = std::max(curves.size(), reset_truths.size());
+  if (!curves.empty()) {
+    std::vector<const SequenceCurves*> all;
+    for (const auto& entry : report.per_sequence) all.push_back(&curves[entry.first]);
+    report.overall = score_sequences(dataset.protocol, all);
+    for (const auto& [attribute, members] : dataset.attributes) {
+      std::vector<const SequenceCurves*> subset;
+      for (const std::string& name : members) {
+        if (const auto c = curves.find(name); c != curves.end()) subset.push_back(&c->second);
+      }
+      if (subset.empty()) continue;
+      report.attributes[attribute] = {score_sequences(dataset.protocol, subset), subset.size()};
+    }
+  }
+  if (!reset_truths.empty()) report.reset = score_reset_runs(reset_truths, reset_rows);
+  return report;
+}
+
+void rank(std::vector<TrackerReport>& reports) {
+  std::stable_sort(reports.begin(), reports.end(), [](const TrackerReport& a, const TrackerReport& b) {
+    return ranking_key(a) > ranking_key(b);
+  });
+}
+
+void print_table(std::ostream& out, Protocol protocol, const std::vector<TrackerReport>& reports) {
+  const std::vector<MetricKey> keys = metric_keys(protocol);
+  out << std::left << std::setw(4) << "#" << std::setw(20) << "tracker" << std::right
+      << std::setw(6) << "seqs" << std::setw(9) << "frames";
+  for (const MetricKey& key : keys) out << std::setw(8) << key.name;
+  out << std::setw(8) << "A" << std::setw(8) << "R" << std::setw(8) << "EAO" << "\n";
+  int place = 1;
+  for (const TrackerReport& r : reports) {
+    out << std::left << std::setw(4) << place++ << std::setw(20) << r.name << std::right
+        << std::setw(6) << r.sequences << std::setw(9) << (r.overall ? r.overall->frames : 0)
+        << std::fixed << std::setprecision(4);
+    for (const MetricKey& key : keys) {
+      out << std::setw(8) << (r.overall ? (*r.overall).*key.field : std::nan(""));
+    }
+    if (r.reset) {
+      out << std::setw(8) << r.reset->accuracy << std::setw(8) << std::setprecision(2)
+          << r.reset->robustness << std::setw(8) << std::setprecision(4) << r.reset->eao;
+    } else {
+      out << std::setw(8) << "-" << std::setw(8) << "-" << std::setw(8) << "-";
+    }
+    out << "\n";
+    for (const TrackerResults::Skipped& s : r.skipped) {
+      out << "    skipped " << s.sequence << ": " << s.reason << "\n";
+    }
+  }
+  out.unsetf(std::ios::fixed);
+}
+
+std::string to_json(Protocol protocol, const std::vector<TrackerReport>& reports) {
+  std::string out = "{\"protocol\":" + json_string(to_string(protocol)) + ",\"trackers\":[";
+  for (std::size_t i = 0; i < reports.size(); ++i) out += (i ? "," : "") + tracker_json(protocol, reports[i]);
+  return out + "]}\n";
+}
+
+}  // namespace rgbt::eval

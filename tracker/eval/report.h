@@ -1,0 +1,44 @@
+// Scores trackers on a dataset: overall, per sequence and per attribute, as a table and as JSON.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tracker/eval/dataset.h"
+#include "tracker/eval/metrics.h"
+#include "tracker/eval/reset_metrics.h"
+#include "tracker/eval/results.h"
+
+namespace rgbt::eval {
+
+struct TrackerReport {
+  std::string name;
+  std::size_t sequences = 0;
+  std::optional<Score> overall;  // from no-reset results
+  std::vector<std::pair<std::string, Score>> per_sequence;  // in the dataset's order
+  struct AttributeScore {
+    Score score;
+    std::size_t sequences = 0;
+  };
+  std::map<std::string, AttributeScore> attributes;
+  std::optional<ResetScore> reset;  // from trajectories
+  std::vector<TrackerResults::Skipped> skipped;
+};
+
+TrackerReport score_tracker(const Dataset& dataset, const TrackerResults& results);
+
+// Best first: by the protocol's success score, then precision; trackers with only
+// trajectories by EAO.
+void rank(std::vector<TrackerReport>& reports);
+
+void print_table(std::ostream& out, Protocol protocol, const std::vector<TrackerReport>& reports);
+
+// {"protocol":…,"trackers":[{"name","sequences","frames", metric keys, "per_sequence",
+// "attributes", and with trajectories "accuracy","robustness","eao"}]}
+std::string to_json(Protocol protocol, const std::vector<TrackerReport>& reports);
+
+}  // namespace rgbt::eval

@@ -1,0 +1,40 @@
+// A tracker's result folder: one file per sequence, plain boxes or VOT reset-protocol trajectories.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tracker/eval/box_file.h"
+#include "tracker/eval/dataset.h"
+
+namespace rgbt::eval {
+
+// `<seq>.txt`, else `<anything>_<seq>.txt` (the shortest such name, so that "car" does not take
+// "T_red_car.txt"); empty when there is none.
+std::filesystem::path find_result_file(const std::filesystem::path& directory,
+                                       const std::string& sequence);
+
+struct TrackerResults {
+  std::string name;
+  std::filesystem::path directory;
+  std::map<std::string, std::vector<Box>> boxes;                    // no-reset runs
+  std::map<std::string, std::vector<ResultRow>> trajectories;       // reset-protocol runs
+  struct Skipped {
+    std::string sequence;
+    std::string reason;
+  };
+  std::vector<Skipped> skipped;  // with `allow_missing`: sequences left out, and why
+};
+
+// "NAME=DIR" or "DIR" (then named by the folder).
+std::pair<std::string, std::filesystem::path> parse_results_argument(const std::string& argument);
+
+// Reads every sequence's file. Trajectories come from files holding VOT codes, or from a
+// `reset/` subfolder. A missing file or one with too few rows is an error unless
+// `allow_missing`, which records the sequence as skipped instead.
+TrackerResults load_tracker_results(const std::string& name, const std::filesystem::path& directory,
+                                    const Dataset& dataset, bool allow_missing);
+
+}  // namespace rgbt::eval

@@ -1,9 +1,17 @@
-# The rgbt-rig executable: the composition root and its subcommands.
-add_executable(rgbt-rig
-  main.cpp
+# The rgbt-rig executable: the composition root; its subcommands form a library the tests share.
+add_library(rgbt_app STATIC
+  demo_command.cpp
   eval_command.cpp
+  track_command.cpp
+  tracking_job.cpp
 )
-target_include_directories(rgbt-rig PRIVATE ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
-target_link_libraries(rgbt-rig PRIVATE rgbt_eval)
+target_include_directories(rgbt_app PUBLIC ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
+target_link_libraries(rgbt_app PUBLIC rgbt_tracker rgbt_eval rgbt_rt rgbt_drivers rgbt_calibration)
+target_compile_definitions(rgbt_app PRIVATE
+  RGBT_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+rgbt_target_defaults(rgbt_app)
+
+add_executable(rgbt-rig main.cpp)
+target_link_libraries(rgbt-rig PRIVATE rgbt_app)
 target_compile_definitions(rgbt-rig PRIVATE RGBT_VERSION="${PROJECT_VERSION}")
 rgbt_target_defaults(rgbt-rig)

@@ -28,7 +28,8 @@ struct EvalOptions {
 
 void run_eval(const EvalOptions& options) {
   eval::DatasetOptions dataset_options;
-  if (!options.protocol.empty()) dataset_options.protocol = eval::protocol_from_string(options.protocol);
+  if (!options.protocol.empty())
+    dataset_options.protocol = eval::protocol_from_string(options.protocol);
   if (!options.attributes.empty()) dataset_options.attributes = options.attributes;
   if (!options.sequences.empty()) dataset_options.sequences = options.sequences;
   const eval::Dataset dataset = eval::load_dataset(options.dataset, dataset_options);
@@ -43,7 +44,8 @@ void run_eval(const EvalOptions& options) {
   std::cout << eval::to_string(dataset.protocol) << ": " << dataset.sequences.size()
             << " sequences in " << options.dataset << "\n";
   eval::print_table(std::cout, dataset.protocol, reports);
-  if (!options.json.empty()) eval::write_file_atomically(options.json, eval::to_json(dataset.protocol, reports));
+  if (!options.json.empty())
+    eval::write_file_atomically(options.json, eval::to_json(dataset.protocol, reports));
   if (!options.plots.empty()) {
     const auto written = eval::write_plots(options.plots, dataset.protocol, reports);
     std::cout << "plots: " << written.size() << " PNG files in " << options.plots << "\n";

@@ -1,4 +1,11 @@
-# The tracker library (interface, baselines) and the evaluation toolkit that scores trackers.
+# The tracker library (interface, OpenCV baselines) and the evaluation toolkit that scores trackers.
+add_library(rgbt_tracker
+  baselines/opencv_trackers.cpp
+)
+target_include_directories(rgbt_tracker PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rgbt_tracker PUBLIC opencv_core PRIVATE opencv_imgproc opencv_tracking)
+rgbt_target_defaults(rgbt_tracker)
+
 add_library(rgbt_eval
   eval/atomic_file.cpp
   eval/box_file.cpp
@@ -9,7 +16,10 @@ add_library(rgbt_eval
   eval/report.cpp
   eval/reset_metrics.cpp
   eval/results.cpp
+  eval/sequence_images.cpp
+  eval/sequence_run.cpp
+  eval/synthetic_sequence.cpp
 )
 target_include_directories(rgbt_eval PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_eval PUBLIC opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(rgbt_eval PUBLIC opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 rgbt_target_defaults(rgbt_eval)

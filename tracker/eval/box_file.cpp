@@ -16,7 +16,8 @@ namespace rgbt::eval {
 namespace {
 
 bool is_blank(const std::string& line) {
-  return std::all_of(line.begin(), line.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
+  return std::all_of(line.begin(), line.end(),
+                     [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
 }
 
 std::vector<double> parse_numbers(const std::filesystem::path& file, int line_number,
@@ -45,8 +46,7 @@ Box box_from_corners(const std::vector<double>& n) {
   const double right = std::max({n[0], n[2], n[4], n[6]});
   const double top = std::min({n[1], n[3], n[5], n[7]});
   const double bottom = std::max({n[1], n[3], n[5], n[7]});
-  return Box{std::round(left), std::round(top), std::round(right - left),
-             std::round(bottom - top)};
+  return Box{std::round(left), std::round(top), std::round(right - left), std::round(bottom - top)};
 }
 
 ResultRow row_from_numbers(const std::filesystem::path& file, int line_number,
@@ -63,9 +63,9 @@ ResultRow row_from_numbers(const std::filesystem::path& file, int line_number,
     case 8:
       return {ResultRow::Kind::box, box_from_corners(n)};
     default:
-      throw InputError(file, line_number,
-                       "expected 4 numbers (x,y,w,h) or 8 (corners), got " +
-                           std::to_string(n.size()));
+      throw InputError(
+          file, line_number,
+          "expected 4 numbers (x,y,w,h) or 8 (corners), got " + std::to_string(n.size()));
   }
 }
 
@@ -77,10 +77,14 @@ std::string format_number(double value) {
 
 std::string format_row(const ResultRow& row) {
   switch (row.kind) {
-    case ResultRow::Kind::initialised: return "1";
-    case ResultRow::Kind::failure: return "2";
-    case ResultRow::Kind::skipped: return "0";
-    case ResultRow::Kind::box: break;
+    case ResultRow::Kind::initialised:
+      return "1";
+    case ResultRow::Kind::failure:
+      return "2";
+    case ResultRow::Kind::skipped:
+      return "0";
+    case ResultRow::Kind::box:
+      break;
   }
   const Box& b = row.box;
   return format_number(b.x) + "," + format_number(b.y) + "," + format_number(b.w) + "," +

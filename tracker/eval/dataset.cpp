@@ -99,9 +99,12 @@ std::map<std::string, std::set<std::string>> load_attributes(const fs::path& dir
 
 std::string to_string(Protocol protocol) {
   switch (protocol) {
-    case Protocol::rgbt234: return "rgbt234";
-    case Protocol::gtot: return "gtot";
-    case Protocol::lasher: return "lasher";
+    case Protocol::rgbt234:
+      return "rgbt234";
+    case Protocol::gtot:
+      return "gtot";
+    case Protocol::lasher:
+      return "lasher";
   }
   return "unknown";
 }
@@ -110,7 +113,8 @@ Protocol protocol_from_string(const std::string& name) {
   if (name == "rgbt234") return Protocol::rgbt234;
   if (name == "gtot") return Protocol::gtot;
   if (name == "lasher") return Protocol::lasher;
-  throw std::invalid_argument("unknown protocol \"" + name + "\": expected rgbt234, gtot or lasher");
+  throw std::invalid_argument("unknown protocol \"" + name +
+                              "\": expected rgbt234, gtot or lasher");
 }
 
 std::size_t SequenceTruth::frames() const { return std::max(visible.size(), infrared.size()); }
@@ -141,19 +145,48 @@ std::optional<Protocol> detect_protocol(const fs::path& annotations) {
   return std::nullopt;
 }
 
+std::optional<SequenceTruth> load_sequence_truth(const fs::path& directory, Protocol& protocol) {
+  if (fs::is_regular_file(directory / "visible.txt")) {
+    protocol = Protocol::rgbt234;
+    return load_rgbt234_sequence(directory);
+  }
+  if (fs::is_regular_file(directory / "groundTruth_v.txt")) {
+    protocol = Protocol::gtot;
+    return load_gtot_sequence(directory);
+  }
+  if (fs::is_regular_file(directory / "init.txt")) {
+    protocol = Protocol::lasher;
+    return load_lasher_sequence(directory.parent_path(), directory.filename().string());
+  }
+  return std::nullopt;
+}
+
+Box initial_box(const fs::path& directory, const std::optional<SequenceTruth>& truth) {
+  const fs::path init = directory / "init.txt";
+  const std::vector<Box> boxes = fs::is_regular_file(init) ? read_boxes(init)
+                                 : truth                   ? truth->visible
+                                                           : std::vector<Box>{};
+  if (boxes.empty() || !is_valid(boxes.front())) {
+    throw InputError(fs::is_regular_file(init) ? init : directory, 1,
+                     "no valid first box to start from (init.txt or visible.txt)");
+  }
+  return boxes.front();
+}
+
 Dataset load_dataset(const fs::path& directory, const DatasetOptions& options) {
   const fs::path annotations = annotations_root(directory);
   Dataset dataset;
   dataset.root = directory;
-  const std::optional<Protocol> detected = options.protocol ? options.protocol
-                                                            : detect_protocol(annotations);
+  const std::optional<Protocol> detected =
+      options.protocol ? options.protocol : detect_protocol(annotations);
   if (!detected) {
     throw InputError(directory, 0,
                      "no sequences found: expected SEQ/visible.txt (RGBT234), "
                      "SEQ/groundTruth_v.txt (GTOT) or SEQ.txt (LasHeR)");
   }
   dataset.protocol = *detected;
-  for (const std::string& name : sequence_names(directory, annotations, dataset.protocol, options)) {
+  for (const std::string& name :
+       sequence_names(directory, annotations, dataset.protocol, options)) {
     switch (dataset.protocol) {
       case Protocol::rgbt234:
         dataset.sequences.push_back(load_rgbt234_sequence(annotations / name));

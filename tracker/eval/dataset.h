@@ -1,4 +1,5 @@
-// Benchmark datasets: ground truth, sequence lists and attributes in the RGBT234, GTOT and LasHeR layouts.
+// Benchmark datasets: ground truth, sequence lists and attributes in the RGBT234, GTOT and LasHeR
+// layouts.
 #pragma once
 
 #include <filesystem>
@@ -51,5 +52,13 @@ Dataset load_dataset(const std::filesystem::path& directory, const DatasetOption
 SequenceTruth load_rgbt234_sequence(const std::filesystem::path& directory);
 
 std::optional<Protocol> detect_protocol(const std::filesystem::path& annotations);
+
+// Ground truth of one sequence folder, if it has any: RGBT234 (visible.txt, infrared.txt),
+// GTOT (groundTruth_v.txt, groundTruth_i.txt) or LasHeR (init.txt alone).
+std::optional<SequenceTruth> load_sequence_truth(const std::filesystem::path& directory,
+                                                 Protocol& protocol);
+
+// The box a run starts from: the first row of init.txt, else of the ground truth.
+Box initial_box(const std::filesystem::path& directory, const std::optional<SequenceTruth>& truth);
 
 }  // namespace rgbt::eval

@@ -1,4 +1,5 @@
-// The error every reader of benchmark files throws: it names the file, the line and what was expected.
+// The error every reader of benchmark files throws: it names the file, the line and what was
+// expected.
 #pragma once
 
 #include <filesystem>

@@ -1,4 +1,5 @@
-// Per-frame errors and curves with each toolkit's conventions, reproduced to their published digits.
+// Per-frame errors and curves with each toolkit's conventions, reproduced to their published
+// digits.
 #include "tracker/eval/metrics.h"
 
 #include <algorithm>
@@ -18,8 +19,12 @@ std::vector<double> steps(double first, double step, int count) {
 }
 
 // MATLAB's min and max skip NaN: a modality without a usable measure takes the other's.
-double nan_min(double a, double b) { return std::isnan(a) ? b : (std::isnan(b) ? a : std::min(a, b)); }
-double nan_max(double a, double b) { return std::isnan(a) ? b : (std::isnan(b) ? a : std::max(a, b)); }
+double nan_min(double a, double b) {
+  return std::isnan(a) ? b : (std::isnan(b) ? a : std::min(a, b));
+}
+double nan_max(double a, double b) {
+  return std::isnan(a) ? b : (std::isnan(b) ? a : std::max(a, b));
+}
 
 // RGBT234 and GTOT put the centre at x + w/2; LasHeR at x + (w - 1)/2.
 double centre_offset(Protocol protocol, double size) {
@@ -27,8 +32,10 @@ double centre_offset(Protocol protocol, double size) {
 }
 
 double centre_error(Protocol protocol, const Box& result, const Box& truth) {
-  const double dx = (result.x + centre_offset(protocol, result.w)) - (truth.x + centre_offset(protocol, truth.w));
-  const double dy = (result.y + centre_offset(protocol, result.h)) - (truth.y + centre_offset(protocol, truth.h));
+  const double dx =
+      (result.x + centre_offset(protocol, result.w)) - (truth.x + centre_offset(protocol, truth.w));
+  const double dy =
+      (result.y + centre_offset(protocol, result.h)) - (truth.y + centre_offset(protocol, truth.h));
   return std::hypot(dx, dy);
 }
 
@@ -60,11 +67,13 @@ bool precision_hit(Protocol protocol, double error, double threshold) {
 
 double summarise_success(Protocol protocol, const std::vector<double>& success) {
   if (protocol != Protocol::gtot) {
-    return std::accumulate(success.begin(), success.end(), 0.0) / static_cast<double>(success.size());
+    return std::accumulate(success.begin(), success.end(), 0.0) /
+           static_cast<double>(success.size());
   }
   const std::vector<double>& x = success_thresholds(protocol);
   double area = 0.0;
-  for (std::size_t i = 1; i < x.size(); ++i) area += (x[i] - x[i - 1]) * (success[i] + success[i - 1]) / 2.0;
+  for (std::size_t i = 1; i < x.size(); ++i)
+    area += (x[i] - x[i - 1]) * (success[i] + success[i - 1]) / 2.0;
   return area;
 }
 
@@ -114,7 +123,8 @@ double overlap(const Box& a, const Box& b) {
 std::vector<const Box*> truths_at(const SequenceTruth& truth, std::size_t frame) {
   std::vector<const Box*> boxes;
   for (const std::vector<Box>* modality : {&truth.visible, &truth.infrared}) {
-    if (frame < modality->size() && is_valid((*modality)[frame])) boxes.push_back(&(*modality)[frame]);
+    if (frame < modality->size() && is_valid((*modality)[frame]))
+      boxes.push_back(&(*modality)[frame]);
   }
   return boxes;
 }
@@ -148,9 +158,11 @@ const std::vector<double>& success_thresholds(Protocol protocol) {
 FrameMeasures measure_frames(Protocol protocol, const SequenceTruth& truth,
                              const std::vector<Box>& results) {
   const std::size_t frames = std::min(results.size(), truth.frames());
-  const std::vector<Box> scored = protocol == Protocol::lasher
-                                      ? lasher_results(truth, results, frames)
-                                      : std::vector<Box>(results.begin(), results.begin() + static_cast<std::ptrdiff_t>(frames));
+  const std::vector<Box> scored =
+      protocol == Protocol::lasher
+          ? lasher_results(truth, results, frames)
+          : std::vector<Box>(results.begin(),
+                             results.begin() + static_cast<std::ptrdiff_t>(frames));
   FrameMeasures m;
   m.centre_error.resize(frames);
   m.normalized_error.resize(frames);

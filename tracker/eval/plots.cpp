@@ -29,7 +29,7 @@ const cv::Scalar grey(110, 110, 110);
 const cv::Scalar grid(228, 228, 228);
 const cv::Scalar white(255, 255, 255);
 
-// Tableau's ten colours (BGR), chosen to stay apart for most kinds of colour blindness.
+// Tableau's ten colours (BGR): matplotlib's default cycle, so the plots read like the usual ones.
 const cv::Scalar palette[] = {
     {180, 119, 31}, {14, 127, 255},  {44, 160, 44},   {40, 39, 214},  {189, 103, 148},
     {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23},
@@ -271,8 +271,9 @@ void check(const std::filesystem::path& png, const PlotSpec& spec) {
   };
   if (spec.x.size() < 2 || !(spec.x.back() > spec.x.front())) fail("needs increasing thresholds");
   for (const PlotCurve& curve : spec.curves) {
-    if (curve.values.size() != spec.x.size())
+    if (curve.values.size() != spec.x.size()) {
       fail(curve.label + " has the wrong number of samples");
+    }
   }
 }
 

@@ -18,20 +18,14 @@ struct MetricKey {
 
 std::vector<MetricKey> metric_keys(Protocol protocol) {
   switch (protocol) {
-    case Protocol::rgbt234: return {{"mpr", &Score::pr}, {"msr", &Score::sr}};
-    case Protocol::gtot: return {{"pr", &Score::pr}, {"sr", &Score::sr}};
-    case Protocol::lasher: return {{"pr", &Score::pr}, {"npr", &Score::npr}, {"sr", &Score::sr}};
+    case Protocol::rgbt234:
+      return {{"mpr", &Score::pr}, {"msr", &Score::sr}};
+    case Protocol::gtot:
+      return {{"pr", &Score::pr}, {"sr", &Score::sr}};
+    case Protocol::lasher:
+      return {{"pr", &Score::pr}, {"npr", &Score::npr}, {"sr", &Score::sr}};
   }
   return {};
-}
-
-std::string score_members(Protocol protocol, const Score& score) {
-  std::string out;
-  for (const MetricKey& key : metric_keys(protocol)) {
-    if (!out.empty()) out += ",";
-    out += json_string(key.name) + ":" + json_number(score.*key.field);
-  }
-  return out;
 }
 
 std::string json_curve(const std::vector<double>& curve) {
@@ -44,19 +38,20 @@ std::string tracker_json(Protocol protocol, const TrackerReport& r) {
   std::ostringstream out;
   out << "{\"name\":" << json_string(r.name) << ",\"sequences\":" << r.sequences;
   if (r.overall) {
-    out << ",\"frames\":" << r.overall->frames << "," << score_members(protocol, *r.overall)
+    out << ",\"frames\":" << r.overall->frames << "," << score_members_json(protocol, *r.overall)
         << ",\"precision_curve\":" << json_curve(r.overall->curves.precision)
         << ",\"success_curve\":" << json_curve(r.overall->curves.success);
     out << ",\"per_sequence\":{";
     for (std::size_t i = 0; i < r.per_sequence.size(); ++i) {
       out << (i ? "," : "") << json_string(r.per_sequence[i].first) << ":{"
-          << score_members(protocol, r.per_sequence[i].second) << "}";
+          << score_members_json(protocol, r.per_sequence[i].second) << "}";
     }
     out << "},\"attributes\":{";
     bool first = true;
     for (const auto& [attribute, entry] : r.attributes) {
       out << (first ? "" : ",") << json_string(attribute) << ":{"
-          << score_members(protocol, entry.score) << ",\"sequences\":" << entry.sequences << "}";
+          << score_members_json(protocol, entry.score) << ",\"sequences\":" << entry.sequences
+          << "}";
       first = false;
     }
     out << "}";
@@ -88,6 +83,15 @@ double ranking_key(const TrackerReport& r) {
 
 }  // namespace
 
+std::string score_members_json(Protocol protocol, const Score& score) {
+  std::string out;
+  for (const MetricKey& key : metric_keys(protocol)) {
+    if (!out.empty()) out += ",";
+    out += json_string(key.name) + ":" + json_number(score.*key.field);
+  }
+  return out;
+}
+
 TrackerReport score_tracker(const Dataset& dataset, const TrackerResults& results) {
   TrackerReport report;
   report.name = results.name;
@@ -97,10 +101,13 @@ TrackerReport score_tracker(const Dataset& dataset, const TrackerResults& result
   std::vector<const std::vector<ResultRow>*> reset_rows;
   for (const SequenceTruth& truth : dataset.sequences) {
     if (const auto boxes = results.boxes.find(truth.name); boxes != results.boxes.end()) {
-      curves[truth.name] = count_hits(dataset.protocol, measure_frames(dataset.protocol, truth, boxes->second));
-      report.per_sequence.emplace_back(truth.name, score_sequence(dataset.protocol, curves[truth.name]));
+      curves[truth.name] =
+          count_hits(dataset.protocol, measure_frames(dataset.protocol, truth, boxes->second));
+      report.per_sequence.emplace_back(truth.name,
+                                       score_sequence(dataset.protocol, curves[truth.name]));
     }
-    if (const auto rows = results.trajectories.find(truth.name); rows != results.trajectories.end()) {
+    if (const auto rows = results.trajectories.find(truth.name);
+        rows != results.trajectories.end()) {
       reset_truths.push_back(&truth);
       reset_rows.push_back(&rows->second);
     }
@@ -124,9 +131,10 @@ TrackerReport score_tracker(const Dataset& dataset, const TrackerResults& result
 }
 
 void rank(std::vector<TrackerReport>& reports) {
-  std::stable_sort(reports.begin(), reports.end(), [](const TrackerReport& a, const TrackerReport& b) {
-    return ranking_key(a) > ranking_key(b);
-  });
+  std::stable_sort(reports.begin(), reports.end(),
+                   [](const TrackerReport& a, const TrackerReport& b) {
+                     return ranking_key(a) > ranking_key(b);
+                   });
 }
 
 void print_table(std::ostream& out, Protocol protocol, const std::vector<TrackerReport>& reports) {
@@ -134,7 +142,8 @@ void print_table(std::ostream& out, Protocol protocol, const std::vector<Tracker
   out << std::left << std::setw(4) << "#" << std::setw(20) << "tracker" << std::right
       << std::setw(6) << "seqs" << std::setw(9) << "frames";
   for (const MetricKey& key : keys) out << std::setw(8) << key.name;
-  out << std::setw(8) << "A" << std::setw(8) << "R" << std::setw(8) << "EAO" << "\n";
+  out << std::setw(8) << "A" << std::setw(8) << "R" << std::setw(8) << "EAO"
+      << "\n";
   int place = 1;
   for (const TrackerReport& r : reports) {
     out << std::left << std::setw(4) << place++ << std::setw(20) << r.name << std::right
@@ -159,7 +168,8 @@ void print_table(std::ostream& out, Protocol protocol, const std::vector<Tracker
 
 std::string to_json(Protocol protocol, const std::vector<TrackerReport>& reports) {
   std::string out = "{\"protocol\":" + json_string(to_string(protocol)) + ",\"trackers\":[";
-  for (std::size_t i = 0; i < reports.size(); ++i) out += (i ? "," : "") + tracker_json(protocol, reports[i]);
+  for (std::size_t i = 0; i < reports.size(); ++i)
+    out += (i ? "," : "") + tracker_json(protocol, reports[i]);
   return out + "]}\n";
 }
 

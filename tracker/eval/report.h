@@ -18,7 +18,7 @@ namespace rgbt::eval {
 struct TrackerReport {
   std::string name;
   std::size_t sequences = 0;
-  std::optional<Score> overall;  // from no-reset results
+  std::optional<Score> overall;                             // from no-reset results
   std::vector<std::pair<std::string, Score>> per_sequence;  // in the dataset's order
   struct AttributeScore {
     Score score;
@@ -36,6 +36,9 @@ TrackerReport score_tracker(const Dataset& dataset, const TrackerResults& result
 void rank(std::vector<TrackerReport>& reports);
 
 void print_table(std::ostream& out, Protocol protocol, const std::vector<TrackerReport>& reports);
+
+// The protocol's metric keys and values, e.g. "mpr":0.8067,"msr":0.5695 (no braces).
+std::string score_members_json(Protocol protocol, const Score& score);
 
 // {"protocol":…,"trackers":[{"name","sequences","frames", metric keys, "per_sequence",
 // "attributes", and with trajectories "accuracy","robustness","eao"}]}

@@ -32,7 +32,8 @@ std::vector<double> length_density(const std::vector<std::size_t>& lengths, std:
   const double n = static_cast<double>(lengths.size());
   const double mean = std::accumulate(lengths.begin(), lengths.end(), 0.0) / n;
   double variance = 0.0;
-  for (std::size_t l : lengths) variance += (static_cast<double>(l) - mean) * (static_cast<double>(l) - mean);
+  for (std::size_t l : lengths)
+    variance += (static_cast<double>(l) - mean) * (static_cast<double>(l) - mean);
   const double sigma = std::sqrt(variance / std::max(1.0, n - 1.0));
   // Silverman's rule of thumb, never narrower than one frame.
   const double bandwidth = std::max(1.0, 1.06 * sigma * std::pow(n, -0.2));
@@ -50,7 +51,8 @@ std::vector<double> length_density(const std::vector<std::size_t>& lengths, std:
 
 }  // namespace
 
-ResetSequenceScore score_trajectory(const SequenceTruth& truth, const std::vector<ResultRow>& rows) {
+ResetSequenceScore score_trajectory(const SequenceTruth& truth,
+                                    const std::vector<ResultRow>& rows) {
   ResetSequenceScore score;
   score.frames = std::min(rows.size(), truth.frames());
   double sum = 0.0;
@@ -67,7 +69,8 @@ ResetSequenceScore score_trajectory(const SequenceTruth& truth, const std::vecto
     sum += o;
     ++score.accuracy_frames;
   }
-  score.accuracy = score.accuracy_frames > 0 ? sum / static_cast<double>(score.accuracy_frames) : nan;
+  score.accuracy =
+      score.accuracy_frames > 0 ? sum / static_cast<double>(score.accuracy_frames) : nan;
   return score;
 }
 
@@ -153,9 +156,11 @@ ResetScore score_reset_runs(const std::vector<const SequenceTruth*>& truths,
     segments.insert(segments.end(), more.begin(), more.end());
   }
   const double sequences = static_cast<double>(truths.size());
-  score.accuracy = accuracy_sequences > 0 ? accuracy_sum / static_cast<double>(accuracy_sequences) : nan;
+  score.accuracy =
+      accuracy_sequences > 0 ? accuracy_sum / static_cast<double>(accuracy_sequences) : nan;
   score.robustness = sequences > 0 ? score.failures / sequences : nan;
-  score.failures_per_100_frames = frames > 0 ? 100.0 * score.failures / static_cast<double>(frames) : nan;
+  score.failures_per_100_frames =
+      frames > 0 ? 100.0 * score.failures / static_cast<double>(frames) : nan;
   score.interval = eao_interval(lengths);
   score.eao_curve = expected_overlap_curve(segments, score.interval.high);
   double eao_sum = 0.0;

@@ -47,8 +47,8 @@ struct EaoInterval {
 EaoInterval eao_interval(const std::vector<std::size_t>& sequence_lengths);
 
 struct ResetScore {
-  double accuracy = 0.0;                 // mean overlap over every counted frame of all sequences
-  double robustness = 0.0;               // failures per sequence
+  double accuracy = 0.0;    // mean overlap over every counted frame of all sequences
+  double robustness = 0.0;  // failures per sequence
   double failures_per_100_frames = 0.0;
   int failures = 0;
   double eao = 0.0;

@@ -55,10 +55,12 @@ TrackerResults load_tracker_results(const std::string& name, const fs::path& dir
   for (const SequenceTruth& truth : dataset.sequences) {
     try {
       const fs::path file = find_result_file(directory, truth.name);
-      const fs::path reset_file = fs::is_directory(reset) ? find_result_file(reset, truth.name) : fs::path();
+      const fs::path reset_file =
+          fs::is_directory(reset) ? find_result_file(reset, truth.name) : fs::path();
       if (file.empty() && reset_file.empty()) {
-        throw InputError(directory, 0, "no result for sequence " + truth.name + " (expected " +
-                                           truth.name + ".txt or *_" + truth.name + ".txt)");
+        throw InputError(directory, 0,
+                         "no result for sequence " + truth.name + " (expected " + truth.name +
+                             ".txt or *_" + truth.name + ".txt)");
       }
       for (const fs::path& path : {file, reset_file}) {
         if (path.empty()) continue;

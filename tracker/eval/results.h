@@ -19,8 +19,8 @@ std::filesystem::path find_result_file(const std::filesystem::path& directory,
 struct TrackerResults {
   std::string name;
   std::filesystem::path directory;
-  std::map<std::string, std::vector<Box>> boxes;                    // no-reset runs
-  std::map<std::string, std::vector<ResultRow>> trajectories;       // reset-protocol runs
+  std::map<std::string, std::vector<Box>> boxes;               // no-reset runs
+  std::map<std::string, std::vector<ResultRow>> trajectories;  // reset-protocol runs
   struct Skipped {
     std::string sequence;
     std::string reason;

@@ -1,0 +1,23 @@
+# Unit tests (GoogleTest, registered with CTest) and benchmarks (Google Benchmark).
+set(RGBT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests")
+
+add_executable(rgbt_unit_tests
+  unit/box_file_test.cpp
+  unit/metrics_test.cpp
+  unit/reference_scores_test.cpp
+  unit/reset_metrics_test.cpp
+  unit/tracking_test.cpp
+  unit/test_data.cpp
+)
+target_include_directories(rgbt_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rgbt_unit_tests PRIVATE rgbt_app GTest::gtest_main opencv_imgcodecs)
+target_compile_definitions(rgbt_unit_tests PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
+rgbt_target_defaults(rgbt_unit_tests)
+include(GoogleTest)
+gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(rgbt_benchmarks bench/eval_bench.cpp bench/tracker_bench.cpp)
+target_include_directories(rgbt_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rgbt_benchmarks PRIVATE rgbt_app benchmark::benchmark_main)
+target_compile_definitions(rgbt_benchmarks PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
+rgbt_target_defaults(rgbt_benchmarks)

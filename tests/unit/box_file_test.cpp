@@ -1,0 +1,110 @@
+// Reading and writing box files: separators, corners, VOT codes, and errors that name the line.
+#include "tracker/eval/box_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "tests/unit/test_data.h"
+#include "tracker/eval/input_error.h"
+
+namespace rgbt::eval {
+namespace {
+
+std::filesystem::path write_text(const std::string& name, const std::string& text) {
+  const std::filesystem::path file = test::scratch_folder() / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::string error_of(const std::filesystem::path& file) {
+  try {
+    read_result_rows(file);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(BoxFile, ReadsCommaSpaceAndTabSeparatedRowsWithScientificNotation) {
+  const auto file =
+      write_text("a.txt", "1,2,3,4\r\n5 6 7 8\n9\t10\t11\t12\n1.5e+02 2E1 3e0 4\n\r\n\n");
+  const std::vector<Box> boxes = read_boxes(file);
+  ASSERT_EQ(boxes.size(), 4u);
+  EXPECT_EQ(boxes[0], (Box{1, 2, 3, 4}));
+  EXPECT_EQ(boxes[1], (Box{5, 6, 7, 8}));
+  EXPECT_EQ(boxes[2], (Box{9, 10, 11, 12}));
+  EXPECT_EQ(boxes[3], (Box{150, 20, 3, 4}));
+}
+
+TEST(BoxFile, EightNumbersAreCornersReducedToARoundedBox) {
+  const auto file =
+      write_text("c.txt", "204.11 155.82 300.31 155.82 300.31 218.47 204.11 218.47\n");
+  const std::vector<Box> boxes = read_boxes(file);
+  ASSERT_EQ(boxes.size(), 1u);
+  // left 204.11 → 204, top 155.82 → 156, width 96.2 → 96, height 62.65 → 63
+  EXPECT_EQ(boxes[0], (Box{204, 156, 96, 63}));
+}
+
+TEST(BoxFile, NaNRowsAreKeptForTheMetricsToCountAsMisses) {
+  const auto file = write_text("n.txt", "NaN,NaN,NaN,NaN\n1,2,3,4\n");
+  const std::vector<Box> boxes = read_boxes(file);
+  ASSERT_EQ(boxes.size(), 2u);
+  EXPECT_FALSE(is_finite(boxes[0]));
+}
+
+TEST(BoxFile, CornerGroundTruthBecomesWidthAndHeight) {
+  const auto file = write_text("g.txt", "209 155 309 218\n");
+  EXPECT_EQ(read_corner_boxes(file).front(), (Box{209, 155, 100, 63}));
+}
+
+TEST(BoxFile, VotCodesMakeATrajectory) {
+  const auto file = write_text("t.txt", "1\n3,4,5,6\n2\n0\n");
+  const std::vector<ResultRow> rows = read_result_rows(file);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_TRUE(is_trajectory(rows));
+  EXPECT_EQ(rows[0].kind, ResultRow::Kind::initialised);
+  EXPECT_EQ(rows[2].kind, ResultRow::Kind::failure);
+  EXPECT_EQ(rows[3].kind, ResultRow::Kind::skipped);
+  EXPECT_THROW(read_boxes(file), InputError);
+}
+
+TEST(BoxFile, AnUnparseableRowIsNamedWithFileAndLine) {
+  const auto file = write_text("bad.txt", "1,2,3,4\n1,2,x,4\n");
+  const std::string error = error_of(file);
+  EXPECT_NE(error.find("bad.txt:2"), std::string::npos) << error;
+  EXPECT_NE(error.find("unparseable"), std::string::npos) << error;
+}
+
+TEST(BoxFile, AWrongNumberCountIsNamedWithFileAndLine) {
+  const std::string error = error_of(write_text("five.txt", "1,2,3,4\n1,2,3,4\n1,2,3,4,5\n"));
+  EXPECT_NE(error.find("five.txt:3"), std::string::npos) << error;
+  EXPECT_NE(error.find("got 5"), std::string::npos) << error;
+}
+
+TEST(BoxFile, ABlankRowBeforeTheEndIsAnError) {
+  const std::string error = error_of(write_text("gap.txt", "1,2,3,4\n\n1,2,3,4\n"));
+  EXPECT_NE(error.find("gap.txt:2"), std::string::npos) << error;
+}
+
+TEST(BoxFile, AMissingFileIsNamed) {
+  const std::string error = error_of(test::scratch_folder() / "absent.txt");
+  EXPECT_NE(error.find("absent.txt"), std::string::npos) << error;
+}
+
+TEST(BoxFile, WrittenRowsReadBackExactlyAndNoTemporaryRemains) {
+  const std::filesystem::path file = test::scratch_folder() / "out" / "seq.txt";
+  const std::vector<ResultRow> rows = {{ResultRow::Kind::initialised, {}},
+                                       {ResultRow::Kind::box, {10.125, 20.0, 30.3333333333, 1e-7}},
+                                       {ResultRow::Kind::failure, {}},
+                                       {ResultRow::Kind::skipped, {}}};
+  write_result_rows(file, rows);
+  const std::vector<ResultRow> back = read_result_rows(file);
+  ASSERT_EQ(back.size(), rows.size());
+  EXPECT_EQ(back[1].box, rows[1].box);
+  EXPECT_EQ(back[2].kind, ResultRow::Kind::failure);
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+}
+
+}  // namespace
+}  // namespace rgbt::eval

@@ -1,0 +1,86 @@
+// Lists and decodes a sequence's visible and infrared image files.
+#include "tracker/eval/sequence_images.h"
+
+#include <algorithm>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <string>
+
+#include "tracker/eval/input_error.h"
+
+namespace rgbt::eval {
+namespace fs = std::filesystem;
+namespace {
+
+bool is_image(const fs::path& file) {
+  static const std::set<std::string> extensions = {".jpg", ".jpeg", ".png",
+                                                   ".bmp", ".tif",  ".tiff"};
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extensions.count(extension) > 0;
+}
+
+std::vector<fs::path> images_in(const fs::path& directory,
+                                std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    const fs::path folder = directory / name;
+    if (!fs::is_directory(folder)) continue;
+    std::vector<fs::path> images;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+      if (entry.is_regular_file() && is_image(entry.path())) images.push_back(entry.path());
+    }
+    std::sort(images.begin(), images.end());
+    return images;
+  }
+  return {};
+}
+
+cv::Mat decode(const fs::path& file, int flags) {
+  cv::Mat image = cv::imread(file.string(), flags);
+  if (image.empty()) throw InputError(file, 0, "cannot decode image");
+  return image;
+}
+
+// Benchmarks store thermal as 8-bit; a raw 16-bit frame is stretched over its own range.
+cv::Mat infrared_8bit(const fs::path& file) {
+  cv::Mat raw = decode(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  if (raw.depth() == CV_8U) return raw;
+  cv::Mat grey;
+  cv::normalize(raw, grey, 0, 255, cv::NORM_MINMAX, CV_8U);
+  return grey;
+}
+
+}  // namespace
+
+std::size_t SequenceFiles::frames() const {
+  if (visible.empty()) return infrared.size();
+  if (infrared.empty()) return visible.size();
+  return std::min(visible.size(), infrared.size());
+}
+
+SequenceFiles find_sequence_files(const fs::path& directory) {
+  if (!fs::is_directory(directory)) throw InputError(directory, 0, "sequence folder not found");
+  SequenceFiles files{directory, images_in(directory, {"visible", "v"}),
+                      images_in(directory, {"infrared", "i"})};
+  if (files.visible.empty() && files.infrared.empty()) {
+    throw InputError(directory, 0, "no images: expected visible/ or infrared/ (GTOT: v/, i/)");
+  }
+  return files;
+}
+
+FrameSet decode_frame(const SequenceFiles& files, std::size_t index) {
+  FrameSet frames;
+  if (!files.visible.empty()) frames.visible = decode(files.visible[index], cv::IMREAD_COLOR);
+  if (!files.infrared.empty()) frames.infrared = infrared_8bit(files.infrared[index]);
+  if (!frames.visible.empty() && !frames.infrared.empty() &&
+      frames.visible.size() != frames.infrared.size()) {
+    throw InputError(
+        files.infrared[index], 0,
+        "infrared frame size differs from the visible frame " + files.visible[index].string());
+  }
+  return frames;
+}
+
+}  // namespace rgbt::eval

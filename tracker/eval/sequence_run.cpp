@@ -1,0 +1,106 @@
+// The dataset runner's inner loop: feed frames, collect boxes, apply the reset protocol, time
+// steps.
+#include "tracker/eval/sequence_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "tracker/eval/metrics.h"
+
+namespace rgbt::eval {
+namespace {
+
+using Kind = ResultRow::Kind;
+
+template <typename Step>
+auto timed(std::vector<double>& step_ms, Step&& step) {
+  const auto begin = std::chrono::steady_clock::now();
+  auto result = step();
+  const auto end = std::chrono::steady_clock::now();
+  step_ms.push_back(std::chrono::duration<double, std::milli>(end - begin).count());
+  return result;
+}
+
+// The ground truth a re-initialisation uses: the visible box, else the infrared one.
+std::optional<Box> truth_box(const SequenceTruth& truth, std::size_t frame) {
+  for (const std::vector<Box>* modality : {&truth.visible, &truth.infrared}) {
+    if (frame < modality->size() && is_valid((*modality)[frame])) return (*modality)[frame];
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+SequenceRun run_without_resets(Tracker& tracker, const FrameSource& frames, std::size_t count,
+                               const Box& start) {
+  SequenceRun run;
+  run.rows.reserve(count);
+  run.step_ms.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i == 0) {
+      timed(run.step_ms, [&] {
+        tracker.init(frames(0), start);
+        return 0;
+      });
+      run.rows.push_back({Kind::box, start});
+      continue;
+    }
+    const TrackResult result = timed(run.step_ms, [&] { return tracker.update(frames(i)); });
+    run.rows.push_back({Kind::box, result.box});
+  }
+  return run;
+}
+
+SequenceRun run_with_resets(Tracker& tracker, const FrameSource& frames, std::size_t count,
+                            const Box& start, const SequenceTruth& truth) {
+  SequenceRun run;
+  run.rows.reserve(count);
+  std::optional<Box> reinit_on = start;
+  std::size_t reinit_at = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i < reinit_at) {
+      run.rows.push_back({Kind::skipped, {}});
+      continue;
+    }
+    if (reinit_on) {
+      timed(run.step_ms, [&] {
+        tracker.init(frames(i), *reinit_on);
+        return 0;
+      });
+      run.rows.push_back({Kind::initialised, {}});
+      reinit_on.reset();
+      continue;
+    }
+    const TrackResult result = timed(run.step_ms, [&] { return tracker.update(frames(i)); });
+    const double o = overlap_with_truth(truth, i, result.box);
+    if (!std::isnan(o) && o <= 0.0) {
+      ++run.failures;
+      run.rows.push_back({Kind::failure, {}});
+      // Re-initialise on the first frame from the delay on whose ground truth holds the target.
+      reinit_at = i + reinit_delay;
+      while (reinit_at < count && !truth_box(truth, reinit_at)) ++reinit_at;
+      if (reinit_at < count) reinit_on = truth_box(truth, reinit_at);
+      continue;
+    }
+    run.rows.push_back({Kind::box, result.box});
+  }
+  return run;
+}
+
+StepTiming summarise_timing(const std::vector<double>& step_ms) {
+  if (step_ms.empty()) return {};
+  std::vector<double> sorted = step_ms;
+  std::sort(sorted.begin(), sorted.end());
+  const double total = std::accumulate(sorted.begin(), sorted.end(), 0.0);
+  // Nearest-rank percentile: the smallest step at least 99% of the steps do not exceed.
+  const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(sorted.size())));
+  StepTiming timing;
+  timing.mean_ms = total / static_cast<double>(sorted.size());
+  timing.p99_ms = sorted[std::max<std::size_t>(rank, 1) - 1];
+  timing.fps = total > 0.0 ? 1000.0 * static_cast<double>(sorted.size()) / total : 0.0;
+  return timing;
+}
+
+}  // namespace rgbt::eval

@@ -2,6 +2,7 @@
 add_library(rgbt_app STATIC
   demo_command.cpp
   eval_command.cpp
+  make_sequence_command.cpp
   track_command.cpp
   tracking_job.cpp
 )

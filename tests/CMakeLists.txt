@@ -21,3 +21,12 @@ target_include_directories(rgbt_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_benchmarks PRIVATE rgbt_app benchmark::benchmark_main)
 target_compile_definitions(rgbt_benchmarks PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
 rgbt_target_defaults(rgbt_benchmarks)
+
+foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
+                 track-sequence track-unknown-tracker track-dataset-shards-and-resume
+                 track-reset-protocol)
+  add_test(NAME cli.${cli_case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh ${cli_case}
+                   $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
+  set_tests_properties(cli.${cli_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()

@@ -58,7 +58,9 @@ TEST(SyntheticSequence, IsByteIdenticalForTheSameSpec) {
     EXPECT_EQ(bytes_of(files.visible[i]), bytes_of(b / "visible" / files.visible[i].filename()));
     EXPECT_EQ(bytes_of(files.infrared[i]), bytes_of(b / "infrared" / files.infrared[i].filename()));
   }
-  EXPECT_NE(bytes_of(a / "visible.txt"), bytes_of(synthetic("c", 2) / "visible.txt"));
+  // The seed varies the scene and the noise; the path follows from the size and the length.
+  EXPECT_NE(bytes_of(files.visible[0]),
+            bytes_of(synthetic("c", 2) / "visible" / files.visible[0].filename()));
 }
 
 TEST(SyntheticSequence, BoxesLieInsideTheFrameAndInfraredIsOffset) {

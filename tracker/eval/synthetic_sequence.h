@@ -12,7 +12,7 @@ struct SyntheticSequenceSpec {
   int frames = 120;
   int width = 320;
   int height = 240;
-  std::uint32_t seed = 1;
+  std::uint32_t seed = 1;  // varies the scene and the noise; the path follows from size and length
   // The thermal camera's residual misalignment: the target sits this much further right/down
   // in the infrared image than in the visible one (whole pixels).
   int infrared_dx = 2;

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# End-to-end checks of the rgbt-rig commands as a user runs them; exit 77 means skipped.
+# Usage: cli_tests.sh CASE RGBT_RIG SHARED_DATA
+set -uo pipefail
+case_name=$1
+rig=$2
+data=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+need_data() { [ -d "$data/$1" ] || { echo "SKIPPED: shared data $1 is not in this checkout"; exit 77; }; }
+expect_in() { grep -qF -- "$1" "$2" || { cat "$2" >&2; fail "expected \"$1\" in $2"; }; }
+
+# Three generated sequences in one dataset folder.
+make_dataset() {
+  for seed in 1 2 3; do
+    "$rig" make-sequence --out "$work/dataset/synthetic-$seed" --frames 30 --seed "$seed" >/dev/null ||
+      fail "make-sequence"
+  done
+}
+
+case "$case_name" in
+  eval-rgbt234)
+    need_data rgbt234
+    "$rig" eval --dataset "$data/rgbt234" --results "$data/rgbt234/results/ADRNet" \
+      --json "$work/scores.json" --plots "$work/plots" >"$work/out.txt" || fail "eval exited $?"
+    expect_in "0.8067  0.5695" "$work/out.txt"
+    expect_in '"protocol":"rgbt234"' "$work/scores.json"
+    expect_in '"frames":116649' "$work/scores.json"
+    expect_in '"afterrain":{"mpr":1,"msr":0.737127' "$work/scores.json"
+    [ "$(ls "$work/plots" | wc -l)" -eq 26 ] || fail "expected 26 plots, got $(ls "$work/plots")"
+    ;;
+  eval-named-trackers-ranked)
+    need_data gtot
+    "$rig" eval --dataset "$data/gtot" --results "Second=$data/gtot/results/CAT" \
+      --results "First=$data/gtot/results/MANet++" >"$work/out.txt" || fail "eval exited $?"
+    expect_in "1   First" "$work/out.txt"
+    expect_in "2   Second" "$work/out.txt"
+    ;;
+  eval-bad-row)
+    need_data gtot
+    cp -r "$data/gtot/results/CAT" "$work/CAT" && chmod -R u+w "$work/CAT"
+    sed -i '7s/.*/209.0 155.0 oops/' "$work/CAT/CAT_BlackCar.txt"
+    "$rig" eval --dataset "$data/gtot" --results "$work/CAT" 2>"$work/err.txt" && fail "a bad row was accepted"
+    expect_in "CAT_BlackCar.txt:7: unparseable row" "$work/err.txt"
+    ;;
+  eval-missing-dataset)
+    "$rig" eval --dataset "$work/nowhere" --results "$work" 2>"$work/err.txt" && fail "accepted"
+    expect_in "$work/nowhere: dataset folder not found" "$work/err.txt"
+    ;;
+  track-sequence)
+    "$rig" make-sequence --out "$work/seq" --frames 40 >/dev/null || fail "make-sequence"
+    "$rig" track --tracker csrt-rgbt --sequence "$work/seq" --out "$work/boxes.txt" \
+      --json "$work/run.json" >"$work/out.txt" || fail "track exited $?"
+    [ "$(wc -l <"$work/boxes.txt")" -eq 40 ] || fail "expected 40 boxes"
+    for key in '"tracker":"csrt-rgbt"' '"sequence":"seq"' '"frames":40' '"fps":' '"mean_ms":' \
+      '"p99_ms":' '"mpr":' '"msr":'; do
+      expect_in "$key" "$work/run.json"
+    done
+    ;;
+  track-unknown-tracker)
+    "$rig" track --tracker nosuch --sequence "$work" 2>"$work/err.txt" && fail "accepted"
+    expect_in "nosuch" "$work/err.txt"
+    ;;
+  track-dataset-shards-and-resume)
+    make_dataset
+    "$rig" track --tracker kcf --dataset "$work/dataset" --results "$work/results" --shard 1/2 \
+      --jobs 2 2>"$work/err1.txt" || fail "shard 1/2 exited $?"
+    [ -f "$work/results/synthetic-1.txt" ] && [ -f "$work/results/synthetic-3.txt" ] ||
+      fail "shard 1/2 should track sequences 1 and 3"
+    [ ! -e "$work/results/synthetic-2.txt" ] || fail "shard 1/2 tracked sequence 2"
+    "$rig" track --tracker kcf --dataset "$work/dataset" --results "$work/results" --resume \
+      2>"$work/err2.txt" || fail "resume exited $?"
+    expect_in "on 1 of 3 sequences" "$work/err2.txt"
+    "$rig" eval --dataset "$work/dataset" --results "kcf=$work/results" >"$work/out.txt" ||
+      fail "eval exited $?"
+    expect_in "kcf                      3       90" "$work/out.txt"
+    ;;
+  track-reset-protocol)
+    make_dataset
+    "$rig" track --tracker kcf-t --dataset "$work/dataset" --results "$work/reset" \
+      --protocol reset 2>/dev/null || fail "track exited $?"
+    head -1 "$work/reset/synthetic-1.txt" | grep -qx 1 || fail "a trajectory starts with 1"
+    "$rig" eval --dataset "$work/dataset" --results "$work/reset" --json "$work/s.json" \
+      >"$work/out.txt" || fail "eval exited $?"
+    expect_in '"accuracy":' "$work/s.json"
+    expect_in '"eao":' "$work/s.json"
+    ;;
+  *)
+    fail "unknown case $case_name"
+    ;;
+esac
+echo "PASS: $case_name"

@@ -53,6 +53,14 @@ std::vector<SequenceGroup> demo_groups(const DemoOptions& options) {
   return groups;
 }
 
+void write_scores(const fs::path& out, eval::Protocol protocol,
+                  const std::vector<eval::TrackerReport>& reports) {
+  eval::write_file_atomically(out / "scores.json", eval::to_json(protocol, reports));
+  const auto plots = eval::write_plots(out / "plots", protocol, reports);
+  std::cout << "scores: " << (out / "scores.json").string() << ", plots: " << plots.size()
+            << " PNG files in " << (out / "plots").string() << "\n";
+}
+
 bool can_run(const std::string& tracker, const SequenceGroup& group) {
   const Modalities uses = baselines::make_baseline(tracker)->uses();
   return uses.visible || group.has_infrared;
@@ -91,14 +99,11 @@ void run_group(const SequenceGroup& group, const fs::path& out) {
   }
   eval::rank(reports);
   eval::print_table(std::cout, dataset.protocol, reports);
-  eval::write_file_atomically(out / "scores.json", eval::to_json(dataset.protocol, reports));
-  const auto plots = eval::write_plots(out / "plots", dataset.protocol, reports);
-  std::cout << "scores: " << (out / "scores.json").string() << ", plots: " << plots.size()
-            << " PNG files in " << (out / "plots").string() << "\n";
+  write_scores(out, dataset.protocol, reports);
 }
 
 // The published trackers' results in shared data, scored as the official toolkits score them.
-void score_references(const fs::path& data) {
+void score_references(const fs::path& data, const fs::path& out) {
   struct Reference {
     const char* dataset;
     std::vector<const char*> trackers;
@@ -116,6 +121,7 @@ void score_references(const fs::path& data) {
     }
     std::cout << "\n== published results on " << reference.dataset << " ==\n";
     eval::print_table(std::cout, dataset.protocol, reports);
+    write_scores(out / reference.dataset, dataset.protocol, reports);
   }
 }
 
@@ -126,7 +132,7 @@ void run_demo(const DemoOptions& options) {
   if (!shared)
     std::cout << "demo: no shared data at " << options.data << ": generated sequences only\n";
   for (const SequenceGroup& group : demo_groups(options)) run_group(group, out / group.name);
-  if (shared) score_references(options.data);
+  if (shared) score_references(options.data, out / "published");
 }
 
 }  // namespace

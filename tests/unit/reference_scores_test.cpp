@@ -92,6 +92,36 @@ TEST(ReferenceScores, MissingAndShortResultsAreNamedOrSkippedWhenAllowed) {
   EXPECT_EQ(score_tracker(dataset, partial).sequences, 48u);
 }
 
+TEST(ReferenceScores, ASequenceListChoosesAndOrdersTheSequences) {
+  RGBT_REQUIRE_SHARED_DATA(data, "rgbt234");
+  const std::filesystem::path list = test::scratch_folder() / "two.txt";
+  std::ofstream(list) << "kite2\r\nafterrain\n\n";
+  DatasetOptions options;
+  options.sequences = list;
+  const Dataset dataset = load_dataset(data, options);
+  EXPECT_EQ(dataset.protocol, Protocol::rgbt234);
+  ASSERT_EQ(dataset.sequences.size(), 2u);
+  EXPECT_EQ(dataset.sequences[0].name, "kite2");
+  EXPECT_EQ(dataset.sequences[0].visible.size(), 1623u);
+  EXPECT_EQ(dataset.sequences[0].infrared.size(), 1622u);
+}
+
+TEST(ReferenceScores, LayoutsAreDetected) {
+  RGBT_REQUIRE_SHARED_DATA(data, "lasher");
+  EXPECT_EQ(load_dataset(data).protocol, Protocol::lasher);
+  EXPECT_EQ(load_dataset(data.parent_path() / "gtot").protocol, Protocol::gtot);
+  // A protocol that does not match the files names the file it looked for.
+  DatasetOptions options;
+  options.protocol = Protocol::gtot;
+  try {
+    load_dataset(data, options);
+    FAIL() << "LasHeR files were read as GTOT";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("groundTruth_v.txt"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(ReferenceScores, JsonCarriesTheRequestedKeys) {
   RGBT_REQUIRE_SHARED_DATA(data, "gtot");
   const std::string json = to_json(Protocol::gtot, {score(data, "CAT")});

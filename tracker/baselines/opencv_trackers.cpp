@@ -51,19 +51,51 @@ TrackerFactory csrt_over_channels() {
   };
 }
 
-// One OpenCV tracker on one band; thermal grey is expanded to three channels for KCF's colour
-// names.
-class SingleStream final : public Tracker {
- public:
-  SingleStream(Source source, TrackerFactory factory)
-      : source_(source), factory_(std::move(factory)) {}
+// Turns the rig's frames into the one image an OpenCV tracker reads, in buffers it keeps.
+using ImageMaker = std::function<const cv::Mat&(const FrameSet&)>;
 
-  Modalities uses() const override {
-    return {source_ == Source::visible, source_ == Source::infrared};
-  }
+// One band; thermal grey is expanded to three channels for KCF's colour names.
+ImageMaker band_image(Source source) {
+  return [source, colour = cv::Mat()](const FrameSet& frames) mutable -> const cv::Mat& {
+    const cv::Mat& band = source == Source::visible ? frames.visible : frames.infrared;
+    if (band.empty()) {
+      throw std::invalid_argument(source == Source::visible ? "this tracker needs visible frames"
+                                                            : "this tracker needs infrared frames");
+    }
+    if (band.channels() == 3) return band;
+    cv::cvtColor(band, colour, cv::COLOR_GRAY2BGR);
+    return colour;
+  };
+}
+
+// Feature-level fusion: a composite of visible luma, thermal and their mean, so that one
+// tracker's features span both bands. A missing band is stood in for by the other.
+ImageMaker composite_image() {
+  return [luma = cv::Mat(), mean = cv::Mat(),
+          composite = cv::Mat()](const FrameSet& frames) mutable -> const cv::Mat& {
+    if (frames.visible.empty() && frames.infrared.empty()) {
+      throw std::invalid_argument("csrt-fused needs visible or infrared frames");
+    }
+    if (!frames.visible.empty()) cv::cvtColor(frames.visible, luma, cv::COLOR_BGR2GRAY);
+    const cv::Mat& visible = frames.visible.empty() ? frames.infrared : luma;
+    const cv::Mat& thermal = frames.infrared.empty() ? luma : frames.infrared;
+    cv::addWeighted(visible, 0.5, thermal, 0.5, 0.0, mean);
+    const cv::Mat channels[] = {visible, thermal, mean};
+    cv::merge(channels, 3, composite);
+    return composite;
+  };
+}
+
+// One OpenCV tracker on the image `make_image` builds; a new instance on every init().
+class OpenCvTracker final : public Tracker {
+ public:
+  OpenCvTracker(Modalities uses, ImageMaker make_image, TrackerFactory factory)
+      : uses_(uses), make_image_(std::move(make_image)), factory_(std::move(factory)) {}
+
+  Modalities uses() const override { return uses_; }
 
   void init(const FrameSet& frames, const Box& target) override {
-    const cv::Mat& image = prepare(frames);
+    const cv::Mat& image = make_image_(frames);
     tracker_ = factory_();
     tracker_->init(image, to_rect(target, image.size()));
     last_ = target;
@@ -71,98 +103,53 @@ class SingleStream final : public Tracker {
 
   TrackResult update(const FrameSet& frames) override {
     cv::Rect rect;
-    if (!tracker_->update(prepare(frames), rect)) return {last_, 0.0};
+    if (!tracker_->update(make_image_(frames), rect)) return {last_, 0.0};
     last_ = to_box(rect);
     return {last_, 1.0};
   }
 
  private:
-  const cv::Mat& prepare(const FrameSet& frames) {
-    const cv::Mat& band = source_ == Source::visible ? frames.visible : frames.infrared;
-    if (band.empty()) {
-      throw std::invalid_argument(source_ == Source::visible
-                                      ? "this tracker needs visible frames"
-                                      : "this tracker needs infrared frames");
-    }
-    if (band.channels() == 3) return band;
-    cv::cvtColor(band, colour_, cv::COLOR_GRAY2BGR);
-    return colour_;
-  }
-
-  Source source_;
+  Modalities uses_;
+  ImageMaker make_image_;
   TrackerFactory factory_;
   cv::Ptr<cv::Tracker> tracker_;
-  cv::Mat colour_;
   Box last_;
 };
+
+std::unique_ptr<Tracker> single_band(Source source, TrackerFactory factory) {
+  return std::make_unique<OpenCvTracker>(
+      Modalities{source == Source::visible, source == Source::infrared}, band_image(source),
+      std::move(factory));
+}
 
 // The paper's two-stream fusion: one tracker per band, their boxes averaged. With one band
 // missing from the input it follows the other alone.
 class TwoStream final : public Tracker {
  public:
   explicit TwoStream(const TrackerFactory& factory)
-      : visible_(Source::visible, factory), infrared_(Source::infrared, factory) {}
+      : visible_(single_band(Source::visible, factory)),
+        infrared_(single_band(Source::infrared, factory)) {}
 
   Modalities uses() const override { return {true, true}; }
 
   void init(const FrameSet& frames, const Box& target) override {
-    if (!frames.visible.empty()) visible_.init(frames, target);
-    if (!frames.infrared.empty()) infrared_.init(frames, target);
+    if (!frames.visible.empty()) visible_->init(frames, target);
+    if (!frames.infrared.empty()) infrared_->init(frames, target);
   }
 
   TrackResult update(const FrameSet& frames) override {
-    if (frames.infrared.empty()) return visible_.update(frames);
-    if (frames.visible.empty()) return infrared_.update(frames);
-    const TrackResult v = visible_.update(frames);
-    const TrackResult i = infrared_.update(frames);
+    if (frames.infrared.empty()) return visible_->update(frames);
+    if (frames.visible.empty()) return infrared_->update(frames);
+    const TrackResult v = visible_->update(frames);
+    const TrackResult i = infrared_->update(frames);
     const Box mean{(v.box.x + i.box.x) / 2.0, (v.box.y + i.box.y) / 2.0, (v.box.w + i.box.w) / 2.0,
                    (v.box.h + i.box.h) / 2.0};
     return {mean, (v.confidence + i.confidence) / 2.0};
   }
 
  private:
-  SingleStream visible_;
-  SingleStream infrared_;
-};
-
-// Feature-level fusion: one CSRT on a composite of visible luma, thermal and their mean.
-class FusedCsrt final : public Tracker {
- public:
-  Modalities uses() const override { return {true, true}; }
-
-  void init(const FrameSet& frames, const Box& target) override {
-    compose(frames);
-    tracker_ = csrt_over_channels()();
-    tracker_->init(composite_, to_rect(target, composite_.size()));
-    last_ = target;
-  }
-
-  TrackResult update(const FrameSet& frames) override {
-    compose(frames);
-    cv::Rect rect;
-    if (!tracker_->update(composite_, rect)) return {last_, 0.0};
-    last_ = to_box(rect);
-    return {last_, 1.0};
-  }
-
- private:
-  void compose(const FrameSet& frames) {
-    if (frames.visible.empty() && frames.infrared.empty()) {
-      throw std::invalid_argument("csrt-fused needs visible or infrared frames");
-    }
-    if (!frames.visible.empty()) cv::cvtColor(frames.visible, luma_, cv::COLOR_BGR2GRAY);
-    const cv::Mat& luma = frames.visible.empty() ? frames.infrared : luma_;
-    const cv::Mat& thermal = frames.infrared.empty() ? luma_ : frames.infrared;
-    cv::addWeighted(luma, 0.5, thermal, 0.5, 0.0, mean_);
-    const cv::Mat channels[] = {luma, thermal, mean_};
-    cv::merge(channels, 3, composite_);
-  }
-
-  cv::Ptr<cv::Tracker> tracker_;
-  cv::Mat luma_;
-  cv::Mat mean_;
-  cv::Mat composite_;
-  Box last_;
+  std::unique_ptr<Tracker> visible_;
+  std::unique_ptr<Tracker> infrared_;
 };
 
 }  // namespace
@@ -174,13 +161,16 @@ const std::vector<std::string>& baseline_names() {
 }
 
 std::unique_ptr<Tracker> make_baseline(const std::string& name, const BaselineOptions& options) {
-  if (name == "kcf") return std::make_unique<SingleStream>(Source::visible, kcf(options));
-  if (name == "csrt") return std::make_unique<SingleStream>(Source::visible, csrt());
-  if (name == "kcf-t") return std::make_unique<SingleStream>(Source::infrared, kcf(options));
-  if (name == "csrt-t") return std::make_unique<SingleStream>(Source::infrared, csrt());
+  if (name == "kcf") return single_band(Source::visible, kcf(options));
+  if (name == "csrt") return single_band(Source::visible, csrt());
+  if (name == "kcf-t") return single_band(Source::infrared, kcf(options));
+  if (name == "csrt-t") return single_band(Source::infrared, csrt());
   if (name == "kcf-rgbt") return std::make_unique<TwoStream>(kcf(options));
   if (name == "csrt-rgbt") return std::make_unique<TwoStream>(csrt());
-  if (name == "csrt-fused") return std::make_unique<FusedCsrt>();
+  if (name == "csrt-fused") {
+    return std::make_unique<OpenCvTracker>(Modalities{true, true}, composite_image(),
+                                           csrt_over_channels());
+  }
   std::string known;
   for (const std::string& n : baseline_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown tracker \"" + name + "\": expected one of " + known);

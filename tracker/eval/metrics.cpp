@@ -119,23 +119,19 @@ double overlap(const Box& a, const Box& b) {
   return intersection / united;
 }
 
-// The modalities' ground truths of a frame; a modality without a row or a valid box is absent.
-std::vector<const Box*> truths_at(const SequenceTruth& truth, std::size_t frame) {
+std::vector<const Box*> valid_truths(const SequenceTruth& truth, std::size_t frame) {
   std::vector<const Box*> boxes;
   for (const std::vector<Box>* modality : {&truth.visible, &truth.infrared}) {
-    if (frame < modality->size() && is_valid((*modality)[frame]))
+    if (frame < modality->size() && is_valid((*modality)[frame])) {
       boxes.push_back(&(*modality)[frame]);
+    }
   }
   return boxes;
 }
 
-bool has_valid_truth(const SequenceTruth& truth, std::size_t frame) {
-  return !truths_at(truth, frame).empty();
-}
-
 double overlap_with_truth(const SequenceTruth& truth, std::size_t frame, const Box& box) {
   double best = nan;
-  for (const Box* gt : truths_at(truth, frame)) best = nan_max(best, overlap(box, *gt));
+  for (const Box* gt : valid_truths(truth, frame)) best = nan_max(best, overlap(box, *gt));
   return best;
 }
 
@@ -168,7 +164,7 @@ FrameMeasures measure_frames(Protocol protocol, const SequenceTruth& truth,
   m.normalized_error.resize(frames);
   m.overlap.resize(frames);
   for (std::size_t i = 0; i < frames; ++i) {
-    const std::vector<const Box*> truths = truths_at(truth, i);
+    const std::vector<const Box*> truths = valid_truths(truth, i);
     if (truths.empty()) {
       // An absent target counts as a hit for precision and a miss for success.
       m.centre_error[i] = m.normalized_error[i] = m.overlap[i] = -1.0;

@@ -13,8 +13,9 @@ namespace rgbt::eval {
 // toolkits compute it; NaN when either box is not finite.
 double overlap(const Box& a, const Box& b);
 
-// Whether either modality's ground truth holds the target in this frame.
-bool has_valid_truth(const SequenceTruth& truth, std::size_t frame);
+// The frame's ground-truth boxes, visible first; a modality without a row or a valid box is
+// left out, so an empty list means the target is absent.
+std::vector<const Box*> valid_truths(const SequenceTruth& truth, std::size_t frame);
 
 // The best overlap of a box with the frame's ground truths (max over modalities, NaN skipped).
 double overlap_with_truth(const SequenceTruth& truth, std::size_t frame, const Box& box);

@@ -25,10 +25,9 @@ auto timed(std::vector<double>& step_ms, Step&& step) {
 
 // The ground truth a re-initialisation uses: the visible box, else the infrared one.
 std::optional<Box> truth_box(const SequenceTruth& truth, std::size_t frame) {
-  for (const std::vector<Box>* modality : {&truth.visible, &truth.infrared}) {
-    if (frame < modality->size() && is_valid((*modality)[frame])) return (*modality)[frame];
-  }
-  return std::nullopt;
+  const std::vector<const Box*> truths = valid_truths(truth, frame);
+  if (truths.empty()) return std::nullopt;
+  return *truths.front();
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config ninja-build
+  build-essential cmake pkg-config ninja-build clang-format
   libeigen3-dev libopencv-dev libopencv-contrib-dev
   libgpiod-dev linux-libc-dev
   libyaml-cpp-dev libcli11-dev

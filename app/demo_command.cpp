@@ -13,6 +13,7 @@
 #include "tracker/eval/report.h"
 #include "tracker/eval/sequence_images.h"
 #include "tracker/eval/synthetic_sequence.h"
+#include "tracker/registry.h"
 
 namespace rgbt::app {
 namespace fs = std::filesystem;
@@ -62,7 +63,7 @@ void write_scores(const fs::path& out, eval::Protocol protocol,
 }
 
 bool can_run(const std::string& tracker, const SequenceGroup& group) {
-  const Modalities uses = baselines::make_baseline(tracker)->uses();
+  const Modalities uses = make_tracker(tracker)->uses();
   return uses.visible || group.has_infrared;
 }
 
@@ -73,7 +74,7 @@ void run_group(const SequenceGroup& group, const fs::path& out) {
   }
   std::cout << "\n== " << group.name << ": " << dataset.sequences.size() << " sequences ==\n";
   std::vector<eval::TrackerReport> reports;
-  for (const std::string& tracker : baselines::baseline_names()) {
+  for (const std::string& tracker : tracker_names()) {
     if (!can_run(tracker, group)) continue;
     const fs::path results = out / "results" / tracker;
     double frames = 0.0;

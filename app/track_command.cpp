@@ -12,6 +12,7 @@
 #include "tracker/eval/atomic_file.h"
 #include "tracker/eval/json.h"
 #include "tracker/eval/results.h"
+#include "tracker/registry.h"
 
 namespace rgbt::app {
 namespace fs = std::filesystem;
@@ -141,7 +142,7 @@ void add_track_command(CLI::App& app) {
   auto options = std::make_shared<TrackOptions>();
   CLI::App* track = app.add_subcommand("track", "Run a tracker on a sequence or a whole dataset");
   track->add_option("--tracker", options->tracker, "Tracker name")
-      ->check(CLI::IsMember(baselines::baseline_names()))
+      ->check(CLI::IsMember(tracker_names()))
       ->capture_default_str();
   auto* sequence = track->add_option("--sequence", options->sequence, "One sequence folder");
   auto* dataset = track->add_option("--dataset", options->dataset, "A dataset folder of sequences");

@@ -9,6 +9,7 @@
 #include "tracker/eval/report.h"
 #include "tracker/eval/reset_metrics.h"
 #include "tracker/eval/sequence_images.h"
+#include "tracker/registry.h"
 
 namespace rgbt::app {
 namespace {
@@ -34,7 +35,7 @@ TrackingOutcome run_tracking_job(const TrackingJob& job) {
   const eval::SequenceFiles files = eval::find_sequence_files(job.sequence);
   outcome.truth = eval::load_sequence_truth(job.sequence, outcome.protocol);
   const Box start = eval::initial_box(job.sequence, outcome.truth);
-  const std::unique_ptr<Tracker> tracker = baselines::make_baseline(job.tracker, job.options);
+  const std::unique_ptr<Tracker> tracker = make_tracker(job.tracker, job.options);
   check_inputs(job.tracker, tracker->uses(), files);
 
   const std::size_t count =

@@ -1,0 +1,20 @@
+// Every tracker the rig can run, by name: SGT and the OpenCV baselines.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tracker/baselines/opencv_trackers.h"
+#include "tracker/tracker.h"
+
+namespace rgbt {
+
+// "sgt", then the baselines' names.
+const std::vector<std::string>& tracker_names();
+
+// Throws std::invalid_argument naming the known trackers for an unknown name.
+std::unique_ptr<Tracker> make_tracker(const std::string& name,
+                                      const baselines::BaselineOptions& options = {});
+
+}  // namespace rgbt

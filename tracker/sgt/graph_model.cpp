@@ -1,0 +1,232 @@
+// ADMM for eq. (5): Z by the Woodbury identity, E and J by shrinkage, K by one Cholesky solve,
+// A by simplex projection, s by one Cholesky solve, r in closed form (derivations in docs/sgt.md).
+#include "tracker/sgt/graph_model.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace rgbt::sgt {
+namespace {
+
+using SmallSquare = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                  max_feature_rows, max_feature_rows>;
+
+constexpr Real tiny = 1e-6f;
+
+// Euclidean projection onto the probability simplex (sort, then one threshold).
+void project_onto_simplex(std::array<Real, patch_count>& v, int size) {
+  std::array<Real, patch_count> sorted = v;
+  std::sort(sorted.begin(), sorted.begin() + size, std::greater<>());
+  Real cumulative = 0;
+  Real threshold = 0;
+  for (int k = 0; k < size; ++k) {
+    cumulative += sorted[static_cast<std::size_t>(k)];
+    const Real candidate = (cumulative - 1) / static_cast<Real>(k + 1);
+    if (sorted[static_cast<std::size_t>(k)] - candidate > 0) threshold = candidate;
+  }
+  for (int k = 0; k < size; ++k) {
+    v[static_cast<std::size_t>(k)] = std::max<Real>(0, v[static_cast<std::size_t>(k)] - threshold);
+  }
+}
+
+// Σ_i ‖column_i‖: the l2,1 norm used for the noise E.
+double column_norms(const FeatureMatrix& m) {
+  double total = 0.0;
+  for (int i = 0; i < m.cols(); ++i) total += m.col(i).norm();
+  return total;
+}
+
+}  // namespace
+
+GraphModel::GraphModel(const SgtParams& params) : params_(params) {
+  for (int m = 0; m < max_modalities; ++m) {
+    e_[static_cast<std::size_t>(m)].resize(max_feature_rows, patch_count);
+  }
+}
+
+void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modalities>& features,
+                       const PatchVector& seeds) {
+  modalities_ = modalities;
+  iterations_ = std::min(params_.admm_iterations, max_admm_iterations);
+  q_ = seeds;
+  s_ = seeds;
+  mu_ = static_cast<Real>(params_.admm_mu);
+  a_.setConstant(1.0f / (patch_count - 1));
+  a_.diagonal().setZero();
+  laplacian_ = -(a_ + a_.transpose());
+  laplacian_.diagonal() = a_.rowwise().sum().array() + 1.0f;
+  for (int m = 0; m < modalities_; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    z_[i].setZero();
+    j_[i].setZero();
+    k_[i].setZero();
+    y_sparse_[i].setZero();
+    y_smooth_[i].setZero();
+    e_[i].setZero(features[i].rows(), patch_count);
+    r_[i] = 1.0f;
+  }
+  objective_.fill(0.0);
+  for (int it = 0; it < iterations_; ++it) {
+    for (int m = 0; m < modalities_; ++m) {
+      update_representation(m, features[static_cast<std::size_t>(m)]);
+      update_noise(m, features[static_cast<std::size_t>(m)]);
+    }
+    update_sparse_copy();
+    update_smooth_copy();
+    for (int m = 0; m < modalities_; ++m) {
+      const auto i = static_cast<std::size_t>(m);
+      y_sparse_[i] += mu_ * (z_[i] - j_[i]);
+      y_smooth_[i] += mu_ * (z_[i] - k_[i]);
+    }
+    update_affinity();
+    update_patch_weights();
+    update_modality_weights(features, it == 0);
+    if (record_objective_) objective_[static_cast<std::size_t>(it)] = evaluate(features);
+    mu_ =
+        std::min(static_cast<Real>(params_.admm_mu_max), mu_ * static_cast<Real>(params_.admm_rho));
+  }
+}
+
+// (r² XᵀX + 2μ I) Z = r² Xᵀ(X − E) + μ(J + K) − Y_J − Y_K, inverted through the d × d system of
+// the Woodbury identity because d ≤ 32 < n = 64.
+void GraphModel::update_representation(int m, const FeatureMatrix& x) {
+  const auto i = static_cast<std::size_t>(m);
+  const Real r2 = std::max(tiny, r_[i] * r_[i]);
+  const Real c = 2 * mu_;
+  PatchMatrix rhs = r2 * (x.transpose() * (x - e_[i]));
+  rhs += mu_ * (j_[i] + k_[i]) - y_sparse_[i] - y_smooth_[i];
+  SmallSquare inner = x * x.transpose();
+  inner.diagonal().array() += c / r2;
+  const Eigen::LLT<SmallSquare> cholesky(inner);
+  const FeatureMatrix projected = x * rhs;
+  const FeatureMatrix solved = cholesky.solve(projected);
+  z_[i].noalias() = (rhs - x.transpose() * solved) / c;
+}
+
+// Column-wise shrinkage: E_i = max(0, 1 − (λ/r²)/‖G_i‖) G_i with G = X − XZ.
+void GraphModel::update_noise(int m, const FeatureMatrix& x) {
+  const auto i = static_cast<std::size_t>(m);
+  const Real threshold = static_cast<Real>(params_.lambda) / std::max(tiny, r_[i] * r_[i]);
+  e_[i].noalias() = x - x * z_[i];
+  for (int col = 0; col < patch_count; ++col) {
+    const Real norm = e_[i].col(col).norm();
+    e_[i].col(col) *= norm > threshold ? 1 - threshold / norm : 0;
+  }
+}
+
+// Group shrinkage of Z + Y_J/μ: each coefficient (j, i) is kept or dropped in all modalities at
+// once, which is what makes the representation joint.
+void GraphModel::update_sparse_copy() {
+  const Real threshold = static_cast<Real>(params_.gamma) / mu_;
+  for (int col = 0; col < patch_count; ++col) {
+    for (int row = 0; row < patch_count; ++row) {
+      Real norm2 = 0;
+      for (int m = 0; m < modalities_; ++m) {
+        const auto i = static_cast<std::size_t>(m);
+        const Real v = z_[i](row, col) + y_sparse_[i](row, col) / mu_;
+        j_[i](row, col) = v;
+        norm2 += v * v;
+      }
+      const Real norm = std::sqrt(norm2);
+      const Real keep = norm > threshold ? 1 - threshold / norm : 0;
+      for (int m = 0; m < modalities_; ++m) j_[static_cast<std::size_t>(m)](row, col) *= keep;
+    }
+  }
+}
+
+// K (2δL + μI) = μZ + Y_K: one Cholesky of an n × n matrix shared by the modalities.
+void GraphModel::update_smooth_copy() {
+  PatchMatrix system = static_cast<Real>(2 * params_.delta) * laplacian_;
+  system.diagonal().array() += mu_;
+  const Eigen::LLT<PatchMatrix> cholesky(system);
+  for (int m = 0; m < modalities_; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    const PatchMatrix rhs = (mu_ * z_[i] + y_smooth_[i]).transpose();
+    k_[i].noalias() = cholesky.solve(rhs).transpose();
+  }
+}
+
+// Each column of A minimises Σ_i A_ij (δ‖Z_i − Z_j‖² + α(s_i − s_j)²) + ω/2 ‖A_j‖² on the simplex,
+// without self-loops.
+void GraphModel::update_affinity() {
+  PatchMatrix gram = PatchMatrix::Zero();
+  for (int m = 0; m < modalities_; ++m) {
+    gram.noalias() += z_[static_cast<std::size_t>(m)].transpose() * z_[static_cast<std::size_t>(m)];
+  }
+  const Real delta = static_cast<Real>(params_.delta);
+  const Real alpha = static_cast<Real>(params_.alpha);
+  const Real omega = static_cast<Real>(params_.omega);
+  for (int col = 0; col < patch_count; ++col) {
+    std::array<Real, patch_count> v{};
+    int k = 0;
+    for (int row = 0; row < patch_count; ++row) {
+      if (row == col) continue;
+      const Real distance = std::max<Real>(0, gram(row, row) + gram(col, col) - 2 * gram(row, col));
+      const Real ds = s_(row) - s_(col);
+      v[static_cast<std::size_t>(k++)] = -(delta * distance + alpha * ds * ds) / omega;
+    }
+    project_onto_simplex(v, patch_count - 1);
+    k = 0;
+    for (int row = 0; row < patch_count; ++row) {
+      a_(row, col) = row == col ? 0 : v[static_cast<std::size_t>(k++)];
+    }
+  }
+  // Columns sum to 1, so diag(Aᵀ1) = I.
+  laplacian_ = -(a_ + a_.transpose());
+  laplacian_.diagonal() = a_.rowwise().sum().array() + 1.0f;
+}
+
+// (αL + βI) s = βq.
+void GraphModel::update_patch_weights() {
+  PatchMatrix system = static_cast<Real>(params_.alpha) * laplacian_;
+  system.diagonal().array() += static_cast<Real>(params_.beta);
+  const PatchVector rhs = static_cast<Real>(params_.beta) * q_;
+  s_ = Eigen::LLT<PatchMatrix>(system).solve(rhs);
+}
+
+// r_m = 2Γ / (R_m + 2Γ), R_m = ‖X − XZ − E‖²; Γ makes the mean modality weight 1/2 after the
+// first iteration, so weights rank the modalities by how well they reconstruct.
+void GraphModel::update_modality_weights(const std::array<FeatureMatrix, max_modalities>& features,
+                                         bool first) {
+  std::array<Real, max_modalities> residual{};
+  Real mean = 0;
+  for (int m = 0; m < modalities_; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    residual[i] = (features[i] - features[i] * z_[i] - e_[i]).squaredNorm();
+    mean += residual[i] / static_cast<Real>(modalities_);
+  }
+  if (first) adaptive_gamma_ = std::max(tiny, mean / 2);
+  for (int m = 0; m < modalities_; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    r_[i] = 2 * adaptive_gamma_ / (residual[i] + 2 * adaptive_gamma_);
+  }
+}
+
+double GraphModel::evaluate(const std::array<FeatureMatrix, max_modalities>& features) const {
+  double value = 0.0;
+  for (int m = 0; m < modalities_; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    const FeatureMatrix residual = features[i] - features[i] * z_[i] - e_[i];
+    value += 0.5 * r_[i] * r_[i] * residual.squaredNorm() + params_.lambda * column_norms(e_[i]) +
+             params_.delta * (z_[i] * laplacian_ * z_[i].transpose()).trace() +
+             adaptive_gamma_ * (1.0 - r_[i]) * (1.0 - r_[i]);
+  }
+  double sparse = 0.0;
+  for (int col = 0; col < patch_count; ++col) {
+    for (int row = 0; row < patch_count; ++row) {
+      double norm2 = 0.0;
+      for (int m = 0; m < modalities_; ++m) {
+        norm2 +=
+            z_[static_cast<std::size_t>(m)](row, col) * z_[static_cast<std::size_t>(m)](row, col);
+      }
+      sparse += std::sqrt(norm2);
+    }
+  }
+  value += params_.gamma * sparse;
+  value += params_.alpha * s_.dot(laplacian_ * s_) + params_.beta * (s_ - q_).squaredNorm();
+  value += 0.5 * params_.omega * a_.squaredNorm();
+  return value;
+}
+
+}  // namespace rgbt::sgt

@@ -1,0 +1,70 @@
+// The joint model of eq. (5): patch weights s and modality weights r from a graph learned over the
+// box's 64 patches, solved by ADMM with a closed form for every subproblem (docs/sgt.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "tracker/sgt/sgt_params.h"
+
+namespace rgbt::sgt {
+
+inline constexpr int max_modalities = 2;
+inline constexpr int max_feature_rows = 32;  // d: 3 colour channels + gradient, 8 bins each
+inline constexpr int max_admm_iterations = 16;
+
+using Real = float;
+using PatchMatrix = Eigen::Matrix<Real, patch_count, patch_count>;
+using PatchVector = Eigen::Matrix<Real, patch_count, 1>;
+// A modality's patch descriptors, one column per patch (X^m, d × n).
+using FeatureMatrix = Eigen::Matrix<Real, Eigen::Dynamic, patch_count, Eigen::ColMajor,
+                                    max_feature_rows, patch_count>;
+
+class GraphModel {
+ public:
+  explicit GraphModel(const SgtParams& params);
+
+  // Solves eq. (5) for the given modalities' descriptors and seeds (1 in the shrunk box, 0
+  // elsewhere), a fixed number of iterations, from a fresh start each time.
+  void solve(int modalities, const std::array<FeatureMatrix, max_modalities>& features,
+             const PatchVector& seeds);
+
+  const PatchVector& patch_weights() const { return s_; }  // s, before the sigmoid
+  Real modality_weight(int m) const { return r_[static_cast<std::size_t>(m)]; }
+  const PatchMatrix& affinity() const { return a_; }
+  int iterations() const { return iterations_; }
+  // Evaluating eq. (5) costs as much as an iteration, so it is done only when asked for.
+  void record_objective(bool on) { record_objective_ = on; }
+  // The objective after each iteration (when recorded), for tests and docs/sgt.md.
+  const std::array<double, max_admm_iterations>& objective() const { return objective_; }
+
+ private:
+  void update_representation(int m, const FeatureMatrix& x);
+  void update_noise(int m, const FeatureMatrix& x);
+  void update_sparse_copy();
+  void update_smooth_copy();
+  void update_affinity();
+  void update_patch_weights();
+  void update_modality_weights(const std::array<FeatureMatrix, max_modalities>& features,
+                               bool first);
+  double evaluate(const std::array<FeatureMatrix, max_modalities>& features) const;
+
+  SgtParams params_;
+  int modalities_ = 0;
+  int iterations_ = 0;
+  bool record_objective_ = false;
+  Real mu_ = 0;
+  Real adaptive_gamma_ = 0;  // Γ of eq. (5), set after the first iteration
+  // Per modality: Z (representation), J (its l2,1 copy), K (its graph copy), their multipliers,
+  // and E (noise).
+  std::array<PatchMatrix, max_modalities> z_, j_, k_, y_sparse_, y_smooth_;
+  std::array<FeatureMatrix, max_modalities> e_;
+  std::array<Real, max_modalities> r_{};
+  PatchMatrix a_;
+  PatchMatrix laplacian_;  // of A: Σ_ij A_ij ‖u_i − u_j‖² = tr(U L Uᵀ)
+  PatchVector s_;
+  PatchVector q_;
+  std::array<double, max_admm_iterations> objective_{};
+};
+
+}  // namespace rgbt::sgt

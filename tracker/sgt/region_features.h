@@ -1,0 +1,64 @@
+// One modality's search region: resampled to the tracker's scale, binned, and summed into integral
+// histograms so that any box's 64 patch histograms cost corner lookups, not passes over pixels.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "tracker/sgt/sgt_params.h"
+
+namespace rgbt::sgt {
+
+// Where the region lies in the frame: region pixel (u, v) samples frame point
+// (origin_x + u / scale, origin_y + v / scale), 0-based frame coordinates.
+struct RegionGeometry {
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+  double scale = 1.0;
+  int width = 0;
+  int height = 0;
+};
+
+// A box in region pixels (0-based top-left, width, height).
+struct RegionBox {
+  double x = 0.0;
+  double y = 0.0;
+  double w = 0.0;
+  double h = 0.0;
+};
+
+class RegionFeatures {
+ public:
+  static constexpr int max_colour_channels = 3;
+  static constexpr int max_bins = (max_colour_channels + 1) * bins;
+
+  // `colour_channels`: 3 for the visible BGR image, 1 for thermal grey.
+  RegionFeatures(int colour_channels, int region_side);
+
+  int bins_per_patch() const { return bins_per_patch_; }
+  int descriptor_size() const { return bins_per_patch_ * patch_count; }
+
+  // Resamples `frame` (8-bit, colour_channels channels) over the region, shifted by (dx, dy)
+  // frame pixels, and rebuilds the integral histograms. Returns the standard deviation of the
+  // region's grey levels: near zero for a covered, flat or saturated camera.
+  double build(const cv::Mat& frame, const RegionGeometry& geometry, double dx, double dy);
+
+  // The box's patch histograms, patch-major (patch 0 = top-left, row by row), each colour
+  // channel's 8 bins summing to 1 and the gradient bins normalised by the patch's gradient mass.
+  void describe(const RegionBox& box, float* out) const;
+
+ private:
+  void resample(const cv::Mat& frame, const RegionGeometry& geometry, double dx, double dy);
+  double accumulate();
+
+  int colour_channels_;
+  int side_;
+  int bins_per_patch_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<float> samples_;   // side² × colour channels, 0..255
+  std::vector<float> grey_;      // side²
+  std::vector<float> integral_;  // (side + 1)² × bins, zero row and column first
+};
+
+}  // namespace rgbt::sgt

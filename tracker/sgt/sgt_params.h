@@ -1,0 +1,57 @@
+// SGT's parameters (the paper's § Parameter Settings) and the capacities its storage is sized from.
+#pragma once
+
+namespace rgbt::sgt {
+
+inline constexpr int patches_per_side = 8;
+inline constexpr int patch_count = patches_per_side * patches_per_side;  // n in the paper
+inline constexpr int bins = 8;  // per colour channel and for gradient orientation
+
+// Every buffer is sized from these at construction; update() never grows anything.
+struct SgtCapacity {
+  int region_side = 320;      // largest resampled search region, pixels per side
+  int support_vectors = 100;  // the structured SVM's budget
+  int training_samples = 81;  // boxes sampled around the target to train on each frame
+  int candidates = 400;       // translation candidates scored per frame (all levels)
+};
+
+struct SgtParams {
+  // The frame is scaled so the box's shorter side is this long…
+  double box_short_side = 32.0;
+  // …unless its longer side would exceed this (it bounds the region, hence the work).
+  double box_long_side_max = 128.0;
+
+  // Eq. (5): graph learning.
+  double lambda = 0.1;  // noise E, l2,1
+  double gamma = 0.1;   // representation Z, l2,1 across modalities
+  double delta = 11.0;  // graph smoothness of Z over the affinity A
+  double omega = 1.0;   // ‖A‖² regulariser
+  double alpha = 10.0;  // smoothness of the patch weights s over A
+  double beta = 0.15;   // fit of s to the seeds q
+  double sigma = 37.0;  // ŝ = 1 / (1 + exp(−σ s))
+  int admm_iterations = 6;
+  double admm_mu = 0.5;   // initial ADMM penalty
+  double admm_rho = 1.5;  // penalty growth per iteration
+  double admm_mu_max = 1e4;
+
+  // Eqs. (7)-(8): structured SVM.
+  double nu = 0.67;             // weight of h_{t-1} against h_0
+  double theta = 0.35;          // update only above this confidence
+  double svm_c = 100.0;         // Struck's slack bound
+  int svm_optimise_steps = 10;  // SMO steps over old patterns per update
+  double sample_radius = 0.75;  // training samples reach this × the shorter scaled side
+
+  // Scale: N scales a^n around the new centre.
+  int scales = 5;
+  double scale_step = 1.03;
+
+  // A modality whose region has less grey-level spread than this (standard deviation) is
+  // treated as blind: a covered lens, a flat-field pause, a saturated sensor.
+  double blind_contrast = 4.0;
+
+  // Known constant offset of the infrared image against the visible one (pixels, RGB frame).
+  double infrared_dx = 0.0;
+  double infrared_dy = 0.0;
+};
+
+}  // namespace rgbt::sgt

@@ -1,0 +1,284 @@
+// SGT's frame step: regions, translation search, scale pyramid, confidence-gated learning of the
+// structured SVM and of the patch and modality weights.
+#include "tracker/sgt/sgt_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace rgbt::sgt {
+namespace {
+
+constexpr int visible = 0;
+constexpr int infrared = 1;
+constexpr std::array<int, max_modalities> colour_channels = {3, 1};
+constexpr int coarse_grid = 16;       // translation candidates per side on the coarse level
+constexpr int refine_levels = 4;      // 3 × 3 refinements, each at half the previous step
+constexpr int sample_radii = 5;       // training samples: rings around the target…
+constexpr int sample_angles = 16;     // …of this many boxes each, plus the target itself
+constexpr double minimum_side = 4.0;  // frame pixels: smaller boxes have no patches left
+
+double iou(const RegionBox& a, const RegionBox& b) {
+  const double w = std::max(0.0, std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x));
+  const double h = std::max(0.0, std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y));
+  const double inter = w * h;
+  return inter / (a.w * a.h + b.w * b.h - inter);
+}
+
+RegionBox centred(const RegionBox& box, double cx, double cy) {
+  return {cx - box.w / 2.0, cy - box.h / 2.0, box.w, box.h};
+}
+
+}  // namespace
+
+SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
+    : params_(params),
+      capacity_(capacity),
+      regions_{RegionFeatures(colour_channels[visible], capacity.region_side),
+               RegionFeatures(colour_channels[infrared], capacity.region_side)},
+      graph_(std::make_unique<GraphModel>(params)),
+      raw_(),
+      psi_(),
+      samples_(),
+      losses_(static_cast<std::size_t>(capacity.training_samples)),
+      candidates_(static_cast<std::size_t>(capacity.candidates)) {
+  offset_[visible] = 0;
+  offset_[infrared] = regions_[visible].descriptor_size();
+  dimensions_ = regions_[visible].descriptor_size() + regions_[infrared].descriptor_size();
+  raw_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
+  psi_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
+  samples_.assign(static_cast<std::size_t>(dimensions_) * capacity.training_samples, 0.0f);
+  svm_ = std::make_unique<StructuredSvm>(dimensions_, capacity, params);
+  for (int m = 0; m < max_modalities; ++m) {
+    graph_features_[static_cast<std::size_t>(m)].resize(
+        regions_[static_cast<std::size_t>(m)].bins_per_patch(), patch_count);
+  }
+  // Seeds: 1 for the patches of the shrunk box (the inner 6 × 6), 0 for the ring around it.
+  for (int py = 0; py < patches_per_side; ++py) {
+    for (int px = 0; px < patches_per_side; ++px) {
+      const bool inner = px > 0 && py > 0 && px < patches_per_side - 1 && py < patches_per_side - 1;
+      seeds_(py * patches_per_side + px) = inner ? 1.0f : 0.0f;
+    }
+  }
+}
+
+void SgtTracker::init(const FrameSet& frames, const Box& target) {
+  active_[visible] = !frames.visible.empty();
+  active_[infrared] = !frames.infrared.empty();
+  if (!active_[visible] && !active_[infrared])
+    throw std::invalid_argument("sgt needs visible or infrared frames");
+  if (active_[visible] && frames.visible.type() != CV_8UC3)
+    throw std::invalid_argument("sgt: visible frames must be 8-bit BGR");
+  if (active_[infrared] && frames.infrared.type() != CV_8UC1)
+    throw std::invalid_argument("sgt: infrared frames must be 8-bit grey");
+  if (!is_valid(target))
+    throw std::invalid_argument("sgt: the initial box must be finite and not empty");
+  box_ = Box{target.x - 1.0, target.y - 1.0, std::max(target.w, minimum_side),
+             std::max(target.h, minimum_side)};
+  patch_weight_.fill(1.0f);
+  reconstruction_weight_.fill(1.0);
+  std::fill(raw_.begin(), raw_.end(), 0.0f);
+  build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
+  const RegionBox box = to_region(box_);
+  learn_weights(box);
+  svm_->reset();
+  train(box);
+  svm_->freeze_initial();
+}
+
+TrackResult SgtTracker::update(const FrameSet& frames) {
+  build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
+  const Candidate best = search_scale(search_translation(to_region(box_)));
+  describe(best.box, raw_.data());
+  weigh(raw_.data(), psi_.data());
+  const float confidence = svm_->confidence(psi_.data());
+  box_ = to_frame(best.box);
+  if (confidence > params_.theta) {
+    train(best.box);
+    learn_weights(best.box);
+  }
+  return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence};
+}
+
+// The region is centred on the last position, scaled so the box's shorter side is 32 px (or
+// its longer one at most 128), and holds the search window, the largest scale and the training
+// rings.
+void SgtTracker::build_regions(const FrameSet& frames, double centre_x, double centre_y) {
+  const double k = std::min(params_.box_short_side / std::min(box_.w, box_.h),
+                            params_.box_long_side_max / std::max(box_.w, box_.h));
+  const double w = k * box_.w;
+  const double h = k * box_.h;
+  const double window = 2.0 * std::sqrt(w * h);
+  const double radius = params_.sample_radius * std::min(w, h);
+  const double largest = std::pow(params_.scale_step, (params_.scales - 1) / 2);
+  const double half_w = window / 2.0 + largest * w / 2.0 + radius + 2.0;
+  const double half_h = window / 2.0 + largest * h / 2.0 + radius + 2.0;
+  geometry_.scale = k;
+  geometry_.width = std::min(capacity_.region_side, static_cast<int>(std::ceil(2.0 * half_w)));
+  geometry_.height = std::min(capacity_.region_side, static_cast<int>(std::ceil(2.0 * half_h)));
+  geometry_.origin_x = centre_x - geometry_.width / (2.0 * k);
+  geometry_.origin_y = centre_y - geometry_.height / (2.0 * k);
+  const std::array<const cv::Mat*, max_modalities> images = {&frames.visible, &frames.infrared};
+  const std::array<double, max_modalities> dx = {0.0, params_.infrared_dx};
+  const std::array<double, max_modalities> dy = {0.0, params_.infrared_dy};
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    // A camera that stops delivering mid-sequence counts as blind.
+    contrast_[m] = active_[m] && !images[m]->empty()
+                       ? regions_[m].build(*images[m], geometry_, dx[m], dy[m])
+                       : 0.0;
+  }
+  weigh_modalities();
+}
+
+// r^m, scaled down to 0 as the region's contrast falls from the blind threshold to half of it.
+void SgtTracker::weigh_modalities() {
+  const double blind = params_.blind_contrast;
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    const double reliability = std::clamp((contrast_[m] - blind / 2.0) / (blind / 2.0), 0.0, 1.0);
+    effective_weight_[m] = active_[m] ? reconstruction_weight_[m] * reliability : 0.0;
+  }
+}
+
+void SgtTracker::describe(const RegionBox& box, float* raw) const {
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    if (active_[m]) regions_[m].describe(box, raw + offset_[m]);
+  }
+}
+
+// Ψ = [r^m ŝ_i x^m_i], normalised so that similarities are cosines.
+void SgtTracker::weigh(const float* raw, float* psi) const {
+  double norm2 = 0.0;
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    const int bins_m = regions_[m].bins_per_patch();
+    for (int i = 0; i < patch_count; ++i) {
+      const float weight =
+          static_cast<float>(effective_weight_[m]) * patch_weight_[static_cast<std::size_t>(i)];
+      const int start = offset_[m] + i * bins_m;
+      for (int b = start; b < start + bins_m; ++b) {
+        psi[b] = weight * raw[b];
+        norm2 += static_cast<double>(psi[b]) * psi[b];
+      }
+    }
+  }
+  const float scale = norm2 > 0.0 ? static_cast<float>(1.0 / std::sqrt(norm2)) : 0.0f;
+  for (int d = 0; d < dimensions_; ++d) psi[d] *= scale;
+}
+
+float SgtTracker::score(const RegionBox& box) {
+  describe(box, raw_.data());
+  weigh(raw_.data(), psi_.data());
+  return svm_->score(psi_.data());
+}
+
+// A coarse grid over the window of side 2√(W̄H̄), then 3 × 3 refinements at halving steps.
+SgtTracker::Candidate SgtTracker::search_translation(const RegionBox& previous) {
+  const double window = 2.0 * std::sqrt(previous.w * previous.h);
+  const double cx = previous.x + previous.w / 2.0;
+  const double cy = previous.y + previous.h / 2.0;
+  Candidate best{previous, score(previous)};
+  double step = window / coarse_grid;
+  for (int gy = 0; gy < coarse_grid; ++gy) {
+    for (int gx = 0; gx < coarse_grid; ++gx) {
+      const RegionBox box = centred(previous, cx + (gx - (coarse_grid - 1) / 2.0) * step,
+                                    cy + (gy - (coarse_grid - 1) / 2.0) * step);
+      const float s = score(box);
+      if (s > best.score) best = {box, s};
+    }
+  }
+  for (int level = 0; level < refine_levels; ++level) {
+    step /= 2.0;
+    const Candidate centre = best;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const RegionBox box = centred(centre.box, centre.box.x + centre.box.w / 2.0 + dx * step,
+                                      centre.box.y + centre.box.h / 2.0 + dy * step);
+        const float s = score(box);
+        if (s > best.score) best = {box, s};
+      }
+    }
+  }
+  return best;
+}
+
+// The pyramid b = a^n, n = −(N−1)/2 … (N−1)/2, around the new centre; the same size wins ties.
+SgtTracker::Candidate SgtTracker::search_scale(const Candidate& centre) {
+  Candidate best = centre;
+  const double cx = centre.box.x + centre.box.w / 2.0;
+  const double cy = centre.box.y + centre.box.h / 2.0;
+  for (int n = -(params_.scales - 1) / 2; n <= (params_.scales - 1) / 2; ++n) {
+    if (n == 0) continue;
+    const double b = std::pow(params_.scale_step, n);
+    const RegionBox scaled = centred({0, 0, centre.box.w * b, centre.box.h * b}, cx, cy);
+    if (scaled.w / geometry_.scale < minimum_side || scaled.h / geometry_.scale < minimum_side)
+      continue;
+    const float s = score(scaled);
+    if (s > best.score) best = {scaled, s};
+  }
+  return best;
+}
+
+// Struck's structured sample: the target and rings of shifted boxes, with loss 1 − IoU.
+void SgtTracker::train(const RegionBox& box) {
+  const double radius = params_.sample_radius * std::min(box.w, box.h);
+  int count = 0;
+  const auto add = [&](const RegionBox& sample) {
+    float* psi = &samples_[static_cast<std::size_t>(count) * dimensions_];
+    describe(sample, raw_.data());
+    weigh(raw_.data(), psi);
+    losses_[static_cast<std::size_t>(count)] = static_cast<float>(1.0 - iou(sample, box));
+    ++count;
+  };
+  add(box);
+  for (int ring = 1; ring <= sample_radii; ++ring) {
+    for (int a = 0; a < sample_angles && count < capacity_.training_samples; ++a) {
+      const double angle = 2.0 * std::numbers::pi * a / sample_angles;
+      const double r = radius * ring / sample_radii;
+      add({box.x + r * std::cos(angle), box.y + r * std::sin(angle), box.w, box.h});
+    }
+  }
+  svm_->update(samples_.data(), losses_.data(), count);
+}
+
+// Eq. (5) on the box's patches; ŝ = 1 / (1 + exp(−σ s)).
+void SgtTracker::learn_weights(const RegionBox& box) {
+  describe(box, raw_.data());
+  std::array<FeatureMatrix, max_modalities> stacked;
+  std::array<std::size_t, max_modalities> which{};
+  int count = 0;
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    if (!active_[m]) continue;
+    const int bins_m = regions_[m].bins_per_patch();
+    FeatureMatrix& x = graph_features_[m];
+    for (int i = 0; i < patch_count; ++i) {
+      for (int b = 0; b < bins_m; ++b)
+        x(b, i) = raw_[static_cast<std::size_t>(offset_[m] + i * bins_m + b)];
+    }
+    stacked[static_cast<std::size_t>(count)] = x;
+    which[static_cast<std::size_t>(count++)] = m;
+  }
+  graph_->solve(count, stacked, seeds_);
+  for (int i = 0; i < patch_count; ++i) {
+    const double s = graph_->patch_weights()(i);
+    patch_weight_[static_cast<std::size_t>(i)] =
+        static_cast<float>(1.0 / (1.0 + std::exp(-params_.sigma * s)));
+  }
+  for (int k = 0; k < count; ++k) {
+    reconstruction_weight_[which[static_cast<std::size_t>(k)]] = graph_->modality_weight(k);
+  }
+  weigh_modalities();
+}
+
+Box SgtTracker::to_frame(const RegionBox& box) const {
+  const double k = geometry_.scale;
+  return Box{geometry_.origin_x + box.x / k, geometry_.origin_y + box.y / k, box.w / k, box.h / k};
+}
+
+RegionBox SgtTracker::to_region(const Box& box) const {
+  const double k = geometry_.scale;
+  return RegionBox{(box.x - geometry_.origin_x) * k, (box.y - geometry_.origin_y) * k, box.w * k,
+                   box.h * k};
+}
+
+}  // namespace rgbt::sgt

@@ -1,0 +1,71 @@
+// SGT, the RGBT234 paper's tracker, as firmware: storage sized at construction, fixed work per
+// frame, no heap allocation in update(), the same boxes for the same input.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "tracker/sgt/graph_model.h"
+#include "tracker/sgt/region_features.h"
+#include "tracker/sgt/sgt_params.h"
+#include "tracker/sgt/structured_svm.h"
+#include "tracker/tracker.h"
+
+namespace rgbt::sgt {
+
+class SgtTracker final : public Tracker {
+ public:
+  explicit SgtTracker(const SgtParams& params = {}, const SgtCapacity& capacity = {});
+
+  // Runs on whichever of visible and infrared the first frame carries.
+  Modalities uses() const override { return {true, true}; }
+  void init(const FrameSet& frames, const Box& target) override;
+  TrackResult update(const FrameSet& frames) override;
+
+  // The weight Ψ gives each modality now (r^m times its reliability): 0 visible, 1 infrared.
+  double modality_weight(int m) const { return effective_weight_[static_cast<std::size_t>(m)]; }
+  const std::array<float, patch_count>& patch_weights() const { return patch_weight_; }
+
+ private:
+  struct Candidate {
+    RegionBox box;
+    float score = 0.0f;
+  };
+
+  void build_regions(const FrameSet& frames, double centre_x, double centre_y);
+  void weigh_modalities();
+  void describe(const RegionBox& box, float* raw) const;
+  void weigh(const float* raw, float* psi) const;
+  float score(const RegionBox& box);
+  Candidate search_translation(const RegionBox& previous);
+  Candidate search_scale(const Candidate& centre);
+  void train(const RegionBox& box);
+  void learn_weights(const RegionBox& box);
+  Box to_frame(const RegionBox& box) const;
+  RegionBox to_region(const Box& box) const;
+
+  SgtParams params_;
+  SgtCapacity capacity_;
+  std::array<bool, max_modalities> active_{};
+  std::array<RegionFeatures, max_modalities> regions_;
+  std::array<int, max_modalities> offset_{};  // where each modality's patches start in Ψ
+  int dimensions_ = 0;
+  RegionGeometry geometry_;
+  Box box_;                                                     // 0-based frame coordinates
+  std::array<float, patch_count> patch_weight_{};               // ŝ
+  std::array<double, max_modalities> reconstruction_weight_{};  // r^m from the graph model
+  std::array<double, max_modalities> effective_weight_{};
+  std::array<double, max_modalities> contrast_{};
+  std::unique_ptr<GraphModel> graph_;
+  std::unique_ptr<StructuredSvm> svm_;
+  std::array<FeatureMatrix, max_modalities> graph_features_;
+  PatchVector seeds_;
+  std::vector<float> raw_;      // one box's patch histograms, all modalities
+  std::vector<float> psi_;      // one box's weighted descriptor Ψ
+  std::vector<float> samples_;  // training Ψs
+  std::vector<float> losses_;
+  std::vector<Candidate> candidates_;
+};
+
+}  // namespace rgbt::sgt

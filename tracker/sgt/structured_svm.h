@@ -1,0 +1,72 @@
+// The structured SVM of eqs. (7)-(8), Struck-style: linear kernel, loss 1 − IoU, SMO steps, and a
+// support-vector budget fixed at construction.
+#pragma once
+
+#include <vector>
+
+#include "tracker/sgt/sgt_params.h"
+
+namespace rgbt::sgt {
+
+class StructuredSvm {
+ public:
+  StructuredSvm(int dimensions, const SgtCapacity& capacity, const SgtParams& params);
+
+  // Forgets everything learned (a re-initialisation).
+  void reset();
+
+  // One frame's structured sample: `samples` holds `count` descriptors of `dimensions` floats,
+  // the first being the tracked box; `losses[k]` = 1 − IoU(sample k, tracked box).
+  void update(const float* samples, const float* losses, int count);
+
+  // After the first frame's update: h_0 of eq. (7) is frozen from here on.
+  void freeze_initial();
+
+  // ν h_{t−1}ᵀΨ + (1 − ν) h_0ᵀΨ.
+  float score(const float* psi) const;
+
+  // Mean similarity of Ψ to the positive support vectors (0 when there are none).
+  float confidence(const float* psi) const;
+
+  int support_vectors() const { return count_; }
+  int budget() const { return budget_; }
+
+ private:
+  int add_support_vector(const float* psi, float loss, int pattern, bool positive);
+  void remove_support_vector(int k);
+  void smo_step(int plus, int minus);
+  void optimise_pattern(int pattern);
+  void enforce_budget();
+  void drop_zero_vectors();
+  void refresh_combined();
+  float dot(const float* a, const float* b) const;
+  float* vector_of(int k) { return &vectors_[static_cast<std::size_t>(k) * dimensions_]; }
+  const float* vector_of(int k) const {
+    return &vectors_[static_cast<std::size_t>(k) * dimensions_];
+  }
+  float& gram(int a, int b) { return gram_[static_cast<std::size_t>(a * slots_ + b)]; }
+
+  int dimensions_;
+  int budget_;
+  int slots_;  // the budget plus the two vectors an update may add before trimming
+  float c_;
+  float nu_;
+  int optimise_steps_;
+  int count_ = 0;
+  int next_pattern_ = 0;
+  int round_robin_ = 0;
+  bool frozen_ = false;
+  std::vector<float> vectors_;  // slots × dimensions
+  std::vector<float> gram_;     // slots × slots kernel cache
+  std::vector<float> beta_;
+  std::vector<float> gradient_;  // −loss − wᵀΦ
+  std::vector<float> loss_;
+  std::vector<int> pattern_;
+  std::vector<char> positive_;
+  std::vector<float> w_;                // h_{t−1}
+  std::vector<float> initial_;          // h_0
+  std::vector<float> combined_;         // ν h_{t−1} + (1 − ν) h_0
+  std::vector<float> sample_gradient_;  // per training sample of the current frame
+};
+
+}  // namespace rgbt::sgt

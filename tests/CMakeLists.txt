@@ -6,6 +6,7 @@ add_executable(rgbt_unit_tests
   unit/metrics_test.cpp
   unit/reference_scores_test.cpp
   unit/reset_metrics_test.cpp
+  unit/sgt_test.cpp
   unit/tracking_test.cpp
   unit/test_data.cpp
 )

@@ -45,8 +45,19 @@ GraphModel::GraphModel(const SgtParams& params) : params_(params) {
   }
 }
 
-void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modalities>& features,
+void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
                        const PatchVector& seeds) {
+  // Unit columns: a patch is represented by its pattern, not its gradient mass, and the
+  // modalities' residuals are comparable.
+  std::array<FeatureMatrix, max_modalities> features;
+  for (int m = 0; m < modalities; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    features[i] = descriptors[i];
+    for (int col = 0; col < patch_count; ++col) {
+      const Real norm = features[i].col(col).norm();
+      if (norm > tiny) features[i].col(col) /= norm;
+    }
+  }
   modalities_ = modalities;
   iterations_ = std::min(params_.admm_iterations, max_admm_iterations);
   q_ = seeds;
@@ -185,18 +196,24 @@ void GraphModel::update_patch_weights() {
   s_ = Eigen::LLT<PatchMatrix>(system).solve(rhs);
 }
 
-// r_m = 2Γ / (R_m + 2Γ), R_m = ‖X − XZ − E‖²; Γ makes the mean modality weight 1/2 after the
-// first iteration, so weights rank the modalities by how well they reconstruct.
+// r_m = 2Γ / (R_m + 2Γ), R_m = ‖X − XZ − E‖²: the modality that reconstructs worse weighs less.
 void GraphModel::update_modality_weights(const std::array<FeatureMatrix, max_modalities>& features,
                                          bool first) {
   std::array<Real, max_modalities> residual{};
-  Real mean = 0;
   for (int m = 0; m < modalities_; ++m) {
     const auto i = static_cast<std::size_t>(m);
     residual[i] = (features[i] - features[i] * z_[i] - e_[i]).squaredNorm();
-    mean += residual[i] / static_cast<Real>(modalities_);
   }
-  if (first) adaptive_gamma_ = std::max(tiny, mean / 2);
+  if (first) {
+    // Γ is half the energy a zero representation would leave unexplained: then r → 0 with Z = 0
+    // never beats a real fit, and r ranks the modalities between about 1/2 and 1.
+    Real unexplained = 0;
+    for (int m = 0; m < modalities_; ++m) {
+      const auto i = static_cast<std::size_t>(m);
+      unexplained += (features[i] - e_[i]).squaredNorm() / static_cast<Real>(modalities_);
+    }
+    adaptive_gamma_ = std::max(tiny, unexplained / 2);
+  }
   for (int m = 0; m < modalities_; ++m) {
     const auto i = static_cast<std::size_t>(m);
     r_[i] = 2 * adaptive_gamma_ / (residual[i] + 2 * adaptive_gamma_);

@@ -24,9 +24,10 @@ class GraphModel {
  public:
   explicit GraphModel(const SgtParams& params);
 
-  // Solves eq. (5) for the given modalities' descriptors and seeds (1 in the shrunk box, 0
-  // elsewhere), a fixed number of iterations, from a fresh start each time.
-  void solve(int modalities, const std::array<FeatureMatrix, max_modalities>& features,
+  // Solves eq. (5) for the given modalities' descriptors (columns scaled to unit length first)
+  // and seeds (1 in the shrunk box, 0 elsewhere), a fixed number of iterations, from a fresh
+  // start each time.
+  void solve(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
              const PatchVector& seeds);
 
   const PatchVector& patch_weights() const { return s_; }  // s, before the sigmoid

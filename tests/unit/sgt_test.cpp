@@ -1,0 +1,256 @@
+// SGT's parts and behaviour: the graph model's ADMM, the budget, determinism, edge boxes,
+// degenerate frames, a blind modality and the known infrared offset.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "tests/unit/test_data.h"
+#include "tracker/eval/metrics.h"
+#include "tracker/eval/sequence_images.h"
+#include "tracker/eval/synthetic_sequence.h"
+#include "tracker/sgt/graph_model.h"
+#include "tracker/sgt/region_features.h"
+#include "tracker/sgt/sgt_tracker.h"
+
+namespace rgbt::sgt {
+namespace {
+
+struct Sequence {
+  std::vector<FrameSet> frames;
+  eval::SequenceTruth truth;
+};
+
+Sequence load(const std::filesystem::path& folder) {
+  Sequence sequence;
+  const eval::SequenceFiles files = eval::find_sequence_files(folder);
+  for (std::size_t i = 0; i < files.frames(); ++i)
+    sequence.frames.push_back(eval::decode_frame(files, i));
+  eval::Protocol protocol = eval::Protocol::rgbt234;
+  sequence.truth = *eval::load_sequence_truth(folder, protocol);
+  return sequence;
+}
+
+Sequence synthetic(eval::SyntheticSequenceSpec spec = {}) {
+  const std::filesystem::path folder =
+      test::scratch_folder() / ("synthetic-" + std::to_string(spec.infrared_dx));
+  eval::write_synthetic_sequence(folder, spec);
+  return load(folder);
+}
+
+std::vector<Box> run(SgtTracker& tracker, const Sequence& s, std::size_t first = 0) {
+  std::vector<Box> boxes = {s.truth.visible[first]};
+  tracker.init(s.frames[first], s.truth.visible[first]);
+  for (std::size_t i = first + 1; i < s.frames.size(); ++i)
+    boxes.push_back(tracker.update(s.frames[i]).box);
+  return boxes;
+}
+
+double mean_overlap(const std::vector<Box>& boxes, const eval::SequenceTruth& truth,
+                    std::size_t from = 0) {
+  double sum = 0.0;
+  for (std::size_t i = from; i < boxes.size(); ++i)
+    sum += eval::overlap_with_truth(truth, i, boxes[i]);
+  return sum / static_cast<double>(boxes.size() - from);
+}
+
+// The descriptors eq. (5) sees for the first box of a sequence.
+std::array<FeatureMatrix, max_modalities> patch_features(const Sequence& s) {
+  std::array<FeatureMatrix, max_modalities> x;
+  const Box& b = s.truth.visible[0];
+  const double k = 32.0 / std::min(b.w, b.h);
+  RegionGeometry g{b.x - 1.0 - b.w / 2, b.y - 1.0 - b.h / 2, k, static_cast<int>(2 * b.w * k),
+                   static_cast<int>(2 * b.h * k)};
+  const std::array<const cv::Mat*, 2> images = {&s.frames[0].visible, &s.frames[0].infrared};
+  for (int m = 0; m < 2; ++m) {
+    RegionFeatures region(m == 0 ? 3 : 1, 320);
+    region.build(*images[m], g, 0, 0);
+    std::vector<float> raw(static_cast<std::size_t>(region.descriptor_size()));
+    region.describe({b.w * k / 2, b.h * k / 2, b.w * k, b.h * k}, raw.data());
+    x[m].resize(region.bins_per_patch(), patch_count);
+    for (int i = 0; i < patch_count; ++i) {
+      for (int j = 0; j < region.bins_per_patch(); ++j)
+        x[m](j, i) = raw[i * region.bins_per_patch() + j];
+    }
+  }
+  return x;
+}
+
+PatchVector shrunk_box_seeds() {
+  PatchVector q = PatchVector::Zero();
+  for (int y = 1; y < 7; ++y) {
+    for (int x = 1; x < 7; ++x) q(y * 8 + x) = 1.0f;
+  }
+  return q;
+}
+
+TEST(GraphModel, ObjectiveDoesNotIncreaseAndConstraintsHold) {
+  RGBT_REQUIRE_SHARED_DATA(tno, "tno");
+  for (const char* name : {"tno_duine", "tno_tree"}) {
+    const Sequence s = load(tno / name);
+    SgtParams params;
+    params.admm_iterations = 12;
+    GraphModel model(params);
+    model.record_objective(true);
+    model.solve(2, patch_features(s), shrunk_box_seeds());
+    const auto& f = model.objective();
+    for (int it = 1; it < model.iterations(); ++it) {
+      EXPECT_LE(f[it], f[it - 1] * (1.0 + 1e-6)) << name << " iteration " << it;
+    }
+    const PatchMatrix& a = model.affinity();
+    EXPECT_GE(a.minCoeff(), 0.0f) << name;
+    for (int j = 0; j < patch_count; ++j) {
+      EXPECT_NEAR(a.col(j).sum(), 1.0f, 1e-4f) << name << " column " << j;
+      EXPECT_EQ(a(j, j), 0.0f);
+    }
+    for (int m = 0; m < 2; ++m) {
+      EXPECT_GT(model.modality_weight(m), 0.0f);
+      EXPECT_LE(model.modality_weight(m), 1.0f);
+    }
+    EXPECT_TRUE(model.patch_weights().allFinite());
+    // The seeds pull the shrunk box's patches above the ring's.
+    const PatchVector q = shrunk_box_seeds();
+    const PatchVector& s_hat = model.patch_weights();
+    EXPECT_GT(s_hat.dot(q) / q.sum(), s_hat.dot(PatchVector::Ones() - q) / (64 - q.sum())) << name;
+  }
+}
+
+TEST(Sgt, FollowsTheGeneratedTargetThroughLowLightAndOcclusion) {
+  const Sequence s = synthetic();
+  SgtTracker tracker;
+  EXPECT_GT(mean_overlap(run(tracker, s), s.truth), 0.6);
+}
+
+TEST(Sgt, GivesIdenticalBoxesRunToRun) {
+  const Sequence s = synthetic();
+  SgtTracker first;
+  SgtTracker second;
+  const std::vector<Box> a = run(first, s);
+  const std::vector<Box> b = run(second, s);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "frame " << i;
+  // Re-initialising forgets the past: a second run on the same tracker repeats the first.
+  const std::vector<Box> again = run(first, s);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], again[i]) << "frame " << i;
+}
+
+TEST(Sgt, DrivesACoveredLensDownAndTracksOnTheOtherModality) {
+  Sequence s = synthetic();
+  for (std::size_t i = 30; i < s.frames.size(); ++i) s.frames[i].visible.setTo(cv::Scalar::all(3));
+  SgtTracker tracker;
+  tracker.init(s.frames[0], s.truth.visible[0]);
+  std::vector<Box> boxes = {s.truth.visible[0]};
+  for (std::size_t i = 1; i < s.frames.size(); ++i) {
+    boxes.push_back(tracker.update(s.frames[i]).box);
+    if (i == 29) {
+      EXPECT_GT(tracker.modality_weight(0), 0.1);
+    }
+  }
+  EXPECT_EQ(tracker.modality_weight(0), 0.0);
+  EXPECT_GT(tracker.modality_weight(1), 0.1);
+  EXPECT_GT(mean_overlap(boxes, s.truth, 30), 0.5);
+}
+
+// The generated scene is dark in the visible band over frames 40-79 and occluded over 81-87:
+// the thermal camera saturates after those, when the visible one can carry the track alone.
+TEST(Sgt, DrivesASaturatedThermalCameraDown) {
+  Sequence s = synthetic();
+  for (std::size_t i = 88; i < s.frames.size(); ++i)
+    s.frames[i].infrared.setTo(cv::Scalar::all(255));
+  SgtTracker tracker;
+  const std::vector<Box> boxes = run(tracker, s);
+  EXPECT_EQ(tracker.modality_weight(1), 0.0);
+  EXPECT_GT(tracker.modality_weight(0), 0.1);
+  EXPECT_GT(mean_overlap(boxes, s.truth, 88), 0.5);
+}
+
+TEST(Sgt, RunsOnOneModality) {
+  const Sequence s = synthetic();
+  Sequence thermal = s;
+  for (FrameSet& f : thermal.frames) f.visible = cv::Mat();
+  SgtTracker on_thermal;
+  EXPECT_GT(mean_overlap(run(on_thermal, thermal), s.truth), 0.5);
+  EXPECT_EQ(on_thermal.modality_weight(0), 0.0);
+  // Visible alone, before the scene darkens.
+  Sequence visible = s;
+  visible.frames.resize(36);
+  for (FrameSet& f : visible.frames) f.infrared = cv::Mat();
+  SgtTracker on_visible;
+  EXPECT_GT(mean_overlap(run(on_visible, visible), s.truth), 0.5);
+  EXPECT_EQ(on_visible.modality_weight(1), 0.0);
+}
+
+TEST(Sgt, AKnownInfraredOffsetSamplesTheThermalImageWhereTheTargetIs) {
+  const Sequence s = synthetic();
+  const cv::Mat& thermal = s.frames[0].infrared;
+  cv::Mat shifted;
+  const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 14, 0, 1, -9);
+  cv::warpAffine(thermal, shifted, shift, thermal.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  const RegionGeometry g{100, 60, 1.5, 150, 150};
+  RegionFeatures reference(1, 320);
+  RegionFeatures compensated(1, 320);
+  reference.build(thermal, g, 0, 0);
+  compensated.build(shifted, g, 14, -9);
+  std::vector<float> a(static_cast<std::size_t>(reference.descriptor_size()));
+  std::vector<float> b(a.size());
+  reference.describe({30, 30, 60, 80}, a.data());
+  compensated.describe({30, 30, 60, 80}, b.data());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-4f) << i;
+}
+
+FrameSet flat_frames(const cv::Scalar& value, int cols = 320, int rows = 240) {
+  return {cv::Mat(rows, cols, CV_8UC3, value), cv::Mat(rows, cols, CV_8UC1, value)};
+}
+
+FrameSet noise_frames(unsigned seed) {
+  FrameSet f = flat_frames(cv::Scalar::all(0));
+  cv::RNG rng(seed);
+  rng.fill(f.visible, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(f.infrared, cv::RNG::UNIFORM, 0, 256);
+  return f;
+}
+
+TEST(Sgt, StaysFiniteOnBlackWhiteAndNoiseFrames) {
+  for (const Box start :
+       {Box{1, 1, 20, 30}, Box{300, 220, 21, 21}, Box{150, 100, 8, 8}, Box{10, 10, 200, 180}}) {
+    SgtTracker tracker;
+    tracker.init(noise_frames(1), start);
+    const std::vector<FrameSet> inputs = {flat_frames(cv::Scalar::all(0)),
+                                          flat_frames(cv::Scalar::all(255)), noise_frames(2),
+                                          noise_frames(3), flat_frames(cv::Scalar::all(0))};
+    for (const FrameSet& frame : inputs) {
+      const TrackResult r = tracker.update(frame);
+      EXPECT_TRUE(is_finite(r.box)) << start.x << "," << start.y;
+      EXPECT_TRUE(std::isfinite(r.confidence));
+      EXPECT_GT(r.box.w, 0.0);
+      EXPECT_GT(r.box.h, 0.0);
+    }
+  }
+}
+
+TEST(Sgt, TracksBoxesAtTheEdgeTinyAndLarge) {
+  RGBT_REQUIRE_SHARED_DATA(car, "sequences/vot15_car1");
+  const Sequence s = load(car);
+  const cv::Size size = s.frames[0].visible.size();
+  for (const Box start : {Box{1, 1, 40, 30}, Box{size.width - 40.0, size.height - 30.0, 40, 30},
+                          Box{300, 200, 8, 8}, Box{50, 40, size.width * 0.6, size.height * 0.6}}) {
+    SgtTracker tracker;
+    tracker.init(s.frames[0], start);
+    for (std::size_t i = 1; i < 30; ++i) {
+      const TrackResult r = tracker.update(s.frames[i]);
+      ASSERT_TRUE(is_finite(r.box));
+      EXPECT_GE(r.box.w, 4.0);
+    }
+  }
+}
+
+TEST(Sgt, RefusesFramesOfTheWrongTypeAndEmptyBoxes) {
+  SgtTracker tracker;
+  FrameSet wrong{cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), cv::Mat()};
+  EXPECT_THROW(tracker.init(wrong, {10, 10, 20, 20}), std::invalid_argument);
+  EXPECT_THROW(tracker.init(flat_frames(cv::Scalar::all(9)), {10, 10, 0, 20}),
+               std::invalid_argument);
+  EXPECT_THROW(tracker.init(FrameSet{}, {10, 10, 20, 20}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rgbt::sgt

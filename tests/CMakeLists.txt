@@ -17,6 +17,14 @@ rgbt_target_defaults(rgbt_unit_tests)
 include(GoogleTest)
 gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 
+# Its own process: it replaces the global allocator to count every allocation.
+add_executable(rgbt_sgt_allocation_test unit/sgt_allocation_test.cpp unit/test_data.cpp)
+target_include_directories(rgbt_sgt_allocation_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rgbt_sgt_allocation_test PRIVATE rgbt_app GTest::gtest_main)
+target_compile_definitions(rgbt_sgt_allocation_test PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
+rgbt_target_defaults(rgbt_sgt_allocation_test)
+gtest_discover_tests(rgbt_sgt_allocation_test DISCOVERY_TIMEOUT 60)
+
 add_executable(rgbt_benchmarks bench/eval_bench.cpp bench/tracker_bench.cpp)
 target_include_directories(rgbt_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_benchmarks PRIVATE rgbt_app benchmark::benchmark_main)

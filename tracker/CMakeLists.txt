@@ -9,6 +9,8 @@ add_library(rgbt_tracker
 )
 target_include_directories(rgbt_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_tracker PUBLIC opencv_core Eigen3::Eigen PRIVATE opencv_imgproc opencv_tracking)
+# Eigen's allocation guard: with it a test can forbid Eigen to allocate (asserts in Debug builds).
+target_compile_definitions(rgbt_tracker PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 rgbt_target_defaults(rgbt_tracker)
 
 add_library(rgbt_eval

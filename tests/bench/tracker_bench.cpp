@@ -1,12 +1,12 @@
-// Per-frame cost of the baselines on a generated 320×240 RGB-T sequence, side by side in one run.
+// Per-frame cost of SGT and the baselines on a generated 640×480 RGB-T sequence, in one run.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
-#include "tracker/baselines/opencv_trackers.h"
 #include "tracker/eval/dataset.h"
 #include "tracker/eval/sequence_images.h"
 #include "tracker/eval/synthetic_sequence.h"
+#include "tracker/registry.h"
 
 namespace rgbt::eval {
 namespace {
@@ -19,8 +19,11 @@ struct DecodedSequence {
 const DecodedSequence& generated_sequence() {
   static const DecodedSequence sequence = [] {
     const std::filesystem::path folder =
-        std::filesystem::temp_directory_path() / "rgbt-bench-synthetic";
-    write_synthetic_sequence(folder, SyntheticSequenceSpec{});
+        std::filesystem::temp_directory_path() / "rgbt-bench-synthetic-640x480";
+    SyntheticSequenceSpec spec;
+    spec.width = 640;
+    spec.height = 480;
+    write_synthetic_sequence(folder, spec);
     const SequenceFiles files = find_sequence_files(folder);
     DecodedSequence decoded;
     for (std::size_t i = 0; i < files.frames(); ++i)
@@ -33,9 +36,9 @@ const DecodedSequence& generated_sequence() {
 }
 
 // One iteration = one update(); the tracker restarts from the first frame when the sequence ends.
-void BM_BaselineUpdate(benchmark::State& state, const std::string& name) {
+void BM_TrackerUpdate(benchmark::State& state, const std::string& name) {
   const DecodedSequence& sequence = generated_sequence();
-  std::unique_ptr<Tracker> tracker = baselines::make_baseline(name);
+  std::unique_ptr<Tracker> tracker = make_tracker(name);
   std::size_t frame = 0;
   for (auto _ : state) {
     if (frame == 0) {
@@ -50,15 +53,16 @@ void BM_BaselineUpdate(benchmark::State& state, const std::string& name) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK_CAPTURE(BM_BaselineUpdate, kcf, std::string("kcf"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BaselineUpdate, kcf_t, std::string("kcf-t"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BaselineUpdate, kcf_rgbt, std::string("kcf-rgbt"))
+BENCHMARK_CAPTURE(BM_TrackerUpdate, sgt, std::string("sgt"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrackerUpdate, kcf, std::string("kcf"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrackerUpdate, kcf_t, std::string("kcf-t"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrackerUpdate, kcf_rgbt, std::string("kcf-rgbt"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BaselineUpdate, csrt, std::string("csrt"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BaselineUpdate, csrt_t, std::string("csrt-t"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BaselineUpdate, csrt_rgbt, std::string("csrt-rgbt"))
+BENCHMARK_CAPTURE(BM_TrackerUpdate, csrt, std::string("csrt"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrackerUpdate, csrt_t, std::string("csrt-t"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrackerUpdate, csrt_rgbt, std::string("csrt-rgbt"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BaselineUpdate, csrt_fused, std::string("csrt-fused"))
+BENCHMARK_CAPTURE(BM_TrackerUpdate, csrt_fused, std::string("csrt-fused"))
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,0 +1,132 @@
+// Proves SGT's update() allocates nothing: every operator new and malloc of the process is counted
+// while it runs on real sequences, and Eigen's own guard is armed.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "tests/unit/test_data.h"
+#include "tracker/eval/dataset.h"
+#include "tracker/eval/sequence_images.h"
+#include "tracker/sgt/sgt_tracker.h"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* pointer);
+}
+
+namespace {
+
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+
+void note_allocation() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+// glibc lets a program interpose the C allocator; the originals stay reachable as __libc_*.
+extern "C" {
+void* malloc(std::size_t size) {
+  note_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  note_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  note_allocation();
+  return __libc_realloc(pointer, size);
+}
+void free(void* pointer) { __libc_free(pointer); }
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  note_allocation();
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : ENOMEM;
+}
+}
+
+void* operator new(std::size_t size) {
+  note_allocation();
+  if (void* p = __libc_malloc(size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  note_allocation();
+  if (void* p = __libc_memalign(static_cast<std::size_t>(alignment), size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) {
+  return operator new(size, alignment);
+}
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+
+namespace rgbt::sgt {
+namespace {
+
+std::vector<FrameSet> decode(const std::filesystem::path& folder) {
+  const eval::SequenceFiles files = eval::find_sequence_files(folder);
+  std::vector<FrameSet> frames;
+  for (std::size_t i = 0; i < files.frames(); ++i) frames.push_back(eval::decode_frame(files, i));
+  return frames;
+}
+
+// Frames 1, 2, …, last, last − 1, … back and forth, so short sequences give 100+ updates.
+long allocations_over_updates(const std::filesystem::path& folder, int updates) {
+  const std::vector<FrameSet> frames = decode(folder);
+  eval::Protocol protocol = eval::Protocol::rgbt234;
+  const Box start = eval::initial_box(folder, eval::load_sequence_truth(folder, protocol));
+  SgtTracker tracker;
+  tracker.init(frames[0], start);
+  const int period = 2 * (static_cast<int>(frames.size()) - 1);
+  allocations = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  counting = true;
+  for (int k = 1; k <= updates; ++k) {
+    const int phase = k % period;
+    tracker.update(frames[static_cast<std::size_t>(
+        phase < static_cast<int>(frames.size()) ? phase : period - phase)]);
+  }
+  counting = false;
+  Eigen::internal::set_is_malloc_allowed(true);
+  return allocations.load();
+}
+
+TEST(SgtAllocations, CountingWorks) {
+  allocations = 0;
+  counting = true;
+  auto* p = new int(3);
+  void* q = std::malloc(16);
+  counting = false;
+  delete p;
+  std::free(q);
+  EXPECT_EQ(allocations.load(), 2);
+}
+
+TEST(SgtAllocations, NoneInUpdateOnVot15Car1) {
+  RGBT_REQUIRE_SHARED_DATA(car, "sequences/vot15_car1");
+  EXPECT_EQ(allocations_over_updates(car, 150), 0);
+}
+
+TEST(SgtAllocations, NoneInUpdateOnTnoRgbt) {
+  RGBT_REQUIRE_SHARED_DATA(tno, "tno");
+  EXPECT_EQ(allocations_over_updates(tno / "tno_duine", 120), 0);
+  EXPECT_EQ(allocations_over_updates(tno / "tno_tree", 120), 0);
+}
+
+}  // namespace
+}  // namespace rgbt::sgt

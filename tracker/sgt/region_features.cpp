@@ -17,10 +17,30 @@ int colour_bin(float value) {
   return std::min(bins - 1, static_cast<int>(value * (bins / 256.0f)));
 }
 
+// Bin boundaries k·π/8 as unit directions, so binning compares cross products instead of
+// calling atan2 for every pixel.
+struct OrientationBoundaries {
+  std::array<float, bins - 1> cosine{};
+  std::array<float, bins - 1> sine{};
+  OrientationBoundaries() {
+    for (int k = 1; k < bins; ++k) {
+      cosine[k - 1] = std::cos(std::numbers::pi_v<float> * static_cast<float>(k) / bins);
+      sine[k - 1] = std::sin(std::numbers::pi_v<float> * static_cast<float>(k) / bins);
+    }
+  }
+};
+
+// Unsigned orientation (a dark-to-bright edge is a bright-to-dark one): the angle θ ∈ [0, π)
+// passes boundary φ exactly when sin(θ − φ) ∝ gy cos φ − gx sin φ is not negative.
 int orientation_bin(float gx, float gy) {
-  float angle = std::atan2(gy, gx);  // unsigned orientation: a dark-to-bright edge = bright-to-dark
-  if (angle < 0.0f) angle += std::numbers::pi_v<float>;
-  return std::min(bins - 1, static_cast<int>(angle * (bins / std::numbers::pi_v<float>)));
+  static const OrientationBoundaries boundary;
+  if (gy < 0.0f || (gy == 0.0f && gx < 0.0f)) {
+    gx = -gx;
+    gy = -gy;
+  }
+  int bin = 0;
+  for (int k = 0; k < bins - 1; ++k) bin += gy * boundary.cosine[k] - gx * boundary.sine[k] >= 0.0f;
+  return bin;
 }
 
 }  // namespace

@@ -47,6 +47,8 @@ SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
   offset_[infrared] = regions_[visible].descriptor_size();
   dimensions_ = regions_[visible].descriptor_size() + regions_[infrared].descriptor_size();
   raw_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
+  entry_weight_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
+  folded_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   psi_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   samples_.assign(static_cast<std::size_t>(dimensions_) * capacity.training_samples, 0.0f);
   svm_ = std::make_unique<StructuredSvm>(dimensions_, capacity, params);
@@ -89,6 +91,7 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
 
 TrackResult SgtTracker::update(const FrameSet& frames) {
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
+  fold_classifier();
   const Candidate best = search_scale(search_translation(to_region(box_)));
   describe(best.box, raw_.data());
   weigh(raw_.data(), psi_.data());
@@ -131,12 +134,19 @@ void SgtTracker::build_regions(const FrameSet& frames, double centre_x, double c
   weigh_modalities();
 }
 
-// r^m, scaled down to 0 as the region's contrast falls from the blind threshold to half of it.
+// r^m, scaled down to 0 as the region's contrast falls from the blind threshold to half of it;
+// then the weight r^m ŝ_i of every descriptor entry.
 void SgtTracker::weigh_modalities() {
   const double blind = params_.blind_contrast;
   for (std::size_t m = 0; m < max_modalities; ++m) {
     const double reliability = std::clamp((contrast_[m] - blind / 2.0) / (blind / 2.0), 0.0, 1.0);
     effective_weight_[m] = active_[m] ? reconstruction_weight_[m] * reliability : 0.0;
+    const int bins_m = regions_[m].bins_per_patch();
+    for (int i = 0; i < patch_count; ++i) {
+      const float weight =
+          static_cast<float>(effective_weight_[m]) * patch_weight_[static_cast<std::size_t>(i)];
+      std::fill_n(entry_weight_.begin() + offset_[m] + i * bins_m, bins_m, weight);
+    }
   }
 }
 
@@ -149,26 +159,31 @@ void SgtTracker::describe(const RegionBox& box, float* raw) const {
 // Ψ = [r^m ŝ_i x^m_i], normalised so that similarities are cosines.
 void SgtTracker::weigh(const float* raw, float* psi) const {
   double norm2 = 0.0;
-  for (std::size_t m = 0; m < max_modalities; ++m) {
-    const int bins_m = regions_[m].bins_per_patch();
-    for (int i = 0; i < patch_count; ++i) {
-      const float weight =
-          static_cast<float>(effective_weight_[m]) * patch_weight_[static_cast<std::size_t>(i)];
-      const int start = offset_[m] + i * bins_m;
-      for (int b = start; b < start + bins_m; ++b) {
-        psi[b] = weight * raw[b];
-        norm2 += static_cast<double>(psi[b]) * psi[b];
-      }
-    }
+  for (int d = 0; d < dimensions_; ++d) {
+    psi[d] = entry_weight_[static_cast<std::size_t>(d)] * raw[d];
+    norm2 += static_cast<double>(psi[d]) * psi[d];
   }
   const float scale = norm2 > 0.0 ? static_cast<float>(1.0 / std::sqrt(norm2)) : 0.0f;
   for (int d = 0; d < dimensions_; ++d) psi[d] *= scale;
 }
 
+// Eq. (7)'s classifier folded with Ψ's weights, so a candidate costs one pass over its patches.
+void SgtTracker::fold_classifier() {
+  const float* h = svm_->classifier();
+  for (std::size_t d = 0; d < entry_weight_.size(); ++d) folded_[d] = h[d] * entry_weight_[d];
+}
+
+// hᵀΨ without forming Ψ: (Σ h_d w_d x_d) / ‖w ⊙ x‖.
 float SgtTracker::score(const RegionBox& box) {
   describe(box, raw_.data());
-  weigh(raw_.data(), psi_.data());
-  return svm_->score(psi_.data());
+  float dot = 0.0f;
+  float norm2 = 0.0f;
+  for (std::size_t d = 0; d < raw_.size(); ++d) {
+    const float weighted = entry_weight_[d] * raw_[d];
+    dot += folded_[d] * raw_[d];
+    norm2 += weighted * weighted;
+  }
+  return norm2 > 0.0f ? dot / std::sqrt(norm2) : 0.0f;
 }
 
 // A coarse grid over the window of side 2√(W̄H̄), then 3 × 3 refinements at halving steps.

@@ -37,6 +37,7 @@ class SgtTracker final : public Tracker {
   void weigh_modalities();
   void describe(const RegionBox& box, float* raw) const;
   void weigh(const float* raw, float* psi) const;
+  void fold_classifier();
   float score(const RegionBox& box);
   Candidate search_translation(const RegionBox& previous);
   Candidate search_scale(const Candidate& centre);
@@ -61,9 +62,11 @@ class SgtTracker final : public Tracker {
   std::unique_ptr<StructuredSvm> svm_;
   std::array<FeatureMatrix, max_modalities> graph_features_;
   PatchVector seeds_;
-  std::vector<float> raw_;      // one box's patch histograms, all modalities
-  std::vector<float> psi_;      // one box's weighted descriptor Ψ
-  std::vector<float> samples_;  // training Ψs
+  std::vector<float> raw_;           // one box's patch histograms, all modalities
+  std::vector<float> psi_;           // one box's weighted descriptor Ψ
+  std::vector<float> entry_weight_;  // r^m ŝ_i for every entry of Ψ
+  std::vector<float> folded_;        // the classifier times entry_weight_
+  std::vector<float> samples_;       // training Ψs
   std::vector<float> losses_;
   std::vector<Candidate> candidates_;
 };

@@ -204,8 +204,6 @@ void StructuredSvm::refresh_combined() {
     combined_[d] = nu_ * w_[d] + (1.0f - nu_) * h0[d];
 }
 
-float StructuredSvm::score(const float* psi) const { return dot(combined_.data(), psi); }
-
 float StructuredSvm::confidence(const float* psi) const {
   float sum = 0.0f;
   int positives = 0;

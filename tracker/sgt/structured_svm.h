@@ -22,8 +22,8 @@ class StructuredSvm {
   // After the first frame's update: h_0 of eq. (7) is frozen from here on.
   void freeze_initial();
 
-  // ν h_{t−1}ᵀΨ + (1 − ν) h_0ᵀΨ.
-  float score(const float* psi) const;
+  // ν h_{t−1} + (1 − ν) h_0: Ψ's score is its dot product with this.
+  const float* classifier() const { return combined_.data(); }
 
   // Mean similarity of Ψ to the positive support vectors (0 when there are none).
   float confidence(const float* psi) const;

@@ -1,7 +1,18 @@
 # Unit tests (GoogleTest, registered with CTest) and benchmarks (Google Benchmark).
 set(RGBT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests")
 
-add_executable(rgbt_unit_tests
+include(GoogleTest)
+
+# A test or benchmark program that reads the shared data; `main_library` brings its main().
+function(rgbt_test_program name main_library)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE rgbt_app ${main_library})
+  target_compile_definitions(${name} PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
+  rgbt_target_defaults(${name})
+endfunction()
+
+rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/box_file_test.cpp
   unit/metrics_test.cpp
   unit/reference_scores_test.cpp
@@ -10,26 +21,15 @@ add_executable(rgbt_unit_tests
   unit/tracking_test.cpp
   unit/test_data.cpp
 )
-target_include_directories(rgbt_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_unit_tests PRIVATE rgbt_app GTest::gtest_main opencv_imgcodecs)
-target_compile_definitions(rgbt_unit_tests PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
-rgbt_target_defaults(rgbt_unit_tests)
-include(GoogleTest)
 gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Its own process: it replaces the global allocator to count every allocation.
-add_executable(rgbt_sgt_allocation_test unit/sgt_allocation_test.cpp unit/test_data.cpp)
-target_include_directories(rgbt_sgt_allocation_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_sgt_allocation_test PRIVATE rgbt_app GTest::gtest_main)
-target_compile_definitions(rgbt_sgt_allocation_test PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
-rgbt_target_defaults(rgbt_sgt_allocation_test)
+rgbt_test_program(rgbt_sgt_allocation_test GTest::gtest_main
+  unit/sgt_allocation_test.cpp unit/test_data.cpp)
 gtest_discover_tests(rgbt_sgt_allocation_test DISCOVERY_TIMEOUT 60)
 
-add_executable(rgbt_benchmarks bench/eval_bench.cpp bench/tracker_bench.cpp)
-target_include_directories(rgbt_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_benchmarks PRIVATE rgbt_app benchmark::benchmark_main)
-target_compile_definitions(rgbt_benchmarks PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
-rgbt_target_defaults(rgbt_benchmarks)
+rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main
+  bench/eval_bench.cpp bench/tracker_bench.cpp)
 
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
                  track-sequence track-unknown-tracker track-dataset-shards-and-resume

@@ -1,4 +1,11 @@
-# drivers: V4L2 and fake cameras, libgpiod and fake GPIO, the turntable, the simulated rig (to come).
-add_library(rgbt_drivers INTERFACE)
-target_include_directories(rgbt_drivers INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_drivers INTERFACE PkgConfig::GPIOD)
+# drivers: cameras (V4L2 through a thin seam, an in-memory fake V4L2 device, frame conversion).
+# GPIO, the turntable and the simulated rig are still to come.
+add_library(rgbt_drivers
+  camera/fake_v4l2_io.cpp
+  camera/frame_conversion.cpp
+  camera/v4l2_camera.cpp
+  camera/v4l2_io.cpp
+)
+target_include_directories(rgbt_drivers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rgbt_drivers PUBLIC opencv_core PRIVATE opencv_imgcodecs)
+rgbt_target_defaults(rgbt_drivers)

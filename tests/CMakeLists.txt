@@ -14,19 +14,20 @@ endfunction()
 
 rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/box_file_test.cpp
+  unit/frame_conversion_test.cpp
   unit/metrics_test.cpp
   unit/reference_scores_test.cpp
   unit/reset_metrics_test.cpp
   unit/sgt_test.cpp
   unit/tracking_test.cpp
+  unit/v4l2_camera_test.cpp
   unit/test_data.cpp
 )
 gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Its own process: it replaces the global allocator to count every allocation.
-rgbt_test_program(rgbt_sgt_allocation_test GTest::gtest_main
-  unit/sgt_allocation_test.cpp unit/test_data.cpp)
-gtest_discover_tests(rgbt_sgt_allocation_test DISCOVERY_TIMEOUT 60)
+rgbt_test_program(rgbt_allocation_test GTest::gtest_main unit/allocation_test.cpp unit/test_data.cpp)
+gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
 
 rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main
   bench/eval_bench.cpp bench/tracker_bench.cpp)
@@ -45,6 +46,7 @@ find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.h
+       ${PROJECT_SOURCE_DIR}/drivers/*.cpp ${PROJECT_SOURCE_DIR}/drivers/*.h
        ${PROJECT_SOURCE_DIR}/tracker/*.cpp ${PROJECT_SOURCE_DIR}/tracker/*.h
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})

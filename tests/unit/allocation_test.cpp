@@ -1,11 +1,15 @@
-// Proves SGT's update() allocates nothing: every operator new and malloc of the process is counted
-// while it runs on real sequences, and Eigen's own guard is armed.
+// Proves the per-frame paths allocate nothing: every operator new and malloc of the process is
+// counted while SGT's update() runs on real sequences (Eigen's own guard armed too) and while a
+// camera streams and converts frames.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "drivers/camera/fake_v4l2_io.h"
+#include "drivers/camera/frame_conversion.h"
+#include "drivers/camera/v4l2_camera.h"
 #include "tests/unit/test_data.h"
 #include "tracker/eval/dataset.h"
 #include "tracker/eval/sequence_images.h"
@@ -130,3 +134,51 @@ TEST(SgtAllocations, NoneInUpdateOnTnoRgbt) {
 
 }  // namespace
 }  // namespace rgbt::sgt
+
+namespace rgbt::drivers {
+namespace {
+
+std::int64_t soon() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec + 100'000'000;
+}
+
+// Grabs, converts and releases 100 frames after start(), counting allocations.
+long allocations_while_streaming(PixelFormat format) {
+  FakeV4l2Io io("/dev/video-fake");
+  V4l2Camera camera(io);
+  CameraConfig config;
+  config.device = "/dev/video-fake";
+  config.format = format;
+  camera.configure(config);
+  cv::Mat bgr(camera.granted().height, camera.granted().width, CV_8UC3);
+  cv::Mat grey(camera.granted().height, camera.granted().width, CV_8UC1);
+  ThermalConverter thermal;
+  camera.start();
+  CameraFrame frame;
+  allocations = 0;
+  counting = true;
+  for (int k = 0; k < 100; ++k) {
+    if (camera.next(soon(), frame) != NextStatus::frame) continue;
+    if (format == PixelFormat::y16) {
+      thermal.convert(frame, grey);
+    } else {
+      to_bgr(frame, bgr);
+    }
+    camera.release(frame);
+  }
+  counting = false;
+  EXPECT_EQ(camera.counters().delivered, 100u);
+  return allocations.load();
+}
+
+TEST(CameraAllocations, NoneWhileGrabbingAndConverting) {
+  for (const PixelFormat format : {PixelFormat::yuyv, PixelFormat::uyvy, PixelFormat::rgb24,
+                                   PixelFormat::grey, PixelFormat::y16}) {
+    EXPECT_EQ(allocations_while_streaming(format), 0) << to_string(format);
+  }
+}
+
+}  // namespace
+}  // namespace rgbt::drivers

@@ -1,0 +1,60 @@
+// The camera seam: one interface for the V4L2 cameras and their file-backed stand-ins.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace rgbt::drivers {
+
+enum class PixelFormat { yuyv, uyvy, mjpeg, grey, y16, rgb24, bgr24 };
+
+std::string to_string(PixelFormat format);
+
+struct CameraConfig {
+  std::string device;  // /dev/videoN, or a fake's source
+  int width = 640;
+  int height = 480;
+  PixelFormat format = PixelFormat::yuyv;
+  int fps = 30;
+  int buffers = 4;  // asked for; the driver may grant another count
+};
+
+// One delivered frame, in a slot the camera owns until release().
+struct CameraFrame {
+  const std::uint8_t* data = nullptr;
+  std::uint32_t bytes = 0;  // bytes the driver filled
+  int width = 0;
+  int height = 0;
+  std::uint32_t stride = 0;  // bytes per line as the driver set it
+  PixelFormat format = PixelFormat::yuyv;
+  std::int64_t timestamp_ns = 0;  // CLOCK_MONOTONIC
+  std::uint64_t sequence = 0;     // from the first frame of this stream
+  int slot = -1;
+};
+
+struct CameraCounters {
+  std::uint64_t delivered = 0;
+  std::uint64_t dropped = 0;    // gaps in the sequence, error-flagged and short frames
+  std::uint64_t errored = 0;    // failed calls other than timeouts
+  std::uint64_t timed_out = 0;  // waits that reached their deadline
+  std::uint64_t reopened = 0;
+};
+
+enum class NextStatus { frame, timeout, lost };
+
+class Camera {
+ public:
+  virtual ~Camera() = default;
+
+  // Opens and negotiates; the format actually granted is readable afterwards.
+  virtual void configure(const CameraConfig& config) = 0;
+  virtual const CameraConfig& granted() const = 0;
+  virtual void start() = 0;
+  // Waits until `deadline_ns` (CLOCK_MONOTONIC) for a frame. `frame` is valid until release().
+  virtual NextStatus next(std::int64_t deadline_ns, CameraFrame& frame) = 0;
+  virtual void release(const CameraFrame& frame) = 0;
+  virtual void stop() = 0;
+  virtual const CameraCounters& counters() const = 0;
+};
+
+}  // namespace rgbt::drivers

@@ -1,0 +1,244 @@
+// The in-memory V4L2 device: formats adjusted like a driver, mmap buffers, a queue, and faults.
+#include "drivers/camera/fake_v4l2_io.h"
+
+#include <linux/videodev2.h>
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+namespace rgbt::drivers {
+namespace {
+
+constexpr off_t buffer_offset_step = 1 << 16;
+
+bool hits(int every, int frame) { return every > 0 && frame % every == 0; }
+
+std::uint32_t bytes_per_pixel(std::uint32_t fourcc) {
+  switch (fourcc) {
+    case V4L2_PIX_FMT_GREY:
+      return 1;
+    case V4L2_PIX_FMT_RGB24:
+    case V4L2_PIX_FMT_BGR24:
+      return 3;
+    default:
+      return 2;  // YUYV, UYVY, Y16; MJPEG's worst case
+  }
+}
+
+bool supported(std::uint32_t fourcc) {
+  return fourcc == V4L2_PIX_FMT_YUYV || fourcc == V4L2_PIX_FMT_UYVY ||
+         fourcc == V4L2_PIX_FMT_GREY || fourcc == V4L2_PIX_FMT_Y16 ||
+         fourcc == V4L2_PIX_FMT_RGB24 || fourcc == V4L2_PIX_FMT_BGR24 ||
+         fourcc == V4L2_PIX_FMT_MJPEG;
+}
+
+}  // namespace
+
+FakeV4l2Io::FakeV4l2Io(std::string path, FakeV4l2Faults faults)
+    : path_(std::move(path)), faults_(faults), storm_left_(faults.eintr_storm) {}
+
+int FakeV4l2Io::fail(int error) {
+  errno = error;
+  return -1;
+}
+
+// Every call fails `eintr_storm` times before it goes through.
+bool FakeV4l2Io::storm() {
+  if (storm_left_ > 0) {
+    --storm_left_;
+    errno = EINTR;
+    return true;
+  }
+  storm_left_ = faults_.eintr_storm;
+  return false;
+}
+
+int FakeV4l2Io::open(const char* path, int) {
+  if (path_ != path) return fail(ENOENT);
+  if (unplugged_ && ++failed_opens_ <= faults_.replug_after_opens) return fail(ENOENT);
+  unplugged_ = false;
+  if (open_) return fail(EBUSY);
+  open_ = true;
+  return descriptor;
+}
+
+int FakeV4l2Io::close(int fd) {
+  if (fd != descriptor || !open_) return fail(EBADF);
+  open_ = false;
+  streaming_ = false;
+  queue_size_ = 0;
+  return 0;
+}
+
+int FakeV4l2Io::ioctl(int fd, unsigned long request, void* argument) {
+  if (fd != descriptor || !open_) return fail(EBADF);
+  if (storm()) return -1;
+  if (unplugged_) return fail(ENODEV);
+  switch (request) {
+    case VIDIOC_QUERYCAP: {
+      auto* capability = static_cast<v4l2_capability*>(argument);
+      *capability = {};
+      std::strncpy(reinterpret_cast<char*>(capability->driver), "rgbt-fake",
+                   sizeof capability->driver - 1);
+      capability->device_caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING;
+      capability->capabilities = capability->device_caps | V4L2_CAP_DEVICE_CAPS;
+      return 0;
+    }
+    case VIDIOC_S_FMT:
+      return set_format(argument);
+    case VIDIOC_S_PARM: {
+      auto* rate = static_cast<v4l2_streamparm*>(argument);
+      if (rate->parm.capture.timeperframe.denominator == 0)
+        rate->parm.capture.timeperframe = {1, 30};
+      return 0;
+    }
+    case VIDIOC_REQBUFS:
+      return request_buffers(argument);
+    case VIDIOC_QUERYBUF:
+      return query_buffer(argument);
+    case VIDIOC_QBUF:
+      return queue(argument);
+    case VIDIOC_DQBUF:
+      return dequeue(argument);
+    case VIDIOC_STREAMON:
+      if (buffers_.empty()) return fail(EINVAL);
+      streaming_ = true;
+      return 0;
+    case VIDIOC_STREAMOFF:
+      streaming_ = false;
+      queue_size_ = 0;
+      return 0;
+    default:
+      return fail(ENOTTY);
+  }
+}
+
+// Like a driver: an unknown format becomes YUYV, sizes are clamped and rounded, lines padded.
+int FakeV4l2Io::set_format(void* argument) {
+  auto* format = static_cast<v4l2_format*>(argument);
+  if (format->type != V4L2_BUF_TYPE_VIDEO_CAPTURE) return fail(EINVAL);
+  if (streaming_) return fail(EBUSY);
+  v4l2_pix_format& pix = format->fmt.pix;
+  if (!supported(pix.pixelformat)) pix.pixelformat = V4L2_PIX_FMT_YUYV;
+  const auto multiple = static_cast<std::uint32_t>(std::max(1, faults_.width_multiple));
+  pix.width =
+      std::max(multiple, std::min(pix.width, static_cast<std::uint32_t>(faults_.max_width)) /
+                             multiple * multiple);
+  pix.height = std::max(1u, std::min(pix.height, 1080u));
+  fourcc_ = pix.pixelformat;
+  bytes_per_pixel_ = bytes_per_pixel(fourcc_);
+  width_ = pix.width;
+  height_ = pix.height;
+  bytes_per_line_ =
+      fourcc_ == V4L2_PIX_FMT_MJPEG
+          ? 0
+          : width_ * bytes_per_pixel_ + static_cast<std::uint32_t>(faults_.line_padding);
+  image_size_ = fourcc_ == V4L2_PIX_FMT_MJPEG ? width_ * height_ * bytes_per_pixel_
+                                              : bytes_per_line_ * height_;
+  pix.bytesperline = bytes_per_line_;
+  pix.sizeimage = image_size_;
+  pix.field = V4L2_FIELD_NONE;
+  return 0;
+}
+
+int FakeV4l2Io::request_buffers(void* argument) {
+  auto* request = static_cast<v4l2_requestbuffers*>(argument);
+  if (request->memory != V4L2_MEMORY_MMAP) return fail(EINVAL);
+  if (streaming_) return fail(EBUSY);
+  request->count =
+      std::min({request->count, faults_.max_buffers, static_cast<std::uint32_t>(queued_.size())});
+  buffers_.assign(request->count, std::vector<std::uint8_t>(image_size_));
+  queue_size_ = 0;
+  return 0;
+}
+
+int FakeV4l2Io::query_buffer(void* argument) {
+  auto* buffer = static_cast<v4l2_buffer*>(argument);
+  if (buffer->index >= buffers_.size()) return fail(EINVAL);
+  buffer->length = image_size_;
+  buffer->m.offset = static_cast<std::uint32_t>(buffer->index * buffer_offset_step);
+  return 0;
+}
+
+int FakeV4l2Io::queue(void* argument) {
+  const auto* buffer = static_cast<v4l2_buffer*>(argument);
+  if (buffer->index >= buffers_.size()) return fail(EINVAL);
+  for (std::size_t k = 0; k < queue_size_; ++k) {
+    if (queued_[(queue_head_ + k) % queued_.size()] == buffer->index) return fail(EINVAL);
+  }
+  queued_[(queue_head_ + queue_size_++) % queued_.size()] = buffer->index;
+  return 0;
+}
+
+int FakeV4l2Io::dequeue(void* argument) {
+  if (!streaming_) return fail(EINVAL);
+  if (queue_size_ == 0) return fail(EAGAIN);
+  const int frame = produced_ + 1;
+  if (faults_.unplug_at > 0 && frame >= faults_.unplug_at) {
+    faults_.unplug_at = 0;
+    unplugged_ = true;
+    failed_opens_ = 0;
+    return fail(ENODEV);
+  }
+  auto* buffer = static_cast<v4l2_buffer*>(argument);
+  const std::uint32_t index = queued_[queue_head_];
+  queue_head_ = (queue_head_ + 1) % queued_.size();
+  --queue_size_;
+  produced_ = frame;
+  fill(index);
+  if (frame == faults_.sequence_jump_at) sequence_ += faults_.sequence_jump;
+  buffer->index = index;
+  buffer->bytesused = hits(faults_.short_frame_every, frame) ? image_size_ / 4 : image_size_;
+  buffer->flags = V4L2_BUF_FLAG_MAPPED | V4L2_BUF_FLAG_DONE |
+                  (faults_.realtime_timestamps ? V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN
+                                               : V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC) |
+                  (hits(faults_.error_flag_every, frame) ? V4L2_BUF_FLAG_ERROR : 0u);
+  buffer->sequence = faults_.never_set_sequence ? 0 : sequence_++;
+  buffer->field = V4L2_FIELD_NONE;
+  timespec now{};
+  clock_gettime(faults_.realtime_timestamps ? CLOCK_REALTIME : CLOCK_MONOTONIC, &now);
+  buffer->timestamp.tv_sec = now.tv_sec;
+  buffer->timestamp.tv_usec = now.tv_nsec / 1000;
+  return 0;
+}
+
+// The frame's number in its first four bytes, so a test can tell which frame it was handed.
+void FakeV4l2Io::fill(std::uint32_t index) {
+  std::vector<std::uint8_t>& memory = buffers_[index];
+  std::fill(memory.begin(), memory.end(), static_cast<std::uint8_t>(produced_ & 0xff));
+  const auto number = static_cast<std::uint32_t>(produced_);
+  std::memcpy(memory.data(), &number, std::min<std::size_t>(sizeof number, memory.size()));
+}
+
+void* FakeV4l2Io::mmap(std::size_t length, int fd, off_t offset) {
+  const auto index = static_cast<std::size_t>(offset / buffer_offset_step);
+  if (fd != descriptor || !open_ || index >= buffers_.size() || length > buffers_[index].size()) {
+    errno = EINVAL;
+    return MAP_FAILED;
+  }
+  ++mapped_;
+  return buffers_[index].data();
+}
+
+int FakeV4l2Io::munmap(void*, std::size_t) {
+  --mapped_;
+  return 0;
+}
+
+int FakeV4l2Io::poll(int fd, int) {
+  if (fd != descriptor || !open_) return fail(EBADF);
+  if (storm()) return -1;
+  // A streaming device with nothing queued, or an unplugged one, reports POLLERR at once.
+  if (unplugged_ || !streaming_ || queue_size_ == 0) return 1;
+  const int frame = produced_ + 1;
+  if (hits(faults_.poll_timeout_every, frame) && timed_out_frame_ != frame) {
+    timed_out_frame_ = frame;
+    return 0;
+  }
+  return 1;
+}
+
+}  // namespace rgbt::drivers

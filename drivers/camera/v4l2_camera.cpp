@@ -1,0 +1,307 @@
+// V4L2 capture: QUERYCAP, S_FMT read back, S_PARM, REQBUFS + mmap, poll/DQBUF/QBUF, and recovery.
+#include "drivers/camera/v4l2_camera.h"
+
+#include <fcntl.h>
+#include <linux/videodev2.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <stdexcept>
+#include <string>
+
+namespace rgbt::drivers {
+namespace {
+
+constexpr std::int64_t first_backoff_ns = 10'000'000;    // 10 ms, doubling…
+constexpr std::int64_t last_backoff_ns = 1'000'000'000;  // …up to 1 s
+
+std::int64_t monotonic_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
+
+std::string fourcc_text(std::uint32_t fourcc) {
+  std::string text(4, ' ');
+  for (int i = 0; i < 4; ++i)
+    text[static_cast<std::size_t>(i)] = static_cast<char>((fourcc >> (8 * i)) & 0xff);
+  return text;
+}
+
+bool is_compressed(PixelFormat format) { return format == PixelFormat::mjpeg; }
+
+}  // namespace
+
+std::uint32_t fourcc_of(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::yuyv:
+      return V4L2_PIX_FMT_YUYV;
+    case PixelFormat::uyvy:
+      return V4L2_PIX_FMT_UYVY;
+    case PixelFormat::mjpeg:
+      return V4L2_PIX_FMT_MJPEG;
+    case PixelFormat::grey:
+      return V4L2_PIX_FMT_GREY;
+    case PixelFormat::y16:
+      return V4L2_PIX_FMT_Y16;
+    case PixelFormat::rgb24:
+      return V4L2_PIX_FMT_RGB24;
+    case PixelFormat::bgr24:
+      return V4L2_PIX_FMT_BGR24;
+  }
+  return 0;
+}
+
+std::string to_string(PixelFormat format) { return fourcc_text(fourcc_of(format)); }
+
+V4l2Camera::V4l2Camera(V4l2Io& io) : io_(io) {}
+
+V4l2Camera::~V4l2Camera() { close_device(); }
+
+int V4l2Camera::xioctl(unsigned long request, void* argument) {
+  int result = 0;
+  do {
+    result = io_.ioctl(fd_, request, argument);
+  } while (result < 0 && errno == EINTR);
+  return result;
+}
+
+void V4l2Camera::configure(const CameraConfig& config) {
+  close_device();
+  requested_ = config;
+  open_and_negotiate();
+  map_buffers();
+}
+
+void V4l2Camera::open_and_negotiate() {
+  const std::string& device = requested_.device;
+  const auto fail = [&](const std::string& step) {
+    const std::string reason = std::strerror(errno);
+    close_device();
+    throw std::runtime_error(device + ": " + step + ": " + reason);
+  };
+  fd_ = io_.open(device.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) fail("cannot open");
+  v4l2_capability capability{};
+  if (xioctl(VIDIOC_QUERYCAP, &capability) < 0) fail("not a V4L2 device (VIDIOC_QUERYCAP)");
+  const std::uint32_t caps = (capability.capabilities & V4L2_CAP_DEVICE_CAPS)
+                                 ? capability.device_caps
+                                 : capability.capabilities;
+  if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING)) {
+    errno = ENOTSUP;
+    fail("no video capture with streaming I/O");
+  }
+  v4l2_format format{};
+  format.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  format.fmt.pix.width = static_cast<std::uint32_t>(requested_.width);
+  format.fmt.pix.height = static_cast<std::uint32_t>(requested_.height);
+  format.fmt.pix.pixelformat = fourcc_of(requested_.format);
+  format.fmt.pix.field = V4L2_FIELD_NONE;
+  if (xioctl(VIDIOC_S_FMT, &format) < 0) fail("VIDIOC_S_FMT");
+  if (format.fmt.pix.pixelformat != fourcc_of(requested_.format)) {
+    errno = EINVAL;
+    fail("asked for " + to_string(requested_.format) + ", the driver offers " +
+         fourcc_text(format.fmt.pix.pixelformat));
+  }
+  // Drivers adjust size, line length and image size: what they return is what they deliver.
+  granted_ = requested_;
+  granted_.width = static_cast<int>(format.fmt.pix.width);
+  granted_.height = static_cast<int>(format.fmt.pix.height);
+  bytes_per_line_ = format.fmt.pix.bytesperline;
+  image_size_ = format.fmt.pix.sizeimage;
+  v4l2_streamparm rate{};
+  rate.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  rate.parm.capture.timeperframe = {1, static_cast<std::uint32_t>(requested_.fps)};
+  // A device without a settable rate keeps its own; that is not an error.
+  if (xioctl(VIDIOC_S_PARM, &rate) == 0 && rate.parm.capture.timeperframe.numerator > 0) {
+    granted_.fps = static_cast<int>(rate.parm.capture.timeperframe.denominator /
+                                    rate.parm.capture.timeperframe.numerator);
+  }
+  v4l2_requestbuffers request{};
+  request.count = static_cast<std::uint32_t>(std::min(requested_.buffers, max_buffers));
+  request.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  request.memory = V4L2_MEMORY_MMAP;
+  if (xioctl(VIDIOC_REQBUFS, &request) < 0) fail("VIDIOC_REQBUFS");
+  if (request.count < 2) {
+    errno = ENOMEM;
+    fail("the driver granted " + std::to_string(request.count) + " buffers, 2 are needed");
+  }
+  buffer_count_ = static_cast<int>(std::min<std::uint32_t>(request.count, max_buffers));
+  granted_.buffers = buffer_count_;
+}
+
+void V4l2Camera::map_buffers() {
+  for (int i = 0; i < buffer_count_; ++i) {
+    v4l2_buffer buffer{};
+    buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    buffer.memory = V4L2_MEMORY_MMAP;
+    buffer.index = static_cast<std::uint32_t>(i);
+    if (xioctl(VIDIOC_QUERYBUF, &buffer) < 0) {
+      throw std::runtime_error(requested_.device + ": VIDIOC_QUERYBUF: " + std::strerror(errno));
+    }
+    void* address = io_.mmap(buffer.length, fd_, static_cast<off_t>(buffer.m.offset));
+    if (address == MAP_FAILED) {
+      throw std::runtime_error(requested_.device + ": mmap: " + std::strerror(errno));
+    }
+    mappings_[static_cast<std::size_t>(i)] = {address, buffer.length};
+  }
+}
+
+void V4l2Camera::queue_all() {
+  for (int i = 0; i < buffer_count_; ++i) {
+    v4l2_buffer buffer{};
+    buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    buffer.memory = V4L2_MEMORY_MMAP;
+    buffer.index = static_cast<std::uint32_t>(i);
+    if (xioctl(VIDIOC_QBUF, &buffer) < 0) {
+      throw std::runtime_error(requested_.device + ": VIDIOC_QBUF: " + std::strerror(errno));
+    }
+  }
+}
+
+void V4l2Camera::start() {
+  queue_all();
+  int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  if (xioctl(VIDIOC_STREAMON, &type) < 0) {
+    throw std::runtime_error(requested_.device + ": VIDIOC_STREAMON: " + std::strerror(errno));
+  }
+  streaming_ = true;
+  first_frame_ = true;
+}
+
+NextStatus V4l2Camera::next(std::int64_t deadline_ns, CameraFrame& frame) {
+  if (lost_ && !try_reopen(monotonic_ns())) return NextStatus::lost;
+  while (true) {
+    const std::int64_t now = monotonic_ns();
+    if (now >= deadline_ns) {
+      ++counters_.timed_out;
+      return NextStatus::timeout;
+    }
+    const int ready = io_.poll(fd_, static_cast<int>((deadline_ns - now + 999'999) / 1'000'000));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready < 0) return lose_device(now);
+    if (ready == 0) {
+      ++counters_.timed_out;
+      return NextStatus::timeout;
+    }
+    v4l2_buffer buffer{};
+    buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    buffer.memory = V4L2_MEMORY_MMAP;
+    if (xioctl(VIDIOC_DQBUF, &buffer) < 0) {
+      if (errno == EAGAIN) continue;  // woken without a finished buffer: normal
+      if (errno == EIO) {
+        ++counters_.errored;
+        continue;
+      }
+      return lose_device(now);
+    }
+    // A bad frame still used up its sequence number: account first, so it is not counted twice.
+    account(buffer.sequence);
+    const bool broken = (buffer.flags & V4L2_BUF_FLAG_ERROR) != 0;
+    const bool short_frame = !is_compressed(granted_.format) && buffer.bytesused < image_size_;
+    if (broken || short_frame || buffer.index >= static_cast<std::uint32_t>(buffer_count_)) {
+      ++counters_.dropped;
+      xioctl(VIDIOC_QBUF, &buffer);
+      continue;
+    }
+    const bool monotonic =
+        (buffer.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+    if (!monotonic) stamped_at_dequeue_ = true;
+    frame.timestamp_ns = monotonic
+                             ? static_cast<std::int64_t>(buffer.timestamp.tv_sec) * 1'000'000'000 +
+                                   static_cast<std::int64_t>(buffer.timestamp.tv_usec) * 1000
+                             : monotonic_ns();
+    frame.sequence = sequence_unreliable_ ? local_sequence_ : buffer.sequence - first_sequence_;
+    frame.data = static_cast<const std::uint8_t*>(mappings_[buffer.index].address);
+    frame.bytes = buffer.bytesused;
+    frame.width = granted_.width;
+    frame.height = granted_.height;
+    frame.stride = bytes_per_line_;
+    frame.format = granted_.format;
+    frame.slot = static_cast<int>(buffer.index);
+    ++counters_.delivered;
+    return NextStatus::frame;
+  }
+}
+
+// Sequence numbers count from the stream's first frame; a jump is frames the driver dropped.
+// Some drivers leave sequence at 0: then frames are numbered here and drops cannot be seen.
+void V4l2Camera::account(std::uint32_t sequence) {
+  if (first_frame_) {
+    first_frame_ = false;
+    first_sequence_ = last_sequence_ = sequence;
+    local_sequence_ = 0;
+    return;
+  }
+  ++local_sequence_;
+  // A working driver never repeats a sequence number.
+  if (sequence == last_sequence_) {
+    sequence_unreliable_ = true;
+    return;
+  }
+  if (sequence > last_sequence_ && !sequence_unreliable_) {
+    counters_.dropped += sequence - last_sequence_ - 1;
+  }
+  last_sequence_ = sequence;
+}
+
+void V4l2Camera::release(const CameraFrame& frame) {
+  if (lost_ || frame.slot < 0) return;
+  v4l2_buffer buffer{};
+  buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  buffer.memory = V4L2_MEMORY_MMAP;
+  buffer.index = static_cast<std::uint32_t>(frame.slot);
+  if (xioctl(VIDIOC_QBUF, &buffer) < 0) lose_device(monotonic_ns());
+}
+
+NextStatus V4l2Camera::lose_device(std::int64_t now_ns) {
+  ++counters_.errored;
+  close_device();
+  lost_ = true;
+  backoff_ns_ = first_backoff_ns;
+  retry_at_ns_ = now_ns + backoff_ns_;
+  return NextStatus::lost;
+}
+
+// One attempt per call once the back-off has passed, so a missing device never blocks the loop.
+bool V4l2Camera::try_reopen(std::int64_t now_ns) {
+  if (now_ns < retry_at_ns_) return false;
+  try {
+    open_and_negotiate();
+    map_buffers();
+    start();
+  } catch (const std::runtime_error&) {
+    close_device();
+    backoff_ns_ = std::min(2 * backoff_ns_, last_backoff_ns);
+    retry_at_ns_ = now_ns + backoff_ns_;
+    return false;
+  }
+  lost_ = false;
+  ++counters_.reopened;
+  return true;
+}
+
+void V4l2Camera::close_device() {
+  if (fd_ < 0) return;
+  if (streaming_) {
+    int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    xioctl(VIDIOC_STREAMOFF, &type);
+    streaming_ = false;
+  }
+  for (Mapping& mapping : mappings_) {
+    if (mapping.address != nullptr) io_.munmap(mapping.address, mapping.length);
+    mapping = {};
+  }
+  v4l2_requestbuffers none{};
+  none.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  none.memory = V4L2_MEMORY_MMAP;
+  xioctl(VIDIOC_REQBUFS, &none);
+  io_.close(fd_);
+  fd_ = -1;
+}
+
+void V4l2Camera::stop() { close_device(); }
+
+}  // namespace rgbt::drivers

@@ -1,0 +1,259 @@
+// The real V4L2 backend against the fake device: negotiation, streaming, each misbehaviour, and
+// recovery; plus a real /dev/video* when there is one.
+#include "drivers/camera/v4l2_camera.h"
+
+#include <gtest/gtest.h>
+#include <linux/videodev2.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+#include "drivers/camera/fake_v4l2_io.h"
+
+namespace rgbt::drivers {
+namespace {
+
+constexpr const char* device = "/dev/video-fake";
+
+std::int64_t in_ms(int ms) {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec + ms * 1'000'000LL;
+}
+
+CameraConfig config(int width = 640, int height = 480, PixelFormat format = PixelFormat::yuyv) {
+  CameraConfig c;
+  c.device = device;
+  c.width = width;
+  c.height = height;
+  c.format = format;
+  return c;
+}
+
+std::uint32_t number_of(const CameraFrame& frame) {
+  std::uint32_t number = 0;
+  std::memcpy(&number, frame.data, sizeof number);
+  return number;
+}
+
+// Grabs `count` frames, releasing each; returns the fake's frame numbers delivered.
+std::vector<std::uint32_t> grab(V4l2Camera& camera, int count) {
+  std::vector<std::uint32_t> numbers;
+  CameraFrame frame;
+  for (int attempts = 0; static_cast<int>(numbers.size()) < count && attempts < 10 * count;
+       ++attempts) {
+    if (camera.next(in_ms(50), frame) != NextStatus::frame) continue;
+    numbers.push_back(number_of(frame));
+    camera.release(frame);
+  }
+  return numbers;
+}
+
+TEST(V4l2Camera, ReadsBackWhatTheDriverAdjusted) {
+  FakeV4l2Faults faults;
+  faults.width_multiple = 16;
+  faults.line_padding = 64;
+  faults.max_buffers = 3;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  CameraConfig asked = config(650, 480);
+  asked.buffers = 6;
+  camera.configure(asked);
+  EXPECT_EQ(camera.granted().width, 640);
+  EXPECT_EQ(camera.bytes_per_line(), 640u * 2 + 64);
+  EXPECT_EQ(camera.image_size(), (640u * 2 + 64) * 480);
+  EXPECT_EQ(camera.granted().buffers, 3);
+  camera.start();
+  CameraFrame frame;
+  ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
+  EXPECT_EQ(frame.stride, 640u * 2 + 64);
+}
+
+TEST(V4l2Camera, RefusesADriverThatGrantsOneBuffer) {
+  FakeV4l2Faults faults;
+  faults.max_buffers = 1;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  try {
+    camera.configure(config());
+    FAIL() << "one buffer was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("granted 1 buffers"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(io.open_descriptors(), 0);
+}
+
+TEST(V4l2Camera, NamesAMissingDevice) {
+  FakeV4l2Io io(device);
+  V4l2Camera camera(io);
+  CameraConfig wrong = config();
+  wrong.device = "/dev/video-absent";
+  try {
+    camera.configure(wrong);
+    FAIL();
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("/dev/video-absent: cannot open"), std::string::npos);
+  }
+}
+
+TEST(V4l2Camera, StreamsFramesInOrderWithMonotonicTimestamps) {
+  FakeV4l2Io io(device);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  CameraFrame frame;
+  std::int64_t last = 0;
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
+    EXPECT_EQ(frame.sequence, k);
+    EXPECT_EQ(number_of(frame), k + 1);
+    EXPECT_GE(frame.timestamp_ns, last);
+    last = frame.timestamp_ns;
+    camera.release(frame);
+  }
+  EXPECT_EQ(camera.counters().delivered, 10u);
+  EXPECT_EQ(camera.counters().dropped, 0u);
+  EXPECT_FALSE(camera.stamped_at_dequeue());
+  camera.stop();
+  EXPECT_EQ(io.open_descriptors(), 0);
+  EXPECT_EQ(io.mapped_buffers(), 0);
+}
+
+TEST(V4l2Camera, DropsAndCountsShortAndErrorFlaggedFrames) {
+  FakeV4l2Faults faults;
+  faults.short_frame_every = 3;
+  faults.error_flag_every = 4;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  const std::vector<std::uint32_t> numbers = grab(camera, 8);
+  // Frames 3, 4, 6, 8, 9 and 12 are bad: the good ones are 1 2 5 7 10 11 13 14.
+  EXPECT_EQ(numbers, (std::vector<std::uint32_t>{1, 2, 5, 7, 10, 11, 13, 14}));
+  EXPECT_EQ(camera.counters().dropped, 6u);
+}
+
+TEST(V4l2Camera, CountsASequenceJumpAsDrops) {
+  FakeV4l2Faults faults;
+  faults.sequence_jump_at = 5;
+  faults.sequence_jump = 3;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  CameraFrame frame;
+  std::vector<std::uint64_t> sequences;
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
+    sequences.push_back(frame.sequence);
+    camera.release(frame);
+  }
+  EXPECT_EQ(sequences, (std::vector<std::uint64_t>{0, 1, 2, 3, 7, 8}));
+  EXPECT_EQ(camera.counters().dropped, 3u);
+}
+
+TEST(V4l2Camera, DetectsADriverThatNeverSetsSequence) {
+  FakeV4l2Faults faults;
+  faults.never_set_sequence = true;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  CameraFrame frame;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
+    EXPECT_EQ(frame.sequence, k);
+    camera.release(frame);
+  }
+  EXPECT_TRUE(camera.sequence_unreliable());
+}
+
+TEST(V4l2Camera, StampsAtDequeueWhenTimestampsAreNotMonotonic) {
+  FakeV4l2Faults faults;
+  faults.realtime_timestamps = true;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  CameraFrame frame;
+  const std::int64_t before = in_ms(0);
+  ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
+  EXPECT_TRUE(camera.stamped_at_dequeue());
+  EXPECT_GE(frame.timestamp_ns, before);
+  EXPECT_LE(frame.timestamp_ns, in_ms(0));
+}
+
+TEST(V4l2Camera, ReportsPollTimeoutsAndCarriesOn) {
+  FakeV4l2Faults faults;
+  faults.poll_timeout_every = 2;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  EXPECT_EQ(grab(camera, 4), (std::vector<std::uint32_t>{1, 2, 3, 4}));
+  EXPECT_EQ(camera.counters().timed_out, 2u);
+}
+
+TEST(V4l2Camera, RetriesThroughAnEintrStorm) {
+  FakeV4l2Faults faults;
+  faults.eintr_storm = 5;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  EXPECT_EQ(grab(camera, 5).size(), 5u);
+  EXPECT_EQ(camera.counters().errored, 0u);
+}
+
+TEST(V4l2Camera, ReopensWithBackOffAfterTheDeviceIsUnplugged) {
+  FakeV4l2Faults faults;
+  faults.unplug_at = 4;
+  faults.replug_after_opens = 2;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  CameraFrame frame;
+  int lost = 0;
+  int frames = 0;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (frames < 6 && std::chrono::steady_clock::now() < give_up) {
+    const NextStatus status = camera.next(in_ms(20), frame);
+    if (status == NextStatus::lost) {
+      ++lost;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
+    if (status != NextStatus::frame) continue;
+    ++frames;
+    camera.release(frame);
+  }
+  EXPECT_EQ(frames, 6);
+  EXPECT_GT(lost, 0);
+  EXPECT_EQ(camera.counters().reopened, 1u);
+  EXPECT_GE(camera.counters().errored, 1u);
+}
+
+TEST(V4l2Camera, CapturesFromARealDeviceWhenThereIsOne) {
+  std::string found;
+  for (int n = 0; n < 8 && found.empty(); ++n) {
+    const std::string path = "/dev/video" + std::to_string(n);
+    if (std::filesystem::exists(path)) found = path;
+  }
+  if (found.empty()) GTEST_SKIP() << "no /dev/video* on this machine (load vivid to run this)";
+  LinuxV4l2Io io;
+  V4l2Camera camera(io);
+  CameraConfig c = config();
+  c.device = found;
+  camera.configure(c);
+  camera.start();
+  CameraFrame frame;
+  ASSERT_EQ(camera.next(in_ms(2000), frame), NextStatus::frame);
+  EXPECT_GT(frame.bytes, 0u);
+}
+
+}  // namespace
+}  // namespace rgbt::drivers

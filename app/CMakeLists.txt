@@ -1,5 +1,6 @@
 # The rgbt-rig executable: the composition root; its subcommands form a library the tests share.
 add_library(rgbt_app STATIC
+  camera_commands.cpp
   demo_command.cpp
   eval_command.cpp
   make_sequence_command.cpp

@@ -4,6 +4,7 @@ add_library(rgbt_drivers
   camera/fake_v4l2_io.cpp
   camera/frame_conversion.cpp
   camera/v4l2_camera.cpp
+  camera/v4l2_devices.cpp
   camera/v4l2_io.cpp
 )
 target_include_directories(rgbt_drivers PUBLIC ${PROJECT_SOURCE_DIR})

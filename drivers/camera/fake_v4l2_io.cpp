@@ -5,7 +5,9 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 
@@ -13,6 +15,19 @@ namespace rgbt::drivers {
 namespace {
 
 constexpr off_t buffer_offset_step = 1 << 16;
+
+std::int64_t monotonic_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
+
+void sleep_until(std::int64_t at_ns) {
+  const timespec at{static_cast<time_t>(at_ns / 1'000'000'000),
+                    static_cast<long>(at_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
+  }
+}
 
 bool hits(int every, int frame) { return every > 0 && frame % every == 0; }
 
@@ -28,11 +43,48 @@ std::uint32_t bytes_per_pixel(std::uint32_t fourcc) {
   }
 }
 
+constexpr std::array<std::uint32_t, 7> formats = {
+    V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_UYVY,  V4L2_PIX_FMT_MJPEG, V4L2_PIX_FMT_GREY,
+    V4L2_PIX_FMT_Y16,  V4L2_PIX_FMT_RGB24, V4L2_PIX_FMT_BGR24};
+constexpr std::array<std::array<std::uint32_t, 2>, 2> sizes = {{{640, 480}, {320, 240}}};
+constexpr std::array<std::uint32_t, 2> rates = {30, 15};
+
 bool supported(std::uint32_t fourcc) {
-  return fourcc == V4L2_PIX_FMT_YUYV || fourcc == V4L2_PIX_FMT_UYVY ||
-         fourcc == V4L2_PIX_FMT_GREY || fourcc == V4L2_PIX_FMT_Y16 ||
-         fourcc == V4L2_PIX_FMT_RGB24 || fourcc == V4L2_PIX_FMT_BGR24 ||
-         fourcc == V4L2_PIX_FMT_MJPEG;
+  return std::find(formats.begin(), formats.end(), fourcc) != formats.end();
+}
+
+int enumerate_format(void* argument) {
+  auto* format = static_cast<v4l2_fmtdesc*>(argument);
+  if (format->type != V4L2_BUF_TYPE_VIDEO_CAPTURE || format->index >= formats.size()) {
+    errno = EINVAL;
+    return -1;
+  }
+  format->pixelformat = formats[format->index];
+  std::snprintf(reinterpret_cast<char*>(format->description), sizeof format->description,
+                "fake %.4s", reinterpret_cast<const char*>(&format->pixelformat));
+  return 0;
+}
+
+int enumerate_size(void* argument) {
+  auto* size = static_cast<v4l2_frmsizeenum*>(argument);
+  if (!supported(size->pixel_format) || size->index >= sizes.size()) {
+    errno = EINVAL;
+    return -1;
+  }
+  size->type = V4L2_FRMSIZE_TYPE_DISCRETE;
+  size->discrete = {sizes[size->index][0], sizes[size->index][1]};
+  return 0;
+}
+
+int enumerate_interval(void* argument) {
+  auto* interval = static_cast<v4l2_frmivalenum*>(argument);
+  if (!supported(interval->pixel_format) || interval->index >= rates.size()) {
+    errno = EINVAL;
+    return -1;
+  }
+  interval->type = V4L2_FRMIVAL_TYPE_DISCRETE;
+  interval->discrete = {1, rates[interval->index]};
+  return 0;
 }
 
 }  // namespace
@@ -87,12 +139,20 @@ int FakeV4l2Io::ioctl(int fd, unsigned long request, void* argument) {
       capability->capabilities = capability->device_caps | V4L2_CAP_DEVICE_CAPS;
       return 0;
     }
+    case VIDIOC_ENUM_FMT:
+      return enumerate_format(argument);
+    case VIDIOC_ENUM_FRAMESIZES:
+      return enumerate_size(argument);
+    case VIDIOC_ENUM_FRAMEINTERVALS:
+      return enumerate_interval(argument);
     case VIDIOC_S_FMT:
       return set_format(argument);
     case VIDIOC_S_PARM: {
       auto* rate = static_cast<v4l2_streamparm*>(argument);
-      if (rate->parm.capture.timeperframe.denominator == 0)
-        rate->parm.capture.timeperframe = {1, 30};
+      v4l2_fract& period = rate->parm.capture.timeperframe;
+      if (period.denominator == 0 || period.numerator == 0) period = {1, 30};
+      fps_ = std::max(1u, period.denominator / period.numerator);
+      period = {1, fps_};
       return 0;
     }
     case VIDIOC_REQBUFS:
@@ -106,6 +166,7 @@ int FakeV4l2Io::ioctl(int fd, unsigned long request, void* argument) {
     case VIDIOC_STREAMON:
       if (buffers_.empty()) return fail(EINVAL);
       streaming_ = true;
+      stream_start_ns_ = monotonic_ns();
       return 0;
     case VIDIOC_STREAMOFF:
       streaming_ = false;
@@ -175,7 +236,7 @@ int FakeV4l2Io::queue(void* argument) {
 
 int FakeV4l2Io::dequeue(void* argument) {
   if (!streaming_) return fail(EINVAL);
-  if (queue_size_ == 0) return fail(EAGAIN);
+  if (queue_size_ == 0 || monotonic_ns() < ready_at_ns()) return fail(EAGAIN);
   const int frame = produced_ + 1;
   if (faults_.unplug_at > 0 && frame >= faults_.unplug_at) {
     faults_.unplug_at = 0;
@@ -228,7 +289,13 @@ int FakeV4l2Io::munmap(void*, std::size_t) {
   return 0;
 }
 
-int FakeV4l2Io::poll(int fd, int) {
+std::int64_t FakeV4l2Io::ready_at_ns() const {
+  return faults_.paced
+             ? stream_start_ns_ + static_cast<std::int64_t>(produced_) * 1'000'000'000 / fps_
+             : 0;
+}
+
+int FakeV4l2Io::poll(int fd, int timeout_ms) {
   if (fd != descriptor || !open_) return fail(EBADF);
   if (storm()) return -1;
   // A streaming device with nothing queued, or an unplugged one, reports POLLERR at once.
@@ -238,6 +305,12 @@ int FakeV4l2Io::poll(int fd, int) {
     timed_out_frame_ = frame;
     return 0;
   }
+  const std::int64_t deadline = monotonic_ns() + static_cast<std::int64_t>(timeout_ms) * 1'000'000;
+  if (ready_at_ns() > deadline) {
+    sleep_until(deadline);
+    return 0;
+  }
+  sleep_until(ready_at_ns());
   return 1;
 }
 

@@ -13,6 +13,7 @@ namespace rgbt::drivers {
 
 // Each fault names the frames (1-based count of frames the device has produced) it hits.
 struct FakeV4l2Faults {
+  bool paced = false;             // frames become ready at the negotiated rate, as a sensor's do
   int max_width = 1920;           // S_FMT clamps larger sizes…
   int width_multiple = 1;         // …and rounds width down to a multiple of this
   int line_padding = 0;           // bytes the driver adds to every line
@@ -56,6 +57,7 @@ class FakeV4l2Io final : public V4l2Io {
   int queue(void* argument);
   int dequeue(void* argument);
   void fill(std::uint32_t index);
+  std::int64_t ready_at_ns() const;
 
   std::string path_;
   FakeV4l2Faults faults_;
@@ -79,8 +81,8 @@ class FakeV4l2Io final : public V4l2Io {
   int mapped_ = 0;
   int produced_ = 0;
   std::uint32_t sequence_ = 0;
-  std::uint32_t last_flags_ = 0;
-  std::uint32_t last_bytes_ = 0;
+  std::uint32_t fps_ = 30;
+  std::int64_t stream_start_ns_ = 0;
 };
 
 }  // namespace rgbt::drivers

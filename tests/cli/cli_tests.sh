@@ -87,6 +87,19 @@ case "$case_name" in
     expect_in '"accuracy":' "$work/s.json"
     expect_in '"eao":' "$work/s.json"
     ;;
+  cameras-none)
+    ls /dev/video* >/dev/null 2>&1 && { echo "SKIPPED: this machine has /dev/video* devices"; exit 77; }
+    "$rig" cameras 2>"$work/err.txt" && fail "cameras succeeded with no device"
+    expect_in "no V4L2 capture device on this machine" "$work/err.txt"
+    "$rig" camera-test --device /dev/video-absent --seconds 1 2>"$work/err.txt" && fail "accepted"
+    expect_in "/dev/video-absent: cannot open" "$work/err.txt"
+    ;;
+  camera-test-fake)
+    "$rig" camera-test --device fake --seconds 1 --fps 30 >"$work/out.txt" || fail "exited $?"
+    expect_in "fake: 640x480 YUYV @ 30 fps" "$work/out.txt"
+    expect_in "dropped 0" "$work/out.txt"
+    expect_in "interval mean 33.3" "$work/out.txt"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

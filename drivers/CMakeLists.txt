@@ -4,6 +4,7 @@ add_library(rgbt_drivers
   camera/fake_v4l2_io.cpp
   camera/frame_conversion.cpp
   camera/frame_pairing.cpp
+  camera/image_folder_camera.cpp
   camera/v4l2_camera.cpp
   camera/v4l2_devices.cpp
   camera/v4l2_io.cpp

@@ -16,6 +16,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/box_file_test.cpp
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp
+  unit/image_folder_camera_test.cpp
   unit/metrics_test.cpp
   unit/reference_scores_test.cpp
   unit/reset_metrics_test.cpp

@@ -32,7 +32,7 @@ rgbt_test_program(rgbt_allocation_test GTest::gtest_main unit/allocation_test.cp
 gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
 
 rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main
-  bench/eval_bench.cpp bench/tracker_bench.cpp)
+  bench/camera_bench.cpp bench/eval_bench.cpp bench/tracker_bench.cpp)
 
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
                  track-sequence track-unknown-tracker track-dataset-shards-and-resume

@@ -2,6 +2,7 @@
 #include "drivers/camera/frame_conversion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
@@ -11,16 +12,6 @@ namespace rgbt::drivers {
 namespace {
 
 std::uint8_t clamp_byte(int value) { return static_cast<std::uint8_t>(std::clamp(value, 0, 255)); }
-
-// BT.601 studio range, in 8.8 fixed point.
-void yuv_to_bgr(int y, int u, int v, std::uint8_t* out) {
-  const int c = 298 * (y - 16);
-  const int d = u - 128;
-  const int e = v - 128;
-  out[0] = clamp_byte((c + 516 * d + 128) >> 8);
-  out[1] = clamp_byte((c - 100 * d - 208 * e + 128) >> 8);
-  out[2] = clamp_byte((c + 409 * e + 128) >> 8);
-}
 
 void check_fits(const CameraFrame& frame, const cv::Mat& out, int type) {
   if (out.rows != frame.height || out.cols != frame.width || out.type() != type) {
@@ -36,13 +27,29 @@ void check_fits(const CameraFrame& frame, const cv::Mat& out, int type) {
   }
 }
 
+// BT.601 studio range in 8.8 fixed point, in plain integer arithmetic the compiler vectorises.
+// (cv::cvtColor is faster still, but its parallel loop allocates on every call.)
 void packed_yuv(const CameraFrame& frame, cv::Mat& bgr, int y0, int u, int y1, int v) {
+  const int pairs = frame.width / 2;
   for (int row = 0; row < frame.height; ++row) {
     const std::uint8_t* in = frame.data + static_cast<std::size_t>(row) * frame.stride;
     std::uint8_t* out = bgr.ptr<std::uint8_t>(row);
-    for (int x = 0; x + 1 < frame.width; x += 2, in += 4, out += 6) {
-      yuv_to_bgr(in[y0], in[u], in[v], out);
-      yuv_to_bgr(in[y1], in[u], in[v], out + 3);
+    for (int p = 0; p < pairs; ++p) {
+      const std::uint8_t* q = in + 4 * p;
+      const int d = q[u] - 128;
+      const int e = q[v] - 128;
+      const int blue = 516 * d + 128;
+      const int green = -100 * d - 208 * e + 128;
+      const int red = 409 * e + 128;
+      const int first = 298 * (q[y0] - 16);
+      const int second = 298 * (q[y1] - 16);
+      std::uint8_t* o = out + 6 * p;
+      o[0] = static_cast<std::uint8_t>(std::min(255, std::max(0, (first + blue) >> 8)));
+      o[1] = static_cast<std::uint8_t>(std::min(255, std::max(0, (first + green) >> 8)));
+      o[2] = static_cast<std::uint8_t>(std::min(255, std::max(0, (first + red) >> 8)));
+      o[3] = static_cast<std::uint8_t>(std::min(255, std::max(0, (second + blue) >> 8)));
+      o[4] = static_cast<std::uint8_t>(std::min(255, std::max(0, (second + green) >> 8)));
+      o[5] = static_cast<std::uint8_t>(std::min(255, std::max(0, (second + red) >> 8)));
     }
   }
 }
@@ -105,13 +112,15 @@ ThermalConverter::ThermalConverter(ThermalMapping mapping) : mapping_(mapping) {
 
 // The percentiles of this frame's counts, blended into the running range.
 void ThermalConverter::follow_range(const CameraFrame& frame) {
+  // Every other pixel of every other row: the percentiles of a quarter sample are as good.
   histogram_.fill(0);
-  for (int row = 0; row < frame.height; ++row) {
+  double total = 0.0;
+  for (int row = 0; row < frame.height; row += 2) {
     const auto* in = reinterpret_cast<const std::uint16_t*>(
         frame.data + static_cast<std::size_t>(row) * frame.stride);
-    for (int x = 0; x < frame.width; ++x) ++histogram_[in[x] >> 4];
+    for (int x = 0; x < frame.width; x += 2) ++histogram_[in[x] >> 4];
+    total += (frame.width + 1) / 2;
   }
-  const double total = static_cast<double>(frame.width) * frame.height;
   double seen = 0.0;
   double low = 0.0;
   double high = 65535.0;
@@ -147,15 +156,21 @@ void ThermalConverter::convert(const CameraFrame& frame, cv::Mat& grey) {
     throw std::runtime_error("thermal frames must be Y16 or GREY, got " + to_string(frame.format));
   }
   if (mapping_.mode == ThermalMapping::Mode::automatic) follow_range(frame);
-  const double span = std::max(1.0, high_ - low_);
-  const double scale = 255.0 / span;
+  // One table entry per count, rebuilt each frame over the mapped range, then a lookup a pixel.
+  const double scale = 255.0 / std::max(1.0, high_ - low_);
+  const auto first = static_cast<std::ptrdiff_t>(std::clamp(std::ceil(low_), 0.0, 65535.0));
+  const auto last = static_cast<std::ptrdiff_t>(std::clamp(std::floor(high_), 0.0, 65535.0));
+  std::fill(lookup_.begin(), lookup_.begin() + first, std::uint8_t{0});
+  std::fill(lookup_.begin() + last, lookup_.end(), std::uint8_t{255});
+  for (std::ptrdiff_t count = first; count < last; ++count) {
+    lookup_[static_cast<std::size_t>(count)] =
+        clamp_byte(static_cast<int>((static_cast<double>(count) - low_) * scale + 0.5));
+  }
   for (int row = 0; row < frame.height; ++row) {
     const auto* in = reinterpret_cast<const std::uint16_t*>(
         frame.data + static_cast<std::size_t>(row) * frame.stride);
     std::uint8_t* out = grey.ptr<std::uint8_t>(row);
-    for (int x = 0; x < frame.width; ++x) {
-      out[x] = clamp_byte(static_cast<int>((in[x] - low_) * scale + 0.5));
-    }
+    for (int x = 0; x < frame.width; ++x) out[x] = lookup_[in[x]];
   }
 }
 

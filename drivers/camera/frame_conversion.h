@@ -38,6 +38,7 @@ class ThermalConverter {
 
   ThermalMapping mapping_;
   std::array<std::uint32_t, histogram_bins> histogram_{};
+  std::array<std::uint8_t, 65536> lookup_{};
   bool started_ = false;
   double low_ = 0.0;
   double high_ = 65535.0;

@@ -1,7 +1,6 @@
 // `rgbt-rig cameras` lists V4L2 capture devices; `rgbt-rig camera-test` measures one's stream.
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -12,6 +11,7 @@
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/v4l2_camera.h"
 #include "drivers/camera/v4l2_devices.h"
+#include "rt/monotonic_clock.h"
 
 namespace rgbt::app {
 namespace {
@@ -22,12 +22,6 @@ using drivers::PixelFormat;
 constexpr const char* fake_device = "fake";
 constexpr int histogram_bucket_ms = 2;
 constexpr int histogram_buckets = 50;
-
-std::int64_t monotonic_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 std::unique_ptr<drivers::V4l2Io> io_for(const std::string& device) {
   if (device != fake_device) return std::make_unique<drivers::LinuxV4l2Io>();
@@ -123,20 +117,20 @@ void test_camera(CameraTestOptions options) {
   std::vector<double> intervals_ms;
   intervals_ms.reserve(static_cast<std::size_t>(options.seconds * 1000.0) + 16);
   camera.start();
-  const std::int64_t start = monotonic_ns();
+  const std::int64_t start = rt::monotonic_ns();
   const std::int64_t end = start + static_cast<std::int64_t>(options.seconds * 1e9);
   std::int64_t last = 0;
   drivers::CameraFrame frame;
-  while (monotonic_ns() < end) {
+  while (rt::monotonic_ns() < end) {
     const drivers::NextStatus status =
-        camera.next(std::min(end, monotonic_ns() + 1'000'000'000), frame);
+        camera.next(std::min(end, rt::monotonic_ns() + 1'000'000'000), frame);
     if (status != drivers::NextStatus::frame) continue;
     if (last != 0) intervals_ms.push_back(static_cast<double>(frame.timestamp_ns - last) / 1e6);
     last = frame.timestamp_ns;
     camera.release(frame);
   }
   camera.stop();
-  print_report(camera, intervals_ms, static_cast<double>(monotonic_ns() - start) / 1e9);
+  print_report(camera, intervals_ms, static_cast<double>(rt::monotonic_ns() - start) / 1e9);
 }
 
 }  // namespace

@@ -10,5 +10,5 @@ add_library(rgbt_drivers
   camera/v4l2_io.cpp
 )
 target_include_directories(rgbt_drivers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_drivers PUBLIC opencv_core PRIVATE opencv_imgcodecs)
+target_link_libraries(rgbt_drivers PUBLIC opencv_core rgbt_rt PRIVATE opencv_imgcodecs)
 rgbt_target_defaults(rgbt_drivers)

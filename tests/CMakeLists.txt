@@ -49,6 +49,7 @@ if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.h
        ${PROJECT_SOURCE_DIR}/drivers/*.cpp ${PROJECT_SOURCE_DIR}/drivers/*.h
+       ${PROJECT_SOURCE_DIR}/rt/*.h
        ${PROJECT_SOURCE_DIR}/tracker/*.cpp ${PROJECT_SOURCE_DIR}/tracker/*.h
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})

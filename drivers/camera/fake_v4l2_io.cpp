@@ -11,23 +11,12 @@
 #include <cstring>
 #include <ctime>
 
+#include "rt/monotonic_clock.h"
+
 namespace rgbt::drivers {
 namespace {
 
 constexpr off_t buffer_offset_step = 1 << 16;
-
-std::int64_t monotonic_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
-
-void sleep_until(std::int64_t at_ns) {
-  const timespec at{static_cast<time_t>(at_ns / 1'000'000'000),
-                    static_cast<long>(at_ns % 1'000'000'000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
-  }
-}
 
 bool hits(int every, int frame) { return every > 0 && frame % every == 0; }
 
@@ -166,7 +155,7 @@ int FakeV4l2Io::ioctl(int fd, unsigned long request, void* argument) {
     case VIDIOC_STREAMON:
       if (buffers_.empty()) return fail(EINVAL);
       streaming_ = true;
-      stream_start_ns_ = monotonic_ns();
+      stream_start_ns_ = rt::monotonic_ns();
       return 0;
     case VIDIOC_STREAMOFF:
       streaming_ = false;
@@ -236,7 +225,7 @@ int FakeV4l2Io::queue(void* argument) {
 
 int FakeV4l2Io::dequeue(void* argument) {
   if (!streaming_) return fail(EINVAL);
-  if (queue_size_ == 0 || monotonic_ns() < ready_at_ns()) return fail(EAGAIN);
+  if (queue_size_ == 0 || rt::monotonic_ns() < ready_at_ns()) return fail(EAGAIN);
   const int frame = produced_ + 1;
   if (faults_.unplug_at > 0 && frame >= faults_.unplug_at) {
     faults_.unplug_at = 0;
@@ -305,12 +294,13 @@ int FakeV4l2Io::poll(int fd, int timeout_ms) {
     timed_out_frame_ = frame;
     return 0;
   }
-  const std::int64_t deadline = monotonic_ns() + static_cast<std::int64_t>(timeout_ms) * 1'000'000;
+  const std::int64_t deadline =
+      rt::monotonic_ns() + static_cast<std::int64_t>(timeout_ms) * 1'000'000;
   if (ready_at_ns() > deadline) {
-    sleep_until(deadline);
+    rt::sleep_until_ns(deadline);
     return 0;
   }
-  sleep_until(ready_at_ns());
+  rt::sleep_until_ns(ready_at_ns());
   return 1;
 }
 

@@ -3,27 +3,15 @@
 
 #include <algorithm>
 #include <cstring>
-#include <ctime>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "rt/monotonic_clock.h"
+
 namespace rgbt::drivers {
 namespace fs = std::filesystem;
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
-
-void sleep_until(std::int64_t at_ns) {
-  const timespec at{static_cast<time_t>(at_ns / 1'000'000'000),
-                    static_cast<long>(at_ns % 1'000'000'000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
-  }
-}
 
 std::vector<fs::path> images_in(const fs::path& folder) {
   if (!fs::is_directory(folder))
@@ -93,7 +81,7 @@ void ImageFolderCamera::configure(const CameraConfig& config) {
 void ImageFolderCamera::start() {
   streaming_ = true;
   position_ = 0;
-  start_ns_ = monotonic_ns();
+  start_ns_ = rt::monotonic_ns();
 }
 
 NextStatus ImageFolderCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
@@ -103,13 +91,13 @@ NextStatus ImageFolderCamera::next(std::int64_t deadline_ns, CameraFrame& frame)
     const std::int64_t due = options_.fps > 0
                                  ? start_ns_ + static_cast<std::int64_t>(
                                                    static_cast<double>(number) * 1e9 / options_.fps)
-                                 : monotonic_ns();
+                                 : rt::monotonic_ns();
     if (due > deadline_ns) {
-      sleep_until(deadline_ns);
+      rt::sleep_until_ns(deadline_ns);
       ++counters_.timed_out;
       return NextStatus::timeout;
     }
-    sleep_until(due);
+    rt::sleep_until_ns(due);
     ++position_;
     if (options_.drop_every > 0 &&
         (number + 1) % static_cast<std::uint64_t>(options_.drop_every) == 0) {

@@ -7,21 +7,16 @@
 
 #include <cerrno>
 #include <cstring>
-#include <ctime>
 #include <stdexcept>
 #include <string>
+
+#include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
 namespace {
 
 constexpr std::int64_t first_backoff_ns = 10'000'000;    // 10 ms, doubling…
 constexpr std::int64_t last_backoff_ns = 1'000'000'000;  // …up to 1 s
-
-std::int64_t monotonic_ns() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 std::string fourcc_text(std::uint32_t fourcc) {
   std::string text(4, ' ');
@@ -172,9 +167,9 @@ void V4l2Camera::start() {
 }
 
 NextStatus V4l2Camera::next(std::int64_t deadline_ns, CameraFrame& frame) {
-  if (lost_ && !try_reopen(monotonic_ns())) return NextStatus::lost;
+  if (lost_ && !try_reopen(rt::monotonic_ns())) return NextStatus::lost;
   while (true) {
-    const std::int64_t now = monotonic_ns();
+    const std::int64_t now = rt::monotonic_ns();
     if (now >= deadline_ns) {
       ++counters_.timed_out;
       return NextStatus::timeout;
@@ -212,7 +207,7 @@ NextStatus V4l2Camera::next(std::int64_t deadline_ns, CameraFrame& frame) {
     frame.timestamp_ns = monotonic
                              ? static_cast<std::int64_t>(buffer.timestamp.tv_sec) * 1'000'000'000 +
                                    static_cast<std::int64_t>(buffer.timestamp.tv_usec) * 1000
-                             : monotonic_ns();
+                             : rt::monotonic_ns();
     frame.sequence = sequence_unreliable_ ? local_sequence_ : buffer.sequence - first_sequence_;
     frame.data = static_cast<const std::uint8_t*>(mappings_[buffer.index].address);
     frame.bytes = buffer.bytesused;
@@ -253,7 +248,7 @@ void V4l2Camera::release(const CameraFrame& frame) {
   buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   buffer.memory = V4L2_MEMORY_MMAP;
   buffer.index = static_cast<std::uint32_t>(frame.slot);
-  if (xioctl(VIDIOC_QBUF, &buffer) < 0) lose_device(monotonic_ns());
+  if (xioctl(VIDIOC_QBUF, &buffer) < 0) lose_device(rt::monotonic_ns());
 }
 
 NextStatus V4l2Camera::lose_device(std::int64_t now_ns) {

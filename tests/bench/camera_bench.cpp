@@ -2,21 +2,16 @@
 // pairing, YUYV → BGR and Y16 → 8-bit thermal.
 #include <benchmark/benchmark.h>
 
-#include <ctime>
-
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/frame_pairing.h"
 #include "drivers/camera/v4l2_camera.h"
+#include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
 namespace {
 
-std::int64_t soon() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec + 100'000'000;
-}
+std::int64_t soon() { return rt::monotonic_ns() + 100'000'000; }
 
 CameraConfig camera_config(const char* device, PixelFormat format) {
   CameraConfig config;

@@ -10,6 +10,7 @@
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/v4l2_camera.h"
+#include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
 #include "tracker/eval/dataset.h"
 #include "tracker/eval/sequence_images.h"
@@ -138,11 +139,7 @@ TEST(SgtAllocations, NoneInUpdateOnTnoRgbt) {
 namespace rgbt::drivers {
 namespace {
 
-std::int64_t soon() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec + 100'000'000;
-}
+std::int64_t soon() { return rt::monotonic_ns() + 100'000'000; }
 
 // Grabs, converts and releases 100 frames after start(), counting allocations.
 long allocations_while_streaming(PixelFormat format) {

@@ -9,18 +9,14 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "drivers/camera/frame_pairing.h"
+#include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
 #include "tracker/eval/synthetic_sequence.h"
 
 namespace rgbt::drivers {
 namespace {
 
-std::int64_t in_ms(double ms) {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec +
-         static_cast<std::int64_t>(ms * 1e6);
-}
+std::int64_t in_ms(double ms) { return rt::monotonic_ns() + static_cast<std::int64_t>(ms * 1e6); }
 
 std::filesystem::path sequence(int frames = 12) {
   const std::filesystem::path folder = test::scratch_folder() / "seq";

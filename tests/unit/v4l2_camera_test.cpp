@@ -11,17 +11,14 @@
 #include <thread>
 
 #include "drivers/camera/fake_v4l2_io.h"
+#include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
 namespace {
 
 constexpr const char* device = "/dev/video-fake";
 
-std::int64_t in_ms(int ms) {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec + ms * 1'000'000LL;
-}
+std::int64_t in_ms(int ms) { return rt::monotonic_ns() + static_cast<std::int64_t>(ms * 1e6); }
 
 CameraConfig config(int width = 640, int height = 480, PixelFormat format = PixelFormat::yuyv) {
   CameraConfig c;

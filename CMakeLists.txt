@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RGBT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(RGBT_BUILD_TESTS "Build the unit tests and benchmarks" ON)
+option(RGBT_COUNT_ALLOCATIONS "Build the test that replaces the allocator to count allocations" ON)
 
 include(cmake/rgbt_target.cmake)
 

@@ -27,9 +27,12 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
 )
 gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 
-# Its own process: it replaces the global allocator to count every allocation.
-rgbt_test_program(rgbt_allocation_test GTest::gtest_main unit/allocation_test.cpp unit/test_data.cpp)
-gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
+# Its own process: it replaces the global allocator to count every allocation. Sanitizers
+# bring allocators of their own, so the asan preset leaves it out (RGBT_COUNT_ALLOCATIONS=OFF).
+if(RGBT_COUNT_ALLOCATIONS)
+  rgbt_test_program(rgbt_allocation_test GTest::gtest_main unit/allocation_test.cpp unit/test_data.cpp)
+  gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
+endif()
 
 rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main
   bench/camera_bench.cpp bench/eval_bench.cpp bench/tracker_bench.cpp)

@@ -18,11 +18,12 @@ namespace {
 constexpr std::int64_t first_backoff_ns = 10'000'000;    // 10 ms, doubling…
 constexpr std::int64_t last_backoff_ns = 1'000'000'000;  // …up to 1 s
 
-std::string fourcc_text(std::uint32_t fourcc) {
-  std::string text(4, ' ');
-  for (int i = 0; i < 4; ++i)
-    text[static_cast<std::size_t>(i)] = static_cast<char>((fourcc >> (8 * i)) & 0xff);
-  return text;
+v4l2_buffer mmap_buffer(int index = 0) {
+  v4l2_buffer buffer{};
+  buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  buffer.memory = V4L2_MEMORY_MMAP;
+  buffer.index = static_cast<std::uint32_t>(index);
+  return buffer;
 }
 
 bool is_compressed(PixelFormat format) { return format == PixelFormat::mjpeg; }
@@ -56,11 +57,7 @@ V4l2Camera::V4l2Camera(V4l2Io& io) : io_(io) {}
 V4l2Camera::~V4l2Camera() { close_device(); }
 
 int V4l2Camera::xioctl(unsigned long request, void* argument) {
-  int result = 0;
-  do {
-    result = io_.ioctl(fd_, request, argument);
-  } while (result < 0 && errno == EINTR);
-  return result;
+  return ioctl_retrying(io_, fd_, request, argument);
 }
 
 void V4l2Camera::configure(const CameraConfig& config) {
@@ -129,10 +126,7 @@ void V4l2Camera::open_and_negotiate() {
 
 void V4l2Camera::map_buffers() {
   for (int i = 0; i < buffer_count_; ++i) {
-    v4l2_buffer buffer{};
-    buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    buffer.memory = V4L2_MEMORY_MMAP;
-    buffer.index = static_cast<std::uint32_t>(i);
+    v4l2_buffer buffer = mmap_buffer(i);
     if (xioctl(VIDIOC_QUERYBUF, &buffer) < 0) {
       throw std::runtime_error(requested_.device + ": VIDIOC_QUERYBUF: " + std::strerror(errno));
     }
@@ -146,10 +140,7 @@ void V4l2Camera::map_buffers() {
 
 void V4l2Camera::queue_all() {
   for (int i = 0; i < buffer_count_; ++i) {
-    v4l2_buffer buffer{};
-    buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    buffer.memory = V4L2_MEMORY_MMAP;
-    buffer.index = static_cast<std::uint32_t>(i);
+    v4l2_buffer buffer = mmap_buffer(i);
     if (xioctl(VIDIOC_QBUF, &buffer) < 0) {
       throw std::runtime_error(requested_.device + ": VIDIOC_QBUF: " + std::strerror(errno));
     }
@@ -181,9 +172,7 @@ NextStatus V4l2Camera::next(std::int64_t deadline_ns, CameraFrame& frame) {
       ++counters_.timed_out;
       return NextStatus::timeout;
     }
-    v4l2_buffer buffer{};
-    buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    buffer.memory = V4L2_MEMORY_MMAP;
+    v4l2_buffer buffer = mmap_buffer();
     if (xioctl(VIDIOC_DQBUF, &buffer) < 0) {
       if (errno == EAGAIN) continue;  // woken without a finished buffer: normal
       if (errno == EIO) {
@@ -244,10 +233,7 @@ void V4l2Camera::account(std::uint32_t sequence) {
 
 void V4l2Camera::release(const CameraFrame& frame) {
   if (lost_ || frame.slot < 0) return;
-  v4l2_buffer buffer{};
-  buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  buffer.memory = V4L2_MEMORY_MMAP;
-  buffer.index = static_cast<std::uint32_t>(frame.slot);
+  v4l2_buffer buffer = mmap_buffer(frame.slot);
   if (xioctl(VIDIOC_QBUF, &buffer) < 0) lose_device(rt::monotonic_ns());
 }
 

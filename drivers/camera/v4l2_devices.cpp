@@ -12,14 +12,6 @@
 namespace rgbt::drivers {
 namespace {
 
-int xioctl(V4l2Io& io, int fd, unsigned long request, void* argument) {
-  int result = 0;
-  do {
-    result = io.ioctl(fd, request, argument);
-  } while (result < 0 && errno == EINTR);
-  return result;
-}
-
 std::string text(const std::uint8_t* bytes, std::size_t size) {
   const auto* begin = reinterpret_cast<const char*>(bytes);
   return std::string(begin, strnlen(begin, size));
@@ -32,7 +24,7 @@ std::vector<double> rates(V4l2Io& io, int fd, std::uint32_t fourcc, std::uint32_
   interval.pixel_format = fourcc;
   interval.width = width;
   interval.height = height;
-  while (xioctl(io, fd, VIDIOC_ENUM_FRAMEINTERVALS, &interval) == 0 &&
+  while (ioctl_retrying(io, fd, VIDIOC_ENUM_FRAMEINTERVALS, &interval) == 0 &&
          interval.type == V4L2_FRMIVAL_TYPE_DISCRETE) {
     if (interval.discrete.numerator > 0) {
       fps.push_back(static_cast<double>(interval.discrete.denominator) /
@@ -47,7 +39,7 @@ std::vector<FrameSizeRates> sizes(V4l2Io& io, int fd, std::uint32_t fourcc) {
   std::vector<FrameSizeRates> all;
   v4l2_frmsizeenum size{};
   size.pixel_format = fourcc;
-  while (xioctl(io, fd, VIDIOC_ENUM_FRAMESIZES, &size) == 0) {
+  while (ioctl_retrying(io, fd, VIDIOC_ENUM_FRAMESIZES, &size) == 0) {
     if (size.type == V4L2_FRMSIZE_TYPE_DISCRETE) {
       all.push_back({static_cast<int>(size.discrete.width), static_cast<int>(size.discrete.height),
                      rates(io, fd, fourcc, size.discrete.width, size.discrete.height)});
@@ -74,7 +66,7 @@ std::vector<DeviceDescription> describe_devices(V4l2Io& io, const std::vector<st
     if (fd < 0) continue;
     v4l2_capability capability{};
     const bool capture =
-        xioctl(io, fd, VIDIOC_QUERYCAP, &capability) == 0 &&
+        ioctl_retrying(io, fd, VIDIOC_QUERYCAP, &capability) == 0 &&
         (((capability.capabilities & V4L2_CAP_DEVICE_CAPS) ? capability.device_caps
                                                            : capability.capabilities) &
          V4L2_CAP_VIDEO_CAPTURE);
@@ -86,12 +78,9 @@ std::vector<DeviceDescription> describe_devices(V4l2Io& io, const std::vector<st
                                {}};
       v4l2_fmtdesc format{};
       format.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-      while (xioctl(io, fd, VIDIOC_ENUM_FMT, &format) == 0) {
-        std::string fourcc(4, ' ');
-        for (int i = 0; i < 4; ++i)
-          fourcc[static_cast<std::size_t>(i)] =
-              static_cast<char>((format.pixelformat >> (8 * i)) & 0xff);
-        device.formats.push_back({fourcc, text(format.description, sizeof format.description),
+      while (ioctl_retrying(io, fd, VIDIOC_ENUM_FMT, &format) == 0) {
+        device.formats.push_back({fourcc_text(format.pixelformat),
+                                  text(format.description, sizeof format.description),
                                   sizes(io, fd, format.pixelformat)});
         ++format.index;
       }

@@ -7,7 +7,23 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <cerrno>
+
 namespace rgbt::drivers {
+
+int ioctl_retrying(V4l2Io& io, int fd, unsigned long request, void* argument) {
+  int result = 0;
+  do {
+    result = io.ioctl(fd, request, argument);
+  } while (result < 0 && errno == EINTR);
+  return result;
+}
+
+std::string fourcc_text(std::uint32_t fourcc) {
+  std::string text(4, ' ');
+  for (std::size_t i = 0; i < 4; ++i) text[i] = static_cast<char>((fourcc >> (8 * i)) & 0xff);
+  return text;
+}
 
 int LinuxV4l2Io::open(const char* path, int flags) { return ::open(path, flags); }
 int LinuxV4l2Io::close(int fd) { return ::close(fd); }

@@ -4,6 +4,8 @@
 #include <sys/types.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <string>
 
 namespace rgbt::drivers {
 
@@ -20,6 +22,12 @@ class V4l2Io {
   // Waits for POLLIN on fd: > 0 ready, 0 timed out, -1 failed.
   virtual int poll(int fd, int timeout_ms) = 0;
 };
+
+// An ioctl retried while a signal interrupts it, as every V4L2 caller must.
+int ioctl_retrying(V4l2Io& io, int fd, unsigned long request, void* argument);
+
+// The four characters of a V4L2 pixel-format code ("YUYV").
+std::string fourcc_text(std::uint32_t fourcc);
 
 // The real system calls.
 class LinuxV4l2Io final : public V4l2Io {

@@ -52,10 +52,6 @@ SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
   psi_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   samples_.assign(static_cast<std::size_t>(dimensions_) * capacity.training_samples, 0.0f);
   svm_ = std::make_unique<StructuredSvm>(dimensions_, capacity, params);
-  for (int m = 0; m < max_modalities; ++m) {
-    graph_features_[static_cast<std::size_t>(m)].resize(
-        regions_[static_cast<std::size_t>(m)].bins_per_patch(), patch_count);
-  }
   // Seeds: 1 for the patches of the shrunk box (the inner 6 × 6), 0 for the ring around it.
   for (int py = 0; py < patches_per_side; ++py) {
     for (int px = 0; px < patches_per_side; ++px) {
@@ -264,13 +260,9 @@ void SgtTracker::learn_weights(const RegionBox& box) {
   int count = 0;
   for (std::size_t m = 0; m < max_modalities; ++m) {
     if (!active_[m]) continue;
-    const int bins_m = regions_[m].bins_per_patch();
-    FeatureMatrix& x = graph_features_[m];
-    for (int i = 0; i < patch_count; ++i) {
-      for (int b = 0; b < bins_m; ++b)
-        x(b, i) = raw_[static_cast<std::size_t>(offset_[m] + i * bins_m + b)];
-    }
-    stacked[static_cast<std::size_t>(count)] = x;
+    // The descriptor is patch-major, so it already is X^m column by column.
+    stacked[static_cast<std::size_t>(count)] = Eigen::Map<const FeatureMatrix>(
+        raw_.data() + offset_[m], regions_[m].bins_per_patch(), patch_count);
     which[static_cast<std::size_t>(count++)] = m;
   }
   graph_->solve(count, stacked, seeds_);

@@ -60,7 +60,6 @@ class SgtTracker final : public Tracker {
   std::array<double, max_modalities> contrast_{};
   std::unique_ptr<GraphModel> graph_;
   std::unique_ptr<StructuredSvm> svm_;
-  std::array<FeatureMatrix, max_modalities> graph_features_;
   PatchVector seeds_;
   std::vector<float> raw_;           // one box's patch histograms, all modalities
   std::vector<float> psi_;           // one box's weighted descriptor Ψ

@@ -1,6 +1,7 @@
 # The rgbt-rig executable: the composition root; its subcommands form a library the tests share.
 add_library(rgbt_app STATIC
   camera_commands.cpp
+  convert_command.cpp
   demo_command.cpp
   eval_command.cpp
   make_sequence_command.cpp

@@ -1,6 +1,8 @@
-// `rgbt-rig cameras` lists V4L2 capture devices; `rgbt-rig camera-test` measures one's stream.
+// `rgbt-rig cameras` lists V4L2 capture devices; `rgbt-rig camera-test` measures one's stream
+// (a V4L2 device, the in-memory fake, or a file-backed camera with faults).
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -9,14 +11,13 @@
 
 #include "app/commands.h"
 #include "drivers/camera/fake_v4l2_io.h"
+#include "drivers/camera/file_camera.h"
 #include "drivers/camera/v4l2_camera.h"
 #include "drivers/camera/v4l2_devices.h"
 #include "rt/monotonic_clock.h"
 
 namespace rgbt::app {
 namespace {
-
-using drivers::PixelFormat;
 
 // `--device fake` streams from the in-memory device, paced like a sensor.
 constexpr const char* fake_device = "fake";
@@ -58,19 +59,16 @@ struct CameraTestOptions {
   drivers::CameraConfig config;
   std::string format = "YUYV";
   double seconds = 5.0;
+  std::string faults;  // file-backed cameras only
+  bool loop = false;
 };
 
-PixelFormat format_named(const std::string& name) {
-  for (const PixelFormat f :
-       {PixelFormat::yuyv, PixelFormat::uyvy, PixelFormat::mjpeg, PixelFormat::grey,
-        PixelFormat::y16, PixelFormat::rgb24, PixelFormat::bgr24}) {
-    if (drivers::to_string(f) == name || drivers::to_string(f) == name + " ") return f;
-  }
-  throw std::invalid_argument("unknown pixel format \"" + name +
-                              "\": YUYV, UYVY, MJPG, GREY, Y16, RGB3, BGR3");
+// A path that exists is a recording (image folder or raw container) served by a file camera.
+bool is_recording(const std::string& device) {
+  return device.rfind("/dev/", 0) != 0 && std::filesystem::exists(device);
 }
 
-void print_report(const drivers::V4l2Camera& camera, const std::vector<double>& intervals_ms,
+void print_report(const drivers::Camera& camera, const std::vector<double>& intervals_ms,
                   double elapsed_s) {
   const drivers::CameraCounters& c = camera.counters();
   double mean = 0.0;
@@ -87,10 +85,12 @@ void print_report(const drivers::V4l2Camera& camera, const std::vector<double>& 
             << " fps; dropped " << c.dropped << ", timed out " << c.timed_out << ", errors "
             << c.errored << ", reopened " << c.reopened << "\n"
             << "interval mean " << mean << " ms, jitter (std) " << std::sqrt(variance) << " ms\n";
-  if (camera.sequence_unreliable())
-    std::cout << "note: the driver never sets sequence numbers: drops are not countable\n";
-  if (camera.stamped_at_dequeue())
-    std::cout << "note: timestamps are not CLOCK_MONOTONIC: stamped at dequeue\n";
+  if (const auto* v4l2 = dynamic_cast<const drivers::V4l2Camera*>(&camera)) {
+    if (v4l2->sequence_unreliable())
+      std::cout << "note: the driver never sets sequence numbers: drops are not countable\n";
+    if (v4l2->stamped_at_dequeue())
+      std::cout << "note: timestamps are not CLOCK_MONOTONIC: stamped at dequeue\n";
+  }
   std::vector<int> histogram(histogram_buckets + 1, 0);
   for (double v : intervals_ms) {
     ++histogram[static_cast<std::size_t>(
@@ -109,10 +109,7 @@ void print_report(const drivers::V4l2Camera& camera, const std::vector<double>& 
   }
 }
 
-void test_camera(CameraTestOptions options) {
-  options.config.format = format_named(options.format);
-  const std::unique_ptr<drivers::V4l2Io> io = io_for(options.config.device);
-  drivers::V4l2Camera camera(*io);
+void stream(drivers::Camera& camera, const CameraTestOptions& options) {
   camera.configure(options.config);
   std::vector<double> intervals_ms;
   intervals_ms.reserve(static_cast<std::size_t>(options.seconds * 1000.0) + 16);
@@ -124,6 +121,7 @@ void test_camera(CameraTestOptions options) {
   while (rt::monotonic_ns() < end) {
     const drivers::NextStatus status =
         camera.next(std::min(end, rt::monotonic_ns() + 1'000'000'000), frame);
+    if (status == drivers::NextStatus::lost && is_recording(options.config.device)) break;
     if (status != drivers::NextStatus::frame) continue;
     if (last != 0) intervals_ms.push_back(static_cast<double>(frame.timestamp_ns - last) / 1e6);
     last = frame.timestamp_ns;
@@ -131,6 +129,22 @@ void test_camera(CameraTestOptions options) {
   }
   camera.stop();
   print_report(camera, intervals_ms, static_cast<double>(rt::monotonic_ns() - start) / 1e9);
+}
+
+void test_camera(CameraTestOptions options) {
+  options.config.format = drivers::pixel_format_named(options.format);
+  if (is_recording(options.config.device)) {
+    drivers::FileCameraOptions file;
+    file.loop = options.loop;
+    file.faults = drivers::parse_faults(options.faults);
+    drivers::FileCamera camera(file);
+    return stream(camera, options);
+  }
+  if (!options.faults.empty())
+    throw std::invalid_argument("--faults applies to file-backed cameras (a folder or container)");
+  const std::unique_ptr<drivers::V4l2Io> io = io_for(options.config.device);
+  drivers::V4l2Camera camera(*io);
+  stream(camera, options);
 }
 
 }  // namespace
@@ -142,7 +156,8 @@ void add_camera_commands(CLI::App& app) {
   CLI::App* test =
       app.add_subcommand("camera-test", "Stream from one camera and report fps, drops and jitter");
   test->add_option("--device", options->config.device,
-                   "/dev/videoN, or \"fake\" for the in-memory device")
+                   "/dev/videoN, \"fake\" for the in-memory device, or a recording (image "
+                   "folder or raw container) served by a file-backed camera")
       ->required();
   test->add_option("--seconds", options->seconds, "How long to stream")->capture_default_str();
   test->add_option("--width", options->config.width, "Width asked for")->capture_default_str();
@@ -150,6 +165,10 @@ void add_camera_commands(CLI::App& app) {
   test->add_option("--fps", options->config.fps, "Frame rate asked for")->capture_default_str();
   test->add_option("--format", options->format, "YUYV, UYVY, MJPG, GREY, Y16, RGB3 or BGR3")
       ->capture_default_str();
+  test->add_option("--faults", options->faults,
+                   "File-backed faults, e.g. drop_every=10,stall_every=50,stall_ms=80,"
+                   "corrupt_every=25,jitter_us=300,flat_field_every_s=3,flat_field_ms=500,seed=1");
+  test->add_flag("--loop", options->loop, "Loop a recording instead of stopping at its end");
   test->callback([options] { test_camera(*options); });
 }
 

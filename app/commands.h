@@ -6,6 +6,7 @@
 namespace rgbt::app {
 
 void add_camera_commands(CLI::App& app);
+void add_convert_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_demo_command(CLI::App& app);

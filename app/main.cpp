@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   rgbt::app::add_eval_command(app);
   rgbt::app::add_make_sequence_command(app);
   rgbt::app::add_camera_commands(app);
+  rgbt::app::add_convert_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

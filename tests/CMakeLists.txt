@@ -16,7 +16,8 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/box_file_test.cpp
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp
-  unit/image_folder_camera_test.cpp
+  unit/file_camera_test.cpp
+  unit/raw_container_test.cpp
   unit/metrics_test.cpp
   unit/reference_scores_test.cpp
   unit/reset_metrics_test.cpp
@@ -39,7 +40,8 @@ rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main
 
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
                  track-sequence track-unknown-tracker track-dataset-shards-and-resume
-                 track-reset-protocol cameras-none camera-test-fake)
+                 track-reset-protocol cameras-none camera-test-fake convert-round-trip
+                 convert-bad-input camera-test-recording)
   add_test(NAME cli.${cli_case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh ${cli_case}
                    $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})

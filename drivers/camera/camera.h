@@ -4,11 +4,9 @@
 #include <cstdint>
 #include <string>
 
+#include "drivers/camera/pixel_format.h"
+
 namespace rgbt::drivers {
-
-enum class PixelFormat { yuyv, uyvy, mjpeg, grey, y16, rgb24, bgr24 };
-
-std::string to_string(PixelFormat format);
 
 struct CameraConfig {
   std::string device;  // /dev/videoN, or a fake's source

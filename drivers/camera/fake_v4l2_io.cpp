@@ -11,6 +11,7 @@
 #include <cstring>
 #include <ctime>
 
+#include "drivers/camera/pixel_format.h"
 #include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
@@ -20,16 +21,10 @@ constexpr off_t buffer_offset_step = 1 << 16;
 
 bool hits(int every, int frame) { return every > 0 && frame % every == 0; }
 
-std::uint32_t bytes_per_pixel(std::uint32_t fourcc) {
-  switch (fourcc) {
-    case V4L2_PIX_FMT_GREY:
-      return 1;
-    case V4L2_PIX_FMT_RGB24:
-    case V4L2_PIX_FMT_BGR24:
-      return 3;
-    default:
-      return 2;  // YUYV, UYVY, Y16; MJPEG's worst case
-  }
+// MJPEG frames are sized for their worst case, as two bytes a pixel.
+std::uint32_t buffer_bytes_per_pixel(std::uint32_t fourcc) {
+  const std::uint32_t bytes = bytes_per_pixel(pixel_format_of(fourcc).value());
+  return bytes > 0 ? bytes : 2;
 }
 
 constexpr std::array<std::uint32_t, 7> formats = {
@@ -179,7 +174,7 @@ int FakeV4l2Io::set_format(void* argument) {
                              multiple * multiple);
   pix.height = std::max(1u, std::min(pix.height, 1080u));
   fourcc_ = pix.pixelformat;
-  bytes_per_pixel_ = bytes_per_pixel(fourcc_);
+  bytes_per_pixel_ = buffer_bytes_per_pixel(fourcc_);
   width_ = pix.width;
   height_ = pix.height;
   bytes_per_line_ =

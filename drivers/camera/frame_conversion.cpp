@@ -1,17 +1,16 @@
-// Pixel-format conversion by hand-written loops (no hidden allocations), and thermal gain.
+// Pixel-format conversion into preallocated images (OpenCV's SIMD kernels), and thermal gain.
 #include "drivers/camera/frame_conversion.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
 namespace rgbt::drivers {
 namespace {
-
-std::uint8_t clamp_byte(int value) { return static_cast<std::uint8_t>(std::clamp(value, 0, 255)); }
 
 void check_fits(const CameraFrame& frame, const cv::Mat& out, int type) {
   if (out.rows != frame.height || out.cols != frame.width || out.type() != type) {
@@ -27,65 +26,30 @@ void check_fits(const CameraFrame& frame, const cv::Mat& out, int type) {
   }
 }
 
-// BT.601 studio range in 8.8 fixed point, in plain integer arithmetic the compiler vectorises.
-// (cv::cvtColor is faster still, but its parallel loop allocates on every call.)
-void packed_yuv(const CameraFrame& frame, cv::Mat& bgr, int y0, int u, int y1, int v) {
-  const int pairs = frame.width / 2;
-  for (int row = 0; row < frame.height; ++row) {
-    const std::uint8_t* in = frame.data + static_cast<std::size_t>(row) * frame.stride;
-    std::uint8_t* out = bgr.ptr<std::uint8_t>(row);
-    for (int p = 0; p < pairs; ++p) {
-      const std::uint8_t* q = in + 4 * p;
-      const int d = q[u] - 128;
-      const int e = q[v] - 128;
-      const int blue = 516 * d + 128;
-      const int green = -100 * d - 208 * e + 128;
-      const int red = 409 * e + 128;
-      const int first = 298 * (q[y0] - 16);
-      const int second = 298 * (q[y1] - 16);
-      std::uint8_t* o = out + 6 * p;
-      o[0] = static_cast<std::uint8_t>(std::min(255, std::max(0, (first + blue) >> 8)));
-      o[1] = static_cast<std::uint8_t>(std::min(255, std::max(0, (first + green) >> 8)));
-      o[2] = static_cast<std::uint8_t>(std::min(255, std::max(0, (first + red) >> 8)));
-      o[3] = static_cast<std::uint8_t>(std::min(255, std::max(0, (second + blue) >> 8)));
-      o[4] = static_cast<std::uint8_t>(std::min(255, std::max(0, (second + green) >> 8)));
-      o[5] = static_cast<std::uint8_t>(std::min(255, std::max(0, (second + red) >> 8)));
-    }
-  }
+// A header over the driver's buffer, no copy. cv::cvtColor into an image of the right size and
+// type writes in place and allocates nothing (the allocation test counts it).
+cv::Mat packed_view(const CameraFrame& frame, int type) {
+  return cv::Mat(frame.height, frame.width, type, const_cast<std::uint8_t*>(frame.data),
+                 frame.stride);
 }
 
 }  // namespace
+
+void convert_on_calling_thread() { cv::setNumThreads(0); }
 
 void to_bgr(const CameraFrame& frame, cv::Mat& bgr) {
   check_fits(frame, bgr, CV_8UC3);
   switch (frame.format) {
     case PixelFormat::yuyv:
-      return packed_yuv(frame, bgr, 0, 1, 2, 3);
+      return cv::cvtColor(packed_view(frame, CV_8UC2), bgr, cv::COLOR_YUV2BGR_YUYV);
     case PixelFormat::uyvy:
-      return packed_yuv(frame, bgr, 1, 0, 3, 2);
+      return cv::cvtColor(packed_view(frame, CV_8UC2), bgr, cv::COLOR_YUV2BGR_UYVY);
     case PixelFormat::bgr24:
+      return packed_view(frame, CV_8UC3).copyTo(bgr);
     case PixelFormat::rgb24:
-      for (int row = 0; row < frame.height; ++row) {
-        const std::uint8_t* in = frame.data + static_cast<std::size_t>(row) * frame.stride;
-        std::uint8_t* out = bgr.ptr<std::uint8_t>(row);
-        if (frame.format == PixelFormat::bgr24) {
-          std::memcpy(out, in, static_cast<std::size_t>(frame.width) * 3);
-          continue;
-        }
-        for (int x = 0; x < frame.width; ++x) {
-          out[3 * x] = in[3 * x + 2];
-          out[3 * x + 1] = in[3 * x + 1];
-          out[3 * x + 2] = in[3 * x];
-        }
-      }
-      return;
+      return cv::cvtColor(packed_view(frame, CV_8UC3), bgr, cv::COLOR_RGB2BGR);
     case PixelFormat::grey:
-      for (int row = 0; row < frame.height; ++row) {
-        const std::uint8_t* in = frame.data + static_cast<std::size_t>(row) * frame.stride;
-        std::uint8_t* out = bgr.ptr<std::uint8_t>(row);
-        for (int x = 0; x < frame.width; ++x) out[3 * x] = out[3 * x + 1] = out[3 * x + 2] = in[x];
-      }
-      return;
+      return cv::cvtColor(packed_view(frame, CV_8UC1), bgr, cv::COLOR_GRAY2BGR);
     case PixelFormat::mjpeg: {
       // OpenCV's JPEG decoder allocates its output: the one conversion that does.
       const cv::Mat encoded(1, static_cast<int>(frame.bytes), CV_8UC1,
@@ -112,14 +76,15 @@ ThermalConverter::ThermalConverter(ThermalMapping mapping) : mapping_(mapping) {
 
 // The percentiles of this frame's counts, blended into the running range.
 void ThermalConverter::follow_range(const CameraFrame& frame) {
-  // Every other pixel of every other row: the percentiles of a quarter sample are as good.
+  // Every 4th pixel of every 4th row: 19,200 samples at 640×480 put the 1% and 99% points
+  // within 0.1% of rank, and cost a sixteenth of a full pass.
   histogram_.fill(0);
   double total = 0.0;
-  for (int row = 0; row < frame.height; row += 2) {
+  for (int row = 0; row < frame.height; row += sample_step) {
     const auto* in = reinterpret_cast<const std::uint16_t*>(
         frame.data + static_cast<std::size_t>(row) * frame.stride);
-    for (int x = 0; x < frame.width; x += 2) ++histogram_[in[x] >> 4];
-    total += (frame.width + 1) / 2;
+    for (int x = 0; x < frame.width; x += sample_step) ++histogram_[in[x] >> 4];
+    total += (frame.width + sample_step - 1) / sample_step;
   }
   double seen = 0.0;
   double low = 0.0;
@@ -144,34 +109,14 @@ void ThermalConverter::follow_range(const CameraFrame& frame) {
 
 void ThermalConverter::convert(const CameraFrame& frame, cv::Mat& grey) {
   check_fits(frame, grey, CV_8UC1);
-  if (frame.format == PixelFormat::grey) {
-    for (int row = 0; row < frame.height; ++row) {
-      std::memcpy(grey.ptr<std::uint8_t>(row),
-                  frame.data + static_cast<std::size_t>(row) * frame.stride,
-                  static_cast<std::size_t>(frame.width));
-    }
-    return;
-  }
+  if (frame.format == PixelFormat::grey) return packed_view(frame, CV_8UC1).copyTo(grey);
   if (frame.format != PixelFormat::y16) {
     throw std::runtime_error("thermal frames must be Y16 or GREY, got " + to_string(frame.format));
   }
   if (mapping_.mode == ThermalMapping::Mode::automatic) follow_range(frame);
-  // One table entry per count, rebuilt each frame over the mapped range, then a lookup a pixel.
+  // counts → (counts − low) · 255 / (high − low), rounded and saturated, in OpenCV's SIMD kernel.
   const double scale = 255.0 / std::max(1.0, high_ - low_);
-  const auto first = static_cast<std::ptrdiff_t>(std::clamp(std::ceil(low_), 0.0, 65535.0));
-  const auto last = static_cast<std::ptrdiff_t>(std::clamp(std::floor(high_), 0.0, 65535.0));
-  std::fill(lookup_.begin(), lookup_.begin() + first, std::uint8_t{0});
-  std::fill(lookup_.begin() + last, lookup_.end(), std::uint8_t{255});
-  for (std::ptrdiff_t count = first; count < last; ++count) {
-    lookup_[static_cast<std::size_t>(count)] =
-        clamp_byte(static_cast<int>((static_cast<double>(count) - low_) * scale + 0.5));
-  }
-  for (int row = 0; row < frame.height; ++row) {
-    const auto* in = reinterpret_cast<const std::uint16_t*>(
-        frame.data + static_cast<std::size_t>(row) * frame.stride);
-    std::uint8_t* out = grey.ptr<std::uint8_t>(row);
-    for (int x = 0; x < frame.width; ++x) out[x] = lookup_[in[x]];
-  }
+  packed_view(frame, CV_16UC1).convertTo(grey, CV_8U, scale, -low_ * scale);
 }
 
 }  // namespace rgbt::drivers

@@ -8,6 +8,11 @@
 
 namespace rgbt::drivers {
 
+// OpenCV spreads a large conversion over its own thread pool, which allocates as it grows and
+// competes with the rig's pinned capture and loop threads. The rig converts on the calling
+// thread: call this once at start-up, before streaming.
+void convert_on_calling_thread();
+
 // YUYV, UYVY, RGB24, BGR24 and GREY into 8-bit BGR, and MJPEG through OpenCV's decoder. `bgr`
 // must already be height × width CV_8UC3; only MJPEG allocates (inside cv::imdecode).
 // Throws std::runtime_error for a frame that cannot be decoded or does not fit.
@@ -34,11 +39,11 @@ class ThermalConverter {
 
  private:
   static constexpr int histogram_bins = 4096;  // 16 counts per bin
+  static constexpr int sample_step = 4;
   void follow_range(const CameraFrame& frame);
 
   ThermalMapping mapping_;
   std::array<std::uint32_t, histogram_bins> histogram_{};
-  std::array<std::uint8_t, 65536> lookup_{};
   bool started_ = false;
   double low_ = 0.0;
   double high_ = 65535.0;

@@ -30,28 +30,6 @@ bool is_compressed(PixelFormat format) { return format == PixelFormat::mjpeg; }
 
 }  // namespace
 
-std::uint32_t fourcc_of(PixelFormat format) {
-  switch (format) {
-    case PixelFormat::yuyv:
-      return V4L2_PIX_FMT_YUYV;
-    case PixelFormat::uyvy:
-      return V4L2_PIX_FMT_UYVY;
-    case PixelFormat::mjpeg:
-      return V4L2_PIX_FMT_MJPEG;
-    case PixelFormat::grey:
-      return V4L2_PIX_FMT_GREY;
-    case PixelFormat::y16:
-      return V4L2_PIX_FMT_Y16;
-    case PixelFormat::rgb24:
-      return V4L2_PIX_FMT_RGB24;
-    case PixelFormat::bgr24:
-      return V4L2_PIX_FMT_BGR24;
-  }
-  return 0;
-}
-
-std::string to_string(PixelFormat format) { return fourcc_text(fourcc_of(format)); }
-
 V4l2Camera::V4l2Camera(V4l2Io& io) : io_(io) {}
 
 V4l2Camera::~V4l2Camera() { close_device(); }

@@ -9,8 +9,6 @@
 
 namespace rgbt::drivers {
 
-std::uint32_t fourcc_of(PixelFormat format);
-
 class V4l2Camera final : public Camera {
  public:
   static constexpr int max_buffers = 16;

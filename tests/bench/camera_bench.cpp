@@ -1,8 +1,12 @@
-// Cost of the capture path per RGB-T pair at 640×480: two V4L2 streams (in-memory device),
-// pairing, YUYV → BGR and Y16 → 8-bit thermal.
+// Cost of the capture path per RGB-T pair at 640×480, YUYV → BGR and Y16 → 8-bit thermal with
+// pairing: from two V4L2 streams (in-memory device), and replayed from two raw containers.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+#include <vector>
+
 #include "drivers/camera/fake_v4l2_io.h"
+#include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/frame_pairing.h"
 #include "drivers/camera/v4l2_camera.h"
@@ -21,6 +25,7 @@ CameraConfig camera_config(const char* device, PixelFormat format) {
 }
 
 void BM_CapturePairConvert(benchmark::State& state) {
+  convert_on_calling_thread();
   FakeV4l2Io visible_io("/dev/video-ccd");
   FakeV4l2Io thermal_io("/dev/video-ir");
   V4l2Camera visible(visible_io);
@@ -53,6 +58,58 @@ void BM_CapturePairConvert(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CapturePairConvert)->Unit(benchmark::kMicrosecond);
+
+// 30 frames at 30 Hz of a moving gradient, in the temporary directory.
+std::filesystem::path write_container(const char* name, PixelFormat format) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / name;
+  const FrameLayout layout{640, 480, format, 640 * 2};
+  RawContainerWriter writer(file, layout, true, 30.0);
+  std::vector<std::uint8_t> pixels(layout.frame_bytes());
+  for (int k = 0; k < 30; ++k) {
+    for (std::size_t i = 0; i < pixels.size(); ++i)
+      pixels[i] = static_cast<std::uint8_t>((i / 7 + static_cast<std::size_t>(k) * 3) & 0xff);
+    writer.append(pixels.data(), k * 33'333'333LL);
+  }
+  writer.finish();
+  return file;
+}
+
+void BM_ReplayPairConvert(benchmark::State& state) {
+  convert_on_calling_thread();
+  rt::VirtualClock clock;
+  FileCameraOptions options;
+  options.loop = true;
+  FileCamera visible(options, clock);
+  FileCamera thermal(options, clock);
+  visible.configure(camera_config(
+      write_container("rgbt-bench-ccd.rgbtraw", PixelFormat::yuyv).c_str(), PixelFormat::yuyv));
+  thermal.configure(camera_config(
+      write_container("rgbt-bench-ir.rgbtraw", PixelFormat::y16).c_str(), PixelFormat::y16));
+  cv::Mat bgr(480, 640, CV_8UC3);
+  cv::Mat grey(480, 640, CV_8UC1);
+  ThermalConverter converter;
+  FramePairer pairer(20'000'000);
+  visible.start();
+  thermal.start();
+  CameraFrame v;
+  CameraFrame i;
+  constexpr std::int64_t never = INT64_MAX;
+  for (auto _ : state) {
+    if (visible.next(never, v) != NextStatus::frame ||
+        thermal.next(never, i) != NextStatus::frame) {
+      state.SkipWithError("a stream stopped");
+      break;
+    }
+    pairer.push_visible({v.timestamp_ns, v.sequence, v.slot});
+    pairer.push_infrared({i.timestamp_ns, i.sequence, i.slot});
+    to_bgr(v, bgr);
+    converter.convert(i, grey);
+    benchmark::DoNotOptimize(pairer.next(true));
+  }
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ReplayPairConvert)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace rgbt::drivers

@@ -100,6 +100,51 @@ case "$case_name" in
     expect_in "dropped 0" "$work/out.txt"
     expect_in "interval mean 33.3" "$work/out.txt"
     ;;
+  convert-round-trip)
+    "$rig" make-sequence --out "$work/seq" --frames 20 >/dev/null || fail "make-sequence"
+    seq 1000000 33333333 634333327 >"$work/seq/infrared/timestamps.txt"
+    for band in visible infrared; do
+      "$rig" convert "$work/seq/$band" "$work/$band.rgbtraw" --fps 30 >"$work/out.txt" ||
+        fail "convert to a container exited $?"
+      "$rig" convert "$work/$band.rgbtraw" "$work/back/$band" >>"$work/out.txt" ||
+        fail "convert to images exited $?"
+      "$rig" convert "$work/back/$band" "$work/again-$band.rgbtraw" --fps 30 >>"$work/out.txt" ||
+        fail "convert back exited $?"
+      cmp "$work/$band.rgbtraw" "$work/again-$band.rgbtraw" || fail "$band did not round-trip"
+    done
+    expect_in "20 frames 320x240 GREY, with timestamps" "$work/out.txt"
+    [ -f "$work/back/infrared/00020i.png" ] || fail "images not named in the RGBT234 way"
+    cmp "$work/seq/infrared/timestamps.txt" "$work/back/infrared/timestamps.txt" ||
+      fail "timestamps did not round-trip"
+    ;;
+  convert-bad-input)
+    "$rig" make-sequence --out "$work/seq" --frames 5 >/dev/null || fail "make-sequence"
+    "$rig" convert "$work/seq/visible" "$work/v.rgbtraw" >/dev/null || fail "convert exited $?"
+    "$rig" convert "$work/seq/visible" "$work/v.rgbtraw" 2>"$work/err.txt" && fail "overwrote"
+    expect_in "v.rgbtraw: already exists" "$work/err.txt"
+    head -c 500000 "$work/v.rgbtraw" >"$work/cut.rgbtraw"
+    "$rig" convert "$work/cut.rgbtraw" "$work/out" 2>"$work/err.txt" && fail "took a cut file"
+    expect_in "cut.rgbtraw: truncated: frame 3 of 5 is cut short" "$work/err.txt"
+    [ ! -e "$work/out" ] || fail "a failed conversion left its output"
+    printf 'GIF89a-not-a-container-at-all-but-long-enough-for-a-header-of-64-bytes' >"$work/g.raw"
+    "$rig" convert "$work/g.raw" "$work/out" 2>"$work/err.txt" && fail "took a foreign file"
+    expect_in "g.raw: not a raw frame container (wrong magic" "$work/err.txt"
+    printf 'garbage' >"$work/seq/visible/00003v.png"
+    "$rig" convert "$work/seq/visible" "$work/w.rgbtraw" 2>"$work/err.txt" && fail "took a bad image"
+    expect_in "00003v.png: frame 3: cannot decode" "$work/err.txt"
+    ;;
+  camera-test-recording)
+    "$rig" make-sequence --out "$work/seq" --frames 20 >/dev/null || fail "make-sequence"
+    "$rig" convert "$work/seq/visible" "$work/v.rgbtraw" --fps 50 >/dev/null || fail "convert"
+    "$rig" camera-test --device "$work/v.rgbtraw" --seconds 10 --faults drop_every=4 \
+      >"$work/out.txt" || fail "camera-test exited $?"
+    expect_in "320x240 BGR3 @ 50 fps" "$work/out.txt"
+    expect_in "frames 15 in 0." "$work/out.txt"  # the recording's end, not the 10 s asked
+    expect_in "dropped 5" "$work/out.txt"
+    "$rig" camera-test --device "$work/v.rgbtraw" --faults stall=3 2>"$work/err.txt" &&
+      fail "took an unknown fault"
+    expect_in 'unknown fault "stall"' "$work/err.txt"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <opencv2/imgcodecs.hpp>
 
 #include "drivers/camera/fake_v4l2_io.h"
+#include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/v4l2_camera.h"
 #include "rt/monotonic_clock.h"
@@ -143,6 +146,7 @@ std::int64_t soon() { return rt::monotonic_ns() + 100'000'000; }
 
 // Grabs, converts and releases 100 frames after start(), counting allocations.
 long allocations_while_streaming(PixelFormat format) {
+  convert_on_calling_thread();
   FakeV4l2Io io("/dev/video-fake");
   V4l2Camera camera(io);
   CameraConfig config;
@@ -175,6 +179,69 @@ TEST(CameraAllocations, NoneWhileGrabbingAndConverting) {
                                    PixelFormat::grey, PixelFormat::y16}) {
     EXPECT_EQ(allocations_while_streaming(format), 0) << to_string(format);
   }
+}
+
+// MJPEG is the one format whose conversion allocates (inside cv::imdecode): measure how much, so
+// the rig's budget can count it, and keep it bounded.
+TEST(CameraAllocations, MjpegDecodingAllocationsAreMeasured) {
+  convert_on_calling_thread();
+  cv::Mat scene(480, 640, CV_8UC3);
+  cv::randu(scene, cv::Scalar::all(0), cv::Scalar::all(255));
+  std::vector<std::uint8_t> jpeg;
+  cv::imencode(".jpg", scene, jpeg);
+  CameraFrame frame;
+  frame.data = jpeg.data();
+  frame.bytes = static_cast<std::uint32_t>(jpeg.size());
+  frame.width = 640;
+  frame.height = 480;
+  frame.format = PixelFormat::mjpeg;
+  cv::Mat bgr(480, 640, CV_8UC3);
+  to_bgr(frame, bgr);
+  allocations = 0;
+  counting = true;
+  for (int k = 0; k < 50; ++k) to_bgr(frame, bgr);
+  counting = false;
+  const double per_frame = static_cast<double>(allocations.load()) / 50.0;
+  RecordProperty("allocations_per_mjpeg_frame", std::to_string(per_frame));
+  std::printf("MJPEG 640x480: %.1f allocations per decoded frame\n", per_frame);
+  EXPECT_GT(per_frame, 0.0);   // if OpenCV stops allocating, the README's caveat can go
+  EXPECT_LE(per_frame, 32.0);  // 16 measured with OpenCV 4.6
+}
+
+// Replays a Y16 container with every fault on, converting each frame, counting allocations.
+TEST(CameraAllocations, NoneWhileReplayingAContainerWithFaults) {
+  convert_on_calling_thread();
+  const std::filesystem::path file = test::scratch_folder() / "thermal.rgbtraw";
+  const FrameLayout layout{640, 480, PixelFormat::y16, 1280};
+  {
+    RawContainerWriter writer(file, layout, true, 30.0);
+    const std::vector<std::uint8_t> pixels(layout.frame_bytes(), 0x40);
+    for (int k = 0; k < 8; ++k) writer.append(pixels.data(), k * 33'333'333LL);
+    writer.finish();
+  }
+  rt::VirtualClock clock;
+  FileCameraOptions options;
+  options.loop = true;
+  options.faults = parse_faults(
+      "drop_probability=0.1,stall_every=7,stall_ms=20,corrupt_every=3,jitter_us=200,"
+      "flat_field_every_s=1,flat_field_ms=300");
+  FileCamera camera(options, clock);
+  CameraConfig config;
+  config.device = file.string();
+  camera.configure(config);
+  cv::Mat grey(480, 640, CV_8UC1);
+  ThermalConverter thermal;
+  camera.start();
+  CameraFrame frame;
+  allocations = 0;
+  counting = true;
+  for (int k = 0; k < 200; ++k) {
+    if (camera.next(clock.now_ns() + 1'000'000'000, frame) == NextStatus::frame)
+      thermal.convert(frame, grey);
+  }
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_GT(camera.counters().delivered, 150u);
 }
 
 }  // namespace

@@ -97,7 +97,7 @@ TEST(ThermalConverter, FixedRangeMapsLinearly) {
   cv::Mat grey(1, 3, CV_8UC1);
   converter.convert(frame_over(raw, PixelFormat::y16, 3), grey);
   EXPECT_EQ(grey.at<std::uint8_t>(0, 0), 0);
-  EXPECT_EQ(grey.at<std::uint8_t>(0, 1), 128);
+  EXPECT_NEAR(grey.at<std::uint8_t>(0, 1), 127.5, 0.5);  // half way, rounded either way
   EXPECT_EQ(grey.at<std::uint8_t>(0, 2), 255);
 }
 

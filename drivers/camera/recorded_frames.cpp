@@ -1,0 +1,116 @@
+// Decoding an image folder (and its timestamps) into memory; choosing folder or container.
+#include "drivers/camera/recorded_frames.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace rgbt::drivers {
+namespace fs = std::filesystem;
+namespace {
+
+bool is_image(const fs::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".png" || extension == ".jpg" || extension == ".jpeg" ||
+         extension == ".tif" || extension == ".tiff" || extension == ".bmp";
+}
+
+std::vector<fs::path> images_in(const fs::path& folder) {
+  if (!fs::is_directory(folder))
+    throw std::runtime_error(folder.string() + ": image folder not found");
+  std::vector<fs::path> images;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    if (entry.is_regular_file() && is_image(entry.path())) images.push_back(entry.path());
+  }
+  std::sort(images.begin(), images.end());
+  if (images.empty()) throw std::runtime_error(folder.string() + ": no images");
+  return images;
+}
+
+PixelFormat format_of(const cv::Mat& image, const fs::path& file) {
+  if (image.type() == CV_8UC3) return PixelFormat::bgr24;
+  if (image.type() == CV_8UC1) return PixelFormat::grey;
+  if (image.type() == CV_16UC1) return PixelFormat::y16;
+  throw std::runtime_error(file.string() +
+                           ": unsupported pixel type (8-bit colour, 8- or 16-bit grey)");
+}
+
+std::string frame_text(std::size_t k) { return "frame " + std::to_string(k + 1); }
+
+std::vector<std::int64_t> read_timestamps(const fs::path& file, std::size_t frames) {
+  std::vector<std::int64_t> stamps;
+  std::ifstream in(file);
+  if (!in) return stamps;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::int64_t value = 0;
+    const auto [end, error] = std::from_chars(line.data(), line.data() + line.size(), value);
+    if (error != std::errc{} || end != line.data() + line.size())
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": \"" + line +
+                               "\" is not a timestamp in nanoseconds");
+    if (!stamps.empty() && value < stamps.back())
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) +
+                               ": timestamp runs backwards");
+    stamps.push_back(value);
+  }
+  if (stamps.size() != frames)
+    throw std::runtime_error(file.string() + ": " + std::to_string(stamps.size()) +
+                             " timestamps for " + std::to_string(frames) + " images");
+  return stamps;
+}
+
+}  // namespace
+
+ImageFolderFrames::ImageFolderFrames(const fs::path& folder) : images_(images_in(folder)) {
+  for (std::size_t k = 0; k < images_.size(); ++k) {
+    const cv::Mat image = cv::imread(images_[k].string(), cv::IMREAD_UNCHANGED);
+    if (image.empty())
+      throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + ": cannot decode");
+    const PixelFormat format = format_of(image, images_[k]);
+    if (k == 0) {
+      layout_ = {image.cols, image.rows, format,
+                 static_cast<std::uint32_t>(image.cols * image.elemSize())};
+      pixels_.reserve(layout_.frame_bytes() * images_.size());
+    } else if (image.cols != layout_.width || image.rows != layout_.height ||
+               format != layout_.format) {
+      throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + " is " +
+                               std::to_string(image.cols) + "x" + std::to_string(image.rows) + " " +
+                               to_string(format) + ", the sequence started " +
+                               std::to_string(layout_.width) + "x" +
+                               std::to_string(layout_.height) + " " + to_string(layout_.format));
+    }
+    for (int row = 0; row < image.rows; ++row) {
+      const std::uint8_t* line = image.ptr<std::uint8_t>(row);
+      pixels_.insert(pixels_.end(), line, line + layout_.stride);
+    }
+  }
+  timestamps_ = read_timestamps(folder / timestamps_file_name, images_.size());
+}
+
+CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k) {
+  const FrameLayout& layout = recording.layout();
+  CameraFrame frame;
+  frame.data = recording.frame(k);
+  frame.bytes = static_cast<std::uint32_t>(layout.frame_bytes());
+  frame.width = layout.width;
+  frame.height = layout.height;
+  frame.stride = layout.stride;
+  frame.format = layout.format;
+  frame.sequence = k;
+  frame.slot = static_cast<int>(k);
+  return frame;
+}
+
+std::unique_ptr<RecordedFrames> open_recording(const fs::path& path) {
+  if (fs::is_directory(path)) return std::make_unique<ImageFolderFrames>(path);
+  return std::make_unique<RawContainerFrames>(path);
+}
+
+}  // namespace rgbt::drivers

@@ -1,0 +1,74 @@
+// Recorded frames a file-backed camera serves: an image folder decoded once, or a raw
+// container mapped from disk. Either may carry a capture timestamp per frame.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "drivers/camera/camera.h"
+#include "drivers/camera/raw_container.h"
+
+namespace rgbt::drivers {
+
+class RecordedFrames {
+ public:
+  virtual ~RecordedFrames() = default;
+  virtual const FrameLayout& layout() const = 0;
+  virtual std::size_t frames() const = 0;
+  virtual const std::uint8_t* frame(std::size_t k) const = 0;
+  virtual bool has_timestamps() const = 0;
+  virtual std::int64_t timestamp_ns(std::size_t k) const = 0;
+  virtual double nominal_fps() const = 0;  // 0 when the recording does not say
+};
+
+// The images of a folder sorted by name (PNG, JPEG, TIFF, BMP): colour as BGR24, 8-bit grey as
+// GREY, 16-bit grey as Y16. The optional `timestamps.txt` beside them holds one capture time
+// in nanoseconds per line, one line per image.
+class ImageFolderFrames final : public RecordedFrames {
+ public:
+  // Throws std::runtime_error naming the file and frame for an unreadable image, one whose size
+  // or type differs from the first, and a malformed or mis-counted timestamps file.
+  explicit ImageFolderFrames(const std::filesystem::path& folder);
+
+  const FrameLayout& layout() const override { return layout_; }
+  std::size_t frames() const override { return images_.size(); }
+  const std::uint8_t* frame(std::size_t k) const override {
+    return pixels_.data() + k * layout_.frame_bytes();
+  }
+  bool has_timestamps() const override { return !timestamps_.empty(); }
+  std::int64_t timestamp_ns(std::size_t k) const override { return timestamps_[k]; }
+  double nominal_fps() const override { return 0.0; }
+  const std::vector<std::filesystem::path>& images() const { return images_; }
+
+ private:
+  std::vector<std::filesystem::path> images_;
+  FrameLayout layout_;
+  std::vector<std::uint8_t> pixels_;  // every frame, back to back
+  std::vector<std::int64_t> timestamps_;
+};
+
+class RawContainerFrames final : public RecordedFrames {
+ public:
+  explicit RawContainerFrames(const std::filesystem::path& file) : container_(file) {}
+  const FrameLayout& layout() const override { return container_.layout(); }
+  std::size_t frames() const override { return container_.frames(); }
+  const std::uint8_t* frame(std::size_t k) const override { return container_.frame(k); }
+  bool has_timestamps() const override { return container_.has_timestamps(); }
+  std::int64_t timestamp_ns(std::size_t k) const override { return container_.timestamp_ns(k); }
+  double nominal_fps() const override { return container_.nominal_fps(); }
+
+ private:
+  RawContainer container_;
+};
+
+// Frame k as a camera delivers it, before timestamp and sequence are set.
+CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k);
+
+// A folder opens as images, anything else as a raw container.
+std::unique_ptr<RecordedFrames> open_recording(const std::filesystem::path& path);
+
+// The name of the timestamps file inside an image folder.
+inline constexpr const char* timestamps_file_name = "timestamps.txt";
+
+}  // namespace rgbt::drivers

@@ -1,0 +1,98 @@
+// Converting between image folders and raw containers, written aside and renamed into place.
+#include "drivers/camera/recording_conversion.h"
+
+#include <cstdio>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "drivers/camera/frame_conversion.h"
+#include "drivers/camera/recorded_frames.h"
+
+namespace rgbt::drivers {
+namespace fs = std::filesystem;
+namespace {
+
+fs::path aside(const fs::path& to) { return fs::path(to.string() + ".partial"); }
+
+ConversionSummary folder_to_container(const fs::path& from, const fs::path& to, double fps) {
+  const ImageFolderFrames images(from);
+  {
+    RawContainerWriter writer(aside(to), images.layout(), images.has_timestamps(), fps);
+    for (std::size_t k = 0; k < images.frames(); ++k)
+      writer.append(images.frame(k), images.has_timestamps() ? images.timestamp_ns(k) : 0);
+    writer.finish();
+  }
+  fs::rename(aside(to), to);
+  return {images.frames(), images.layout(), images.has_timestamps(), ""};
+}
+
+std::string image_name(const fs::path& folder, std::size_t k) {
+  const std::string name = folder.filename().string();
+  const char* suffix = name == "visible" ? "v" : name == "infrared" ? "i" : "";
+  char text[32];
+  std::snprintf(text, sizeof text, "%05zu%s.png", k + 1, suffix);
+  return text;
+}
+
+// The frame as an image PNG can hold: BGR, 8-bit grey or 16-bit grey.
+cv::Mat storable(const RecordedFrames& recording, std::size_t k) {
+  const FrameLayout& layout = recording.layout();
+  auto* data = const_cast<std::uint8_t*>(recording.frame(k));
+  switch (layout.format) {
+    case PixelFormat::grey:
+      return cv::Mat(layout.height, layout.width, CV_8UC1, data, layout.stride);
+    case PixelFormat::y16:
+      return cv::Mat(layout.height, layout.width, CV_16UC1, data, layout.stride);
+    case PixelFormat::bgr24:
+      return cv::Mat(layout.height, layout.width, CV_8UC3, data, layout.stride);
+    default: {
+      cv::Mat bgr(layout.height, layout.width, CV_8UC3);
+      to_bgr(recorded_frame(recording, k), bgr);
+      return bgr;
+    }
+  }
+}
+
+ConversionSummary container_to_folder(const fs::path& from, const fs::path& to) {
+  const RawContainerFrames recording(from);
+  const fs::path partial = aside(to);
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  for (std::size_t k = 0; k < recording.frames(); ++k) {
+    const fs::path image = partial / image_name(to, k);
+    if (!cv::imwrite(image.string(), storable(recording, k)))
+      throw std::runtime_error(image.string() + ": cannot write frame " + std::to_string(k + 1));
+  }
+  if (recording.has_timestamps()) {
+    std::ofstream stamps(partial / timestamps_file_name);
+    for (std::size_t k = 0; k < recording.frames(); ++k)
+      stamps << recording.timestamp_ns(k) << "\n";
+    if (!stamps.flush())
+      throw std::runtime_error((partial / timestamps_file_name).string() + ": cannot write");
+  }
+  fs::rename(partial, to);
+  const PixelFormat format = recording.layout().format;
+  const bool lossy = format == PixelFormat::yuyv || format == PixelFormat::uyvy;
+  return {
+      recording.frames(), recording.layout(), recording.has_timestamps(),
+      lossy ? to_string(format) + " frames stored as BGR images: chroma is not kept exactly" : ""};
+}
+
+}  // namespace
+
+ConversionSummary convert_recording(const fs::path& from, const fs::path& to, double nominal_fps) {
+  if (!fs::exists(from)) throw std::runtime_error(from.string() + ": not found");
+  if (fs::exists(to)) throw std::runtime_error(to.string() + ": already exists; not overwritten");
+  try {
+    if (fs::is_directory(from)) return folder_to_container(from, to, nominal_fps);
+    return container_to_folder(from, to);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(aside(to), ignored);  // a failed conversion leaves nothing behind
+    throw;
+  }
+}
+
+}  // namespace rgbt::drivers

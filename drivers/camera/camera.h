@@ -17,6 +17,13 @@ struct CameraConfig {
   int buffers = 4;  // asked for; the driver may grant another count
 };
 
+// CameraFrame::flags.
+namespace frame_flags {
+inline constexpr std::uint32_t stamped_at_dequeue = 1u << 0;  // no CLOCK_MONOTONIC from the driver
+inline constexpr std::uint32_t after_gap = 1u << 1;           // frames were lost just before it
+inline constexpr std::uint32_t injected_fault = 1u << 2;      // damaged on purpose by a fake
+}  // namespace frame_flags
+
 // One delivered frame, in a slot the camera owns until release().
 struct CameraFrame {
   const std::uint8_t* data = nullptr;
@@ -27,6 +34,7 @@ struct CameraFrame {
   PixelFormat format = PixelFormat::yuyv;
   std::int64_t timestamp_ns = 0;  // CLOCK_MONOTONIC
   std::uint64_t sequence = 0;     // from the first frame of this stream
+  std::uint32_t flags = 0;        // frame_flags
   int slot = -1;
 };
 
@@ -37,6 +45,13 @@ struct CameraCounters {
   std::uint64_t timed_out = 0;  // waits that reached their deadline
   std::uint64_t reopened = 0;
 };
+
+// Whether frames were dropped since the last delivery; `seen` follows the drop count.
+inline bool gap_since(const CameraCounters& counters, std::uint64_t& seen) {
+  const bool gap = counters.dropped != seen;
+  seen = counters.dropped;
+  return gap;
+}
 
 enum class NextStatus { frame, timeout, lost };
 

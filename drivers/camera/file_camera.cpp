@@ -155,7 +155,9 @@ void FileCamera::fill(CameraFrame& frame) {
     for (std::size_t i = first * layout.stride; i < (first + rows) * layout.stride; ++i)
       torn_[i] = static_cast<std::uint8_t>(uniform() * 256.0);
     frame.data = torn_.data();
+    frame.flags |= frame_flags::injected_fault;
   }
+  if (gap_since(counters_, dropped_at_delivery_)) frame.flags |= frame_flags::after_gap;
   frame.timestamp_ns = planned_.exposure_ns + planned_.jitter_ns;
   frame.sequence = sequence_;
 }

@@ -92,6 +92,7 @@ class FileCamera final : public Camera {
   std::uint64_t random_state_ = 0;
   Planned planned_;
   CameraCounters counters_;
+  std::uint64_t dropped_at_delivery_ = 0;
 };
 
 }  // namespace rgbt::drivers

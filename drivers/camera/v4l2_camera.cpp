@@ -183,6 +183,8 @@ NextStatus V4l2Camera::next(std::int64_t deadline_ns, CameraFrame& frame) {
     frame.stride = bytes_per_line_;
     frame.format = granted_.format;
     frame.slot = static_cast<int>(buffer.index);
+    frame.flags = (monotonic ? 0 : frame_flags::stamped_at_dequeue) |
+                  (gap_since(counters_, dropped_at_delivery_) ? frame_flags::after_gap : 0);
     ++counters_.delivered;
     return NextStatus::frame;
   }

@@ -59,6 +59,7 @@ class V4l2Camera final : public Camera {
   std::uint32_t bytes_per_line_ = 0;
   std::uint32_t image_size_ = 0;
   CameraCounters counters_;
+  std::uint64_t dropped_at_delivery_ = 0;
   bool first_frame_ = true;
   std::uint32_t first_sequence_ = 0;
   std::uint32_t last_sequence_ = 0;

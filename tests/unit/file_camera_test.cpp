@@ -125,7 +125,9 @@ TEST(FileCamera, DropsEveryNthAndLoops) {
   camera.configure(source(sequence() / "infrared"));
   camera.start();
   const std::vector<CameraFrame> frames = drain(camera, 20);
-  EXPECT_EQ(frames[2].sequence, 3u);       // the 3rd frame (sequence 2) dropped
+  EXPECT_EQ(frames[2].sequence, 3u);  // the 3rd frame (sequence 2) dropped
+  EXPECT_EQ(frames[1].flags & frame_flags::after_gap, 0u);
+  EXPECT_NE(frames[2].flags & frame_flags::after_gap, 0u);
   EXPECT_EQ(frames.back().sequence, 28u);  // 20 kept out of 0..28, 9 dropped between
   EXPECT_EQ(frames.back().slot, 28 % 12);  // looped over the 12 images
   EXPECT_EQ(camera.counters().dropped, 9u);
@@ -185,6 +187,8 @@ TEST(FileCamera, CorruptsEveryNthFrameInOneBand) {
   const cv::Mat first = cv::imread((visible / "00001v.png").string());
   const cv::Mat second = cv::imread((visible / "00002v.png").string());
   EXPECT_EQ(std::memcmp(frames[0].data, first.data, frames[0].bytes), 0);
+  EXPECT_EQ(frames[0].flags, 0u);
+  EXPECT_EQ(frames[1].flags, frame_flags::injected_fault);
   int damaged_rows = 0;
   for (int row = 0; row < second.rows; ++row) {
     if (std::memcmp(frames[1].data + row * frames[1].stride, second.ptr(row), frames[1].stride) !=

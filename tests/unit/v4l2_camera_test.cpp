@@ -143,12 +143,15 @@ TEST(V4l2Camera, CountsASequenceJumpAsDrops) {
   camera.start();
   CameraFrame frame;
   std::vector<std::uint64_t> sequences;
+  std::vector<bool> after_gap;
   for (int k = 0; k < 6; ++k) {
     ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
     sequences.push_back(frame.sequence);
+    after_gap.push_back((frame.flags & frame_flags::after_gap) != 0);
     camera.release(frame);
   }
   EXPECT_EQ(sequences, (std::vector<std::uint64_t>{0, 1, 2, 3, 7, 8}));
+  EXPECT_EQ(after_gap, (std::vector<bool>{false, false, false, false, true, false}));
   EXPECT_EQ(camera.counters().dropped, 3u);
 }
 
@@ -179,6 +182,7 @@ TEST(V4l2Camera, StampsAtDequeueWhenTimestampsAreNotMonotonic) {
   const std::int64_t before = in_ms(0);
   ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
   EXPECT_TRUE(camera.stamped_at_dequeue());
+  EXPECT_NE(frame.flags & frame_flags::stamped_at_dequeue, 0u);
   EXPECT_GE(frame.timestamp_ns, before);
   EXPECT_LE(frame.timestamp_ns, in_ms(0));
 }

@@ -16,6 +16,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/box_file_test.cpp
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp
+  unit/gpio_test.cpp
   unit/file_camera_test.cpp
   unit/raw_container_test.cpp
   unit/metrics_test.cpp
@@ -23,6 +24,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/reset_metrics_test.cpp
   unit/sgt_test.cpp
   unit/tracking_test.cpp
+  unit/turntable_test.cpp
   unit/v4l2_camera_test.cpp
   unit/test_data.cpp
 )

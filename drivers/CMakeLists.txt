@@ -21,8 +21,12 @@ add_library(rgbt_drivers
   gpio/fake_gpio.cpp
   gpio/gpio_lines.cpp
   ${rgbt_libgpiod_flavour}
+  sim/scene.cpp
+  sim/sim_camera.cpp
+  sim/sim_rig.cpp
   sim/turntable_plant.cpp
   turntable/turntable.cpp
+  turntable/visual_servo.cpp
 )
 target_include_directories(rgbt_drivers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_drivers PUBLIC opencv_core rgbt_rt PRIVATE opencv_imgcodecs opencv_imgproc PkgConfig::GPIOD)

@@ -14,6 +14,7 @@ endfunction()
 
 rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/box_file_test.cpp
+  unit/closed_loop_test.cpp
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp
   unit/gpio_test.cpp
@@ -22,6 +23,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/metrics_test.cpp
   unit/reference_scores_test.cpp
   unit/reset_metrics_test.cpp
+  unit/servo_test.cpp
   unit/sgt_test.cpp
   unit/tracking_test.cpp
   unit/turntable_test.cpp

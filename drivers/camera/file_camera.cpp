@@ -94,7 +94,7 @@ void FileCamera::start() {
   sequence_ = 0;
   start_ns_ = clock_.now_ns();
   stalled_until_ns_ = start_ns_;
-  random_state_ = options_.faults.seed;
+  random_.reseed(options_.faults.seed);
   planned_ = {};
 }
 
@@ -114,14 +114,6 @@ bool FileCamera::in_flat_field_pause(std::int64_t offset) const {
   return offset >= period && offset % period < static_cast<std::int64_t>(f.flat_field_ms * 1e6);
 }
 
-// splitmix64: small, seedable, and the same sequence on every machine.
-double FileCamera::uniform() {
-  std::uint64_t z = (random_state_ += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-}
-
 void FileCamera::plan_next() {
   const FileCameraFaults& f = options_.faults;
   const std::uint64_t number = sequence_ + 1;
@@ -135,10 +127,10 @@ void FileCamera::plan_next() {
         std::max(p.deliver_ns, p.exposure_ns + static_cast<std::int64_t>(f.stall_ms * 1e6));
     stalled_until_ns_ = p.deliver_ns;
   }
-  const double draw = uniform();
+  const double draw = random_.uniform();
   p.drop = every(f.drop_every, number) || draw < f.drop_probability;
   p.corrupt = every(f.corrupt_every, number);
-  p.jitter_ns = static_cast<std::int64_t>((2.0 * uniform() - 1.0) * f.jitter_us * 1e3);
+  p.jitter_ns = static_cast<std::int64_t>((2.0 * random_.uniform() - 1.0) * f.jitter_us * 1e3);
   planned_ = p;
 }
 
@@ -151,9 +143,9 @@ void FileCamera::fill(CameraFrame& frame) {
     std::memcpy(torn_.data(), frame.data, torn_.size());
     const auto rows = static_cast<std::size_t>(std::max(1, layout.height / 8));
     const auto first =
-        static_cast<std::size_t>(uniform() * static_cast<double>(layout.height - rows));
+        static_cast<std::size_t>(random_.uniform() * static_cast<double>(layout.height - rows));
     for (std::size_t i = first * layout.stride; i < (first + rows) * layout.stride; ++i)
-      torn_[i] = static_cast<std::uint8_t>(uniform() * 256.0);
+      torn_[i] = static_cast<std::uint8_t>(random_.uniform() * 256.0);
     frame.data = torn_.data();
     frame.flags |= frame_flags::injected_fault;
   }

@@ -10,6 +10,7 @@
 #include "drivers/camera/camera.h"
 #include "drivers/camera/recorded_frames.h"
 #include "rt/clock.h"
+#include "rt/seeded_random.h"
 
 namespace rgbt::drivers {
 
@@ -74,7 +75,6 @@ class FileCamera final : public Camera {
   std::int64_t offset_ns(std::uint64_t sequence) const;
   bool in_flat_field_pause(std::int64_t offset) const;
   void plan_next();
-  double uniform();
   void fill(CameraFrame& frame);
 
   FileCameraOptions options_;
@@ -89,7 +89,7 @@ class FileCamera final : public Camera {
   std::uint64_t sequence_ = 0;  // frames served or skipped since start
   std::int64_t start_ns_ = 0;
   std::int64_t stalled_until_ns_ = 0;
-  std::uint64_t random_state_ = 0;
+  rt::SeededRandom random_;
   Planned planned_;
   CameraCounters counters_;
   std::uint64_t dropped_at_delivery_ = 0;

@@ -37,7 +37,7 @@ void TurntablePlant::on_edge(const GpioEdge& edge) {
         return;
       }
       if (edge.t_ns - dir_changed_ns_ < config_.min_dir_setup_ns) ++dir_setup_violations_;
-      steps_ += dir_cw_ ? 1 : -1;
+      steps_.fetch_add(dir_cw_ ? 1 : -1, std::memory_order_acq_rel);
       update_switches();
       return;
     default:

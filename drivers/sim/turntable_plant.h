@@ -3,6 +3,8 @@
 // timing a real driver chip needs.
 #pragma once
 
+#include <atomic>
+
 #include "drivers/gpio/fake_gpio.h"
 
 namespace rgbt::drivers::sim {
@@ -24,8 +26,8 @@ class TurntablePlant final : public GpioEdgeListener {
   ~TurntablePlant() override;
 
   void on_edge(const GpioEdge& edge) override;
-  double angle_deg() const { return static_cast<double>(steps_) / config_.steps_per_degree; }
-  std::int64_t steps() const { return steps_; }
+  double angle_deg() const { return static_cast<double>(steps()) / config_.steps_per_degree; }
+  std::int64_t steps() const { return steps_.load(std::memory_order_acquire); }
   // Pulses a driver chip would miss or misread: too short, or DIR changed too late before them.
   std::uint64_t short_pulses() const { return short_pulses_; }
   std::uint64_t dir_setup_violations() const { return dir_setup_violations_; }
@@ -36,7 +38,7 @@ class TurntablePlant final : public GpioEdgeListener {
 
   FakeGpioLines& gpio_;
   PlantConfig config_;
-  std::int64_t steps_ = 0;
+  std::atomic<std::int64_t> steps_{0};  // stepped by the step thread, read by the cameras
   bool dir_cw_ = false;
   bool enabled_ = false;
   std::int64_t dir_changed_ns_ = 0;

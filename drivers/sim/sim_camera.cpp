@@ -1,0 +1,243 @@
+// Rendering the simulated cameras' frames from the scene at the table's angle.
+#include "drivers/sim/sim_camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+namespace rgbt::drivers::sim {
+namespace {
+
+constexpr double degrees = 180.0 / std::numbers::pi;
+constexpr std::size_t noise_texture = 1 << 16;
+
+}  // namespace
+
+SimCamera::SimCamera(SimRig& rig, const SimCameraConfig& config) : rig_(rig), c_(config) {}
+
+void SimCamera::configure(const CameraConfig& config) {
+  const int height = rig_.scene().config().height;
+  if (config.width < 16 || config.fps <= 0)
+    throw std::invalid_argument("sim camera: width must be at least 16 and fps positive");
+  granted_ = config;
+  granted_.height = height;
+  granted_.format = c_.band == Band::visible ? PixelFormat::bgr24 : PixelFormat::y16;
+  granted_.buffers = slots;
+  const int w = granted_.width;
+  focal_px_ = (w / 2.0) / std::tan(c_.hfov_deg / 2.0 / degrees);
+  frame_bytes_ = static_cast<std::size_t>(w) * height * bytes_per_pixel(granted_.format);
+  pixels_.assign(frame_bytes_ * slots, 0);
+  columns_.assign(static_cast<std::size_t>(w), 0);
+  bearings_.assign(static_cast<std::size_t>(w), 0.0);
+  const std::size_t channels = c_.band == Band::visible ? 3 : 1;
+  canvas_.assign(static_cast<std::size_t>(w) * height * channels, 0.0f);
+  row_.assign(static_cast<std::size_t>(w) * channels, 0.0f);
+  std::mt19937_64 generator(c_.seed);
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  noise_.resize(noise_texture);
+  for (float& n : noise_) n = gauss(generator);
+  truth_.clear();
+}
+
+void SimCamera::start() {
+  streaming_ = true;
+  sequence_ = 0;
+  start_ns_ = rig_.clock().now_ns();
+  random_.reseed(c_.seed);
+}
+
+// Where each image column looks, from the table's angle and the camera's offset.
+void SimCamera::aim(double angle_deg) {
+  const int w = granted_.width;
+  const double shift = c_.band == Band::thermal ? c_.misalign_x_px : 0.0;
+  for (int x = 0; x < w; ++x) {
+    const double bearing = angle_deg + std::atan((x + 0.5 - w / 2.0 - shift) / focal_px_) * degrees;
+    bearings_[static_cast<std::size_t>(x)] = bearing;
+    columns_[static_cast<std::size_t>(x)] = rig_.scene().column_of(bearing);
+  }
+}
+
+int SimCamera::row_shift() const {
+  return c_.band == Band::thermal ? static_cast<int>(std::lround(c_.misalign_y_px)) : 0;
+}
+
+void SimCamera::draw_background() {
+  const Scene& scene = rig_.scene();
+  const int w = granted_.width;
+  const int h = granted_.height;
+  for (int y = 0; y < h; ++y) {
+    const int source = std::clamp(y - row_shift(), 0, h - 1);
+    float* out = canvas_.data() + static_cast<std::size_t>(y) * w * channels();
+    if (c_.band == Band::visible) {
+      const auto* in = scene.visible().ptr<cv::Vec3b>(source);
+      for (int x = 0; x < w; ++x) {
+        const cv::Vec3b& p = in[columns_[static_cast<std::size_t>(x)]];
+        for (int ch = 0; ch < 3; ++ch) out[3 * x + ch] = p[ch];
+      }
+    } else {
+      const auto* in = scene.temperature().ptr<float>(source);
+      for (int x = 0; x < w; ++x) out[x] = in[columns_[static_cast<std::size_t>(x)]];
+    }
+  }
+}
+
+// Targets over the background, then the occluders over both.
+void SimCamera::draw_targets(double t_s) {
+  const Scene& scene = rig_.scene();
+  const SceneConfig& sc = scene.config();
+  const int w = granted_.width;
+  const int h = granted_.height;
+  for (std::size_t k = 0; k < sc.targets.size(); ++k) {
+    const SimTarget& target = sc.targets[k];
+    const double centre = target.bearing_at(t_s);
+    const int top = static_cast<int>(target.top * h) + row_shift();
+    const int bottom = static_cast<int>(target.bottom * h) + row_shift();
+    const float warmth = target.crossing_over(t_s) ? 0.0f : static_cast<float>(target.warmth_k);
+    for (int x = 0; x < w; ++x) {
+      const double d = bearing_difference(bearings_[static_cast<std::size_t>(x)], centre);
+      if (std::abs(d) > target.width_deg / 2.0) continue;
+      const double u = d / target.width_deg + 0.5;
+      for (int y = std::max(0, top); y < std::min(h, bottom); ++y) {
+        float* p = canvas_.data() + (static_cast<std::size_t>(y) * w + x) * channels();
+        if (c_.band == Band::thermal) {
+          // As warm as the ground behind it plus its own warmth: invisible in a crossover.
+          p[0] = static_cast<float>(283.0 + 4.0 * y / h) + warmth;
+          continue;
+        }
+        const cv::Vec3b colour = scene.target_colour(k, u, static_cast<double>(y - top) / (bottom - top));
+        for (int ch = 0; ch < 3; ++ch) p[ch] = colour[ch];
+      }
+    }
+  }
+  for (const SimOccluder& occluder : sc.occluders) {
+    for (int x = 0; x < w; ++x) {
+      if (std::abs(bearing_difference(bearings_[static_cast<std::size_t>(x)], occluder.bearing_deg)) >
+          occluder.width_deg / 2.0)
+        continue;
+      for (int y = h / 6; y < h; ++y) {
+        float* p = canvas_.data() + (static_cast<std::size_t>(y) * w + x) * channels();
+        for (std::size_t ch = 0; ch < channels(); ++ch)
+          p[ch] = c_.band == Band::thermal ? 278.0f : static_cast<float>(60 + (y / 4) % 2 * 20);
+      }
+    }
+  }
+}
+
+// The table's travel during the exposure smears each row: a box filter that wide.
+void SimCamera::blur(double rate_deg_s) {
+  const int width_px = static_cast<int>(std::lround(std::abs(rate_deg_s) * c_.exposure_s * focal_px_ / degrees));
+  if (width_px < 2) return;
+  const int w = granted_.width;
+  const auto ch = static_cast<int>(channels());
+  for (int y = 0; y < granted_.height; ++y) {
+    float* line = canvas_.data() + static_cast<std::size_t>(y) * w * ch;
+    std::copy(line, line + w * ch, row_.begin());
+    for (int x = 0; x < w; ++x) {
+      const int from = std::max(0, x - width_px / 2);
+      const int to = std::min(w, from + width_px);
+      for (int c = 0; c < ch; ++c) {
+        float sum = 0.0f;
+        for (int i = from; i < to; ++i) sum += row_[static_cast<std::size_t>(i * ch + c)];
+        line[x * ch + c] = sum / static_cast<float>(to - from);
+      }
+    }
+  }
+}
+
+void SimCamera::render(std::int64_t exposure_ns, std::uint8_t* out) {
+  aim(rig_.table_angle_deg());
+  draw_background();
+  draw_targets(rig_.seconds_at(exposure_ns));
+  blur(rig_.table_rate_deg_s());
+  const std::size_t offset = static_cast<std::size_t>(random_.uniform() * noise_texture);
+  const auto sigma = static_cast<float>(c_.noise);
+  const std::size_t n = canvas_.size();
+  if (c_.band == Band::visible) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const float v = canvas_[i] + sigma * noise_[(offset + i * 7919) % noise_texture];
+      out[i] = static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f));
+    }
+    return;
+  }
+  const auto gain = static_cast<float>(c_.counts_per_kelvin);
+  const auto base = static_cast<float>(c_.counts_offset);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float kelvin = canvas_[i] + sigma * noise_[(offset + i * 7919) % noise_texture];
+    const auto counts = static_cast<std::uint16_t>(
+        std::clamp(base + gain * (kelvin - 250.0f) + 0.5f, 0.0f, 65535.0f));
+    std::memcpy(out + 2 * i, &counts, 2);
+  }
+}
+
+TruthBox SimCamera::truth_at(double t_s) const {
+  const SceneConfig& sc = rig_.scene().config();
+  if (sc.targets.empty()) return {};
+  const SimTarget& target = sc.targets.front();
+  const double angle = rig_.table_angle_deg();
+  const double centre = bearing_difference(target.bearing_at(t_s), angle);
+  const double left = centre - target.width_deg / 2.0;
+  const double right = centre + target.width_deg / 2.0;
+  if (left <= -89.0 || right >= 89.0) return {};
+  const double shift = c_.band == Band::thermal ? c_.misalign_x_px : 0.0;
+  const int w = granted_.width;
+  const double x0 = std::max(0.0, w / 2.0 + shift + focal_px_ * std::tan(left / degrees));
+  const double x1 = std::min(static_cast<double>(w), w / 2.0 + shift + focal_px_ * std::tan(right / degrees));
+  if (x1 - x0 < 1.0) return {};
+  const int h = granted_.height;
+  const double top = static_cast<int>(target.top * h) + row_shift();
+  const double bottom = static_cast<int>(target.bottom * h) + row_shift();
+  return {x0 + 1.0, top + 1.0, x1 - x0, bottom - top, true};
+}
+
+NextStatus SimCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
+  while (true) {
+    if (!streaming_) return NextStatus::lost;
+    const std::int64_t due =
+        start_ns_ + static_cast<std::int64_t>((c_.phase_s + static_cast<double>(sequence_) / granted_.fps) * 1e9);
+    if (due > deadline_ns) {
+      rig_.advance_to(deadline_ns);
+      ++counters_.timed_out;
+      return NextStatus::timeout;
+    }
+    rig_.advance_to(due);
+    const std::uint64_t k = sequence_++;
+    if (random_.uniform() < c_.dropout_probability) {
+      ++counters_.dropped;
+      continue;
+    }
+    const int slot = static_cast<int>(k % slots);
+    std::uint8_t* out = pixels_.data() + static_cast<std::size_t>(slot) * frame_bytes_;
+    render(due, out);
+    truth_.push_back(truth_at(rig_.seconds_at(due)));
+    frame.data = out;
+    frame.bytes = static_cast<std::uint32_t>(frame_bytes_);
+    frame.width = granted_.width;
+    frame.height = granted_.height;
+    frame.stride = static_cast<std::uint32_t>(granted_.width) * bytes_per_pixel(granted_.format);
+    frame.format = granted_.format;
+    frame.timestamp_ns = due;
+    frame.sequence = k;
+    frame.slot = slot;
+    frame.flags = gap_since(counters_, dropped_at_delivery_) ? frame_flags::after_gap : 0;
+    ++counters_.delivered;
+    return NextStatus::frame;
+  }
+}
+
+void SimCamera::write_truth(const std::filesystem::path& file) const {
+  std::ofstream out(file);
+  for (const TruthBox& b : truth_) {
+    if (b.visible) {
+      out << b.x << "," << b.y << "," << b.w << "," << b.h << "\n";
+    } else {
+      out << "0,0,0,0\n";
+    }
+  }
+  if (!out.flush()) throw std::runtime_error(file.string() + ": cannot write the true boxes");
+}
+
+}  // namespace rgbt::drivers::sim

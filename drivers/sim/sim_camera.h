@@ -1,0 +1,91 @@
+// A simulated CCD or thermal camera: renders the scene's field of view at the table's angle at
+// each frame's exposure time, with noise, motion blur from the table's rate, thermal gain, an
+// optional misalignment, and dropouts; keeps the target's true box for every frame.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <vector>
+
+#include "drivers/camera/camera.h"
+#include "drivers/sim/sim_rig.h"
+#include "rt/seeded_random.h"
+
+namespace rgbt::drivers::sim {
+
+enum class Band { visible, thermal };
+
+struct SimCameraConfig {
+  Band band = Band::visible;
+  double hfov_deg = 40.0;
+  double phase_s = 0.0;           // when the first frame is exposed, after start()
+  double exposure_s = 0.010;      // motion blur is the table's travel over this time
+  double noise = 2.0;             // visible: grey levels; thermal: kelvin
+  double counts_per_kelvin = 100.0;  // thermal gain: Y16 counts = offset + gain · (T − 250 K)
+  double counts_offset = 2000.0;
+  double misalign_x_px = 0.0;     // the thermal camera's residual offset from the CCD
+  double misalign_y_px = 0.0;
+  double dropout_probability = 0.0;
+  std::uint64_t seed = 1;
+};
+
+// A target's box in one frame, RGBT234-style (1-based x, y, w, h); absent when out of view.
+struct TruthBox {
+  double x = 0.0;
+  double y = 0.0;
+  double w = 0.0;
+  double h = 0.0;
+  bool visible = false;
+};
+
+class SimCamera final : public Camera {
+ public:
+  SimCamera(SimRig& rig, const SimCameraConfig& config);
+
+  // Width, height (the scene's) and fps come from `config`; visible frames are BGR24, thermal Y16.
+  void configure(const CameraConfig& config) override;
+  const CameraConfig& granted() const override { return granted_; }
+  void start() override;
+  NextStatus next(std::int64_t deadline_ns, CameraFrame& frame) override;
+  void release(const CameraFrame&) override {}
+  void stop() override { streaming_ = false; }
+  const CameraCounters& counters() const override { return counters_; }
+
+  double focal_px() const { return focal_px_; }
+  // The first target's box in each delivered frame, in delivery order.
+  const std::vector<TruthBox>& truth() const { return truth_; }
+  // One "x,y,w,h" line per delivered frame ("0,0,0,0" when out of view), as RGBT234 stores it.
+  void write_truth(const std::filesystem::path& file) const;
+
+ private:
+  static constexpr int slots = 3;
+  std::size_t channels() const { return c_.band == Band::visible ? 3 : 1; }
+  int row_shift() const;
+  void aim(double angle_deg);
+  void draw_background();
+  void draw_targets(double t_s);
+  void blur(double rate_deg_s);
+  void render(std::int64_t exposure_ns, std::uint8_t* out);
+  TruthBox truth_at(double t_s) const;
+
+  SimRig& rig_;
+  SimCameraConfig c_;
+  CameraConfig granted_;
+  double focal_px_ = 0.0;
+  std::size_t frame_bytes_ = 0;
+  std::vector<std::uint8_t> pixels_;  // `slots` frames
+  std::vector<int> columns_;          // panorama column of each image column, this frame
+  std::vector<double> bearings_;
+  std::vector<float> canvas_;         // the frame in scene units: grey levels or kelvin
+  std::vector<float> row_;            // a row while blurring
+  std::vector<float> noise_;          // a repeating noise texture, offset at random each frame
+  std::vector<TruthBox> truth_;
+  bool streaming_ = false;
+  std::uint64_t sequence_ = 0;
+  std::int64_t start_ns_ = 0;
+  rt::SeededRandom random_;
+  CameraCounters counters_;
+  std::uint64_t dropped_at_delivery_ = 0;
+};
+
+}  // namespace rgbt::drivers::sim

@@ -1,0 +1,42 @@
+// The simulated rig: the scene, the stepper plant behind the fake GPIO, and the passage of
+// time. On a virtual clock it runs the turntable's step events itself as time advances, so a
+// closed-loop run is deterministic; on the real clock the turntable steps on its own thread.
+#pragma once
+
+#include <memory>
+
+#include "drivers/gpio/fake_gpio.h"
+#include "drivers/sim/scene.h"
+#include "drivers/sim/turntable_plant.h"
+#include "drivers/turntable/turntable.h"
+
+namespace rgbt::drivers::sim {
+
+class SimRig {
+ public:
+  SimRig(rt::Clock& clock, const SceneConfig& scene, const PlantConfig& plant);
+
+  FakeGpioLines& gpio() { return gpio_; }
+  const Scene& scene() const { return scene_; }
+  const TurntablePlant& plant() const { return plant_; }
+  rt::Clock& clock() { return clock_; }
+  // The turntable whose step events this rig runs on a virtual clock.
+  void attach(Turntable* table) { table_ = table; }
+
+  // Moves time to `t_ns`: on a virtual clock, servicing the turntable at each of its events.
+  void advance_to(std::int64_t t_ns);
+  double seconds_at(std::int64_t t_ns) const { return static_cast<double>(t_ns - start_ns_) / 1e9; }
+  double table_angle_deg() const { return plant_.angle_deg(); }
+  double table_rate_deg_s() const { return table_ != nullptr ? table_->rate_deg_s() : 0.0; }
+
+ private:
+  rt::Clock& clock_;
+  const bool virtual_time_;
+  const std::int64_t start_ns_;
+  Scene scene_;
+  FakeGpioLines gpio_;
+  TurntablePlant plant_;
+  Turntable* table_ = nullptr;
+};
+
+}  // namespace rgbt::drivers::sim

@@ -25,6 +25,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/reset_metrics_test.cpp
   unit/servo_test.cpp
   unit/sgt_test.cpp
+  unit/sim_camera_test.cpp
   unit/tracking_test.cpp
   unit/turntable_test.cpp
   unit/v4l2_camera_test.cpp

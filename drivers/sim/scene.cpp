@@ -54,9 +54,9 @@ Scene::Scene(const SceneConfig& config) : config_(config) {
     };
     const cv::Vec3b a = colour();
     const cv::Vec3b b = colour();
-    target_colours_.emplace_back(a, cv::Vec3b(static_cast<std::uint8_t>(255 - a[0]),
-                                              static_cast<std::uint8_t>(255 - b[1]),
-                                              static_cast<std::uint8_t>(255 - a[2])));
+    target_colours_.emplace_back(
+        a, cv::Vec3b(static_cast<std::uint8_t>(255 - a[0]), static_cast<std::uint8_t>(255 - b[1]),
+                     static_cast<std::uint8_t>(255 - a[2])));
   }
 }
 
@@ -93,7 +93,8 @@ void Scene::generate() {
     const int left = static_cast<int>(unit(random) * width);
     const int w = 10 + static_cast<int>(unit(random) * 60);
     const int top = horizon - static_cast<int>(unit(random) * horizon * 0.8);
-    const cv::Scalar colour(40 + unit(random) * 180, 40 + unit(random) * 180, 40 + unit(random) * 180);
+    const cv::Scalar colour(40 + unit(random) * 180, 40 + unit(random) * 180,
+                            40 + unit(random) * 180);
     const double warm = 284.0 + unit(random) * 14.0;
     for (int part = 0; part < 2; ++part) {  // drawn twice across the seam so the circle closes
       const cv::Rect box(left - part * width, top, w, horizon + h / 5 - top);
@@ -113,7 +114,8 @@ void Scene::load_pairs() {
   const fs::path folder = config_.pairs_folder;
   std::vector<fs::path> visible_files;
   if (fs::is_directory(folder / "visible")) {
-    for (const auto& entry : fs::directory_iterator(folder / "visible")) visible_files.push_back(entry.path());
+    for (const auto& entry : fs::directory_iterator(folder / "visible"))
+      visible_files.push_back(entry.path());
   }
   std::sort(visible_files.begin(), visible_files.end());
   if (visible_files.empty())

@@ -17,11 +17,12 @@ struct Waypoint {
 };
 
 struct SimTarget {
-  std::vector<Waypoint> path;  // straight between waypoints, held before the first and after the last
+  std::vector<Waypoint>
+      path;  // straight between waypoints, held before the first and after the last
   double width_deg = 3.0;
   double top = 0.40;  // rows, as fractions of the height
   double bottom = 0.80;
-  double warmth_k = 12.0;  // above the background behind it
+  double warmth_k = 12.0;                             // above the background behind it
   std::vector<std::pair<double, double>> crossovers;  // [t0, t1): as warm as the background
   double bearing_at(double t_s) const;
   bool crossing_over(double t_s) const;

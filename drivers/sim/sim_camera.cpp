@@ -96,7 +96,10 @@ void SimCamera::draw_targets(double t_s) {
     const double centre = target.bearing_at(t_s);
     const int top = static_cast<int>(target.top * h) + row_shift();
     const int bottom = static_cast<int>(target.bottom * h) + row_shift();
-    const float warmth = target.crossing_over(t_s) ? 0.0f : static_cast<float>(target.warmth_k);
+    // One temperature all over: the ground's at its foot, plus its warmth outside a crossover.
+    const float kelvin = scene.temperature().at<float>(std::clamp(bottom - row_shift(), 0, h - 1),
+                                                       scene.column_of(centre)) +
+                         (target.crossing_over(t_s) ? 0.0f : static_cast<float>(target.warmth_k));
     for (int x = 0; x < w; ++x) {
       const double d = bearing_difference(bearings_[static_cast<std::size_t>(x)], centre);
       if (std::abs(d) > target.width_deg / 2.0) continue;
@@ -104,19 +107,19 @@ void SimCamera::draw_targets(double t_s) {
       for (int y = std::max(0, top); y < std::min(h, bottom); ++y) {
         float* p = canvas_.data() + (static_cast<std::size_t>(y) * w + x) * channels();
         if (c_.band == Band::thermal) {
-          // As warm as the ground behind it plus its own warmth: invisible in a crossover.
-          p[0] = static_cast<float>(283.0 + 4.0 * y / h) + warmth;
+          p[0] = kelvin;
           continue;
         }
-        const cv::Vec3b colour = scene.target_colour(k, u, static_cast<double>(y - top) / (bottom - top));
+        const cv::Vec3b colour =
+            scene.target_colour(k, u, static_cast<double>(y - top) / (bottom - top));
         for (int ch = 0; ch < 3; ++ch) p[ch] = colour[ch];
       }
     }
   }
   for (const SimOccluder& occluder : sc.occluders) {
     for (int x = 0; x < w; ++x) {
-      if (std::abs(bearing_difference(bearings_[static_cast<std::size_t>(x)], occluder.bearing_deg)) >
-          occluder.width_deg / 2.0)
+      if (std::abs(bearing_difference(bearings_[static_cast<std::size_t>(x)],
+                                      occluder.bearing_deg)) > occluder.width_deg / 2.0)
         continue;
       for (int y = h / 6; y < h; ++y) {
         float* p = canvas_.data() + (static_cast<std::size_t>(y) * w + x) * channels();
@@ -129,7 +132,8 @@ void SimCamera::draw_targets(double t_s) {
 
 // The table's travel during the exposure smears each row: a box filter that wide.
 void SimCamera::blur(double rate_deg_s) {
-  const int width_px = static_cast<int>(std::lround(std::abs(rate_deg_s) * c_.exposure_s * focal_px_ / degrees));
+  const int width_px =
+      static_cast<int>(std::lround(std::abs(rate_deg_s) * c_.exposure_s * focal_px_ / degrees));
   if (width_px < 2) return;
   const int w = granted_.width;
   const auto ch = static_cast<int>(channels());
@@ -185,7 +189,8 @@ TruthBox SimCamera::truth_at(double t_s) const {
   const double shift = c_.band == Band::thermal ? c_.misalign_x_px : 0.0;
   const int w = granted_.width;
   const double x0 = std::max(0.0, w / 2.0 + shift + focal_px_ * std::tan(left / degrees));
-  const double x1 = std::min(static_cast<double>(w), w / 2.0 + shift + focal_px_ * std::tan(right / degrees));
+  const double x1 =
+      std::min(static_cast<double>(w), w / 2.0 + shift + focal_px_ * std::tan(right / degrees));
   if (x1 - x0 < 1.0) return {};
   const int h = granted_.height;
   const double top = static_cast<int>(target.top * h) + row_shift();
@@ -197,7 +202,8 @@ NextStatus SimCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
   while (true) {
     if (!streaming_) return NextStatus::lost;
     const std::int64_t due =
-        start_ns_ + static_cast<std::int64_t>((c_.phase_s + static_cast<double>(sequence_) / granted_.fps) * 1e9);
+        start_ns_ + static_cast<std::int64_t>(
+                        (c_.phase_s + static_cast<double>(sequence_) / granted_.fps) * 1e9);
     if (due > deadline_ns) {
       rig_.advance_to(deadline_ns);
       ++counters_.timed_out;

@@ -18,12 +18,12 @@ enum class Band { visible, thermal };
 struct SimCameraConfig {
   Band band = Band::visible;
   double hfov_deg = 40.0;
-  double phase_s = 0.0;           // when the first frame is exposed, after start()
-  double exposure_s = 0.010;      // motion blur is the table's travel over this time
-  double noise = 2.0;             // visible: grey levels; thermal: kelvin
+  double phase_s = 0.0;              // when the first frame is exposed, after start()
+  double exposure_s = 0.010;         // motion blur is the table's travel over this time
+  double noise = 2.0;                // visible: grey levels; thermal: kelvin
   double counts_per_kelvin = 100.0;  // thermal gain: Y16 counts = offset + gain · (T − 250 K)
   double counts_offset = 2000.0;
-  double misalign_x_px = 0.0;     // the thermal camera's residual offset from the CCD
+  double misalign_x_px = 0.0;  // the thermal camera's residual offset from the CCD
   double misalign_y_px = 0.0;
   double dropout_probability = 0.0;
   std::uint64_t seed = 1;
@@ -76,9 +76,9 @@ class SimCamera final : public Camera {
   std::vector<std::uint8_t> pixels_;  // `slots` frames
   std::vector<int> columns_;          // panorama column of each image column, this frame
   std::vector<double> bearings_;
-  std::vector<float> canvas_;         // the frame in scene units: grey levels or kelvin
-  std::vector<float> row_;            // a row while blurring
-  std::vector<float> noise_;          // a repeating noise texture, offset at random each frame
+  std::vector<float> canvas_;  // the frame in scene units: grey levels or kelvin
+  std::vector<float> row_;     // a row while blurring
+  std::vector<float> noise_;   // a repeating noise texture, offset at random each frame
   std::vector<TruthBox> truth_;
   bool streaming_ = false;
   std::uint64_t sequence_ = 0;

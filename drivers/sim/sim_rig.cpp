@@ -15,7 +15,8 @@ SimRig::SimRig(rt::Clock& clock, const SceneConfig& scene, const PlantConfig& pl
 
 void SimRig::advance_to(std::int64_t t_ns) {
   if (!virtual_time_ || table_ == nullptr) return clock_.sleep_until_ns(t_ns);
-  while (clock_.now_ns() < t_ns) clock_.sleep_until_ns(std::min(table_->service(clock_.now_ns()), t_ns));
+  while (clock_.now_ns() < t_ns)
+    clock_.sleep_until_ns(std::min(table_->service(clock_.now_ns()), t_ns));
 }
 
 }  // namespace rgbt::drivers::sim

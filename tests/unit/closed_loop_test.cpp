@@ -102,8 +102,8 @@ LoopRecord run_loop(const SceneConfig& scene, TurntableMechanics m, double secon
       seen.confidence = truth.visible ? 1.0 : 0.0;
       seen.target_px = truth.x - 1.0 + truth.w / 2.0;
     }
-    table.set_rate(servo.update(seen, table.angle_at(v.timestamp_ns), table.angle_deg(),
-                                clock.now_ns()));
+    table.set_rate(
+        servo.update(seen, table.angle_at(v.timestamp_ns), table.angle_deg(), clock.now_ns()));
     record.t_s.push_back(rig.seconds_at(v.timestamp_ns));
     record.steps.push_back(table.position_steps());
     if (!truth.visible) {
@@ -136,8 +136,10 @@ SceneConfig crossing() { return scene_with({{moves_at_s, 0.0}, {moves_at_s + 8.0
 TEST(ClosedLoop, KeepsACrossingTargetCentredWithTheTrueBox) {
   const LoopRecord r = run_loop(crossing(), {}, 8.0, false);
   const double p95 = percentile(after(r, moves_at_s + 1.0), 0.95);
-  std::printf("ground-truth tracker, 10 deg/s crossing: centring error p95 %.2f%% of the width, "
-              "max %.2f%%\n", 100 * p95, 100 * percentile(after(r, moves_at_s + 1.0), 1.0));
+  std::printf(
+      "ground-truth tracker, 10 deg/s crossing: centring error p95 %.2f%% of the width, "
+      "max %.2f%%\n",
+      100 * p95, 100 * percentile(after(r, moves_at_s + 1.0), 1.0));
   EXPECT_LT(p95, 0.05);
   EXPECT_EQ(r.frames_out_of_view, 0);
 }

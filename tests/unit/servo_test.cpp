@@ -1,12 +1,12 @@
 // The visual servo's law on its own: the sign and size of its response, latency compensation,
 // the rate and acceleration limits, anti-windup, holding then stopping on a lost target, and
 // re-acquiring it.
-#include "drivers/turntable/visual_servo.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+
+#include "drivers/turntable/visual_servo.h"
 
 namespace rgbt::drivers {
 namespace {
@@ -69,7 +69,8 @@ TEST(AxisServo, DoesNotWindUpWhileSaturated) {
   int k = 1;
   for (; k < 300; ++k) servo.update(at_px(320.0, k * frame_ns), 0.0, 0.0, 1 + k * frame_ns);
   // The target is centred again: the command falls at once instead of unwinding an integral.
-  for (int j = 0; j < 15; ++j, ++k) servo.update(at_px(160.0, k * frame_ns), 0.0, 0.0, 1 + k * frame_ns);
+  for (int j = 0; j < 15; ++j, ++k)
+    servo.update(at_px(160.0, k * frame_ns), 0.0, 0.0, 1 + k * frame_ns);
   EXPECT_LT(std::abs(servo.rate_deg_s()), 2.0);
 }
 

@@ -1,0 +1,172 @@
+// The simulated rig's cameras: repeatable frames, true boxes where the target is drawn, a warm
+// target that vanishes in a thermal crossover, misalignment, dropouts, motion blur, thermal
+// gain, and a scene built from real aligned pairs.
+#include "drivers/sim/sim_camera.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "tests/unit/test_data.h"
+
+namespace rgbt::drivers::sim {
+namespace {
+
+constexpr std::int64_t never = std::numeric_limits<std::int64_t>::max();
+
+SceneConfig one_target(double bearing = 2.0) {
+  SceneConfig scene;
+  SimTarget target;
+  target.path = {{0.0, bearing}};
+  target.crossovers = {{1.0, 2.0}};
+  scene.targets.push_back(target);
+  return scene;
+}
+
+PlantConfig plant() {
+  PlantConfig p;
+  p.steps_per_degree = TurntableMechanics{}.steps_per_degree();
+  return p;
+}
+
+// A rig on a virtual clock with one camera of the band; frames come from `grab`.
+struct Bench {
+  explicit Bench(SimCameraConfig c, SceneConfig scene = one_target())
+      : rig(clock, scene, plant()), camera(rig, c) {
+    CameraConfig size;
+    size.width = 320;
+    camera.configure(size);
+    camera.start();
+  }
+  cv::Mat grab() {
+    CameraFrame f;
+    EXPECT_EQ(camera.next(never, f), NextStatus::frame);
+    const int type = f.format == PixelFormat::y16 ? CV_16UC1 : CV_8UC3;
+    return cv::Mat(f.height, f.width, type, const_cast<std::uint8_t*>(f.data), f.stride).clone();
+  }
+  rt::VirtualClock clock{5'000'000'000};
+  SimRig rig;
+  SimCamera camera;
+};
+
+SimCameraConfig quiet(Band band) {
+  SimCameraConfig c;
+  c.band = band;
+  c.noise = 0.0;
+  return c;
+}
+
+TEST(SimCamera, RendersTheSameFramesEveryRun) {
+  Bench a(SimCameraConfig{});
+  Bench b(SimCameraConfig{});
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(cv::norm(a.grab(), b.grab(), cv::NORM_INF), 0.0);
+  EXPECT_EQ(a.camera.granted().format, PixelFormat::bgr24);
+  EXPECT_EQ(a.camera.granted().height, 240);
+}
+
+TEST(SimCamera, TheTrueBoxIsWhereTheTargetIsDrawn) {
+  SceneConfig empty = one_target();
+  empty.targets.front().path = {{0.0, 180.0}};  // behind the rig
+  Bench with(quiet(Band::visible));
+  Bench without(quiet(Band::visible), empty);
+  cv::Mat changed;
+  cv::cvtColor(cv::abs(with.grab() - without.grab()), changed, cv::COLOR_BGR2GRAY);
+  const cv::Rect drawn = cv::boundingRect(changed > 0);
+  const TruthBox truth = with.camera.truth().back();
+  ASSERT_TRUE(truth.visible);
+  EXPECT_NEAR(drawn.x + 1, truth.x, 1.0);
+  EXPECT_NEAR(drawn.width, truth.w, 1.5);
+  EXPECT_NEAR(drawn.y + 1, truth.y, 1.0);
+  EXPECT_NEAR(drawn.height, truth.h, 1.0);
+  EXPECT_FALSE(without.camera.truth().back().visible);
+}
+
+double inside_minus_outside(const cv::Mat& counts, const TruthBox& b) {
+  const cv::Rect box(static_cast<int>(b.x) + 1, static_cast<int>(b.y) + 1,
+                     static_cast<int>(b.w) - 2, static_cast<int>(b.h) - 2);
+  const cv::Rect below(box.x, box.y + box.height + 2, box.width, 3);  // the ground at its foot
+  return cv::mean(counts(box))[0] - cv::mean(counts(below))[0];
+}
+
+TEST(SimCamera, TheTargetIsWarmExceptInAThermalCrossover) {
+  Bench bench(quiet(Band::thermal));
+  const cv::Mat warm = bench.grab();
+  EXPECT_EQ(bench.camera.granted().format, PixelFormat::y16);
+  // 12 K above the ground at its foot, at 100 counts a kelvin.
+  EXPECT_NEAR(inside_minus_outside(warm, bench.camera.truth().back()), 1200.0, 30.0);
+  for (int k = 0; k < 40; ++k) bench.grab();  // into the crossover, 1 to 2 s
+  const cv::Mat crossing = bench.grab();
+  EXPECT_NEAR(inside_minus_outside(crossing, bench.camera.truth().back()), 0.0, 30.0);
+  // Sky at 265 K: 2000 + 100 · 15 counts.
+  EXPECT_NEAR(warm.at<std::uint16_t>(2, 10), 3500, 120);
+}
+
+TEST(SimCamera, MisalignmentShiftsTheThermalImageAndItsBox) {
+  SimCameraConfig shifted = quiet(Band::thermal);
+  shifted.misalign_x_px = 5.0;
+  Bench aligned(quiet(Band::thermal));
+  Bench offset(shifted);
+  const cv::Mat a = aligned.grab();
+  const cv::Mat b = offset.grab();
+  EXPECT_NEAR(offset.camera.truth().back().x - aligned.camera.truth().back().x, 5.0, 0.05);
+  const cv::Rect middle(60, 0, 200, a.rows);
+  EXPECT_LT(cv::norm(a(middle), b(middle + cv::Point(5, 0)), cv::NORM_L1) / middle.area(), 3.0);
+}
+
+TEST(SimCamera, DropsFramesAndSaysSo) {
+  SimCameraConfig c;
+  c.dropout_probability = 0.2;
+  Bench bench(c);
+  int after_gap = 0;
+  CameraFrame f;
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(bench.camera.next(never, f), NextStatus::frame);
+    after_gap += (f.flags & frame_flags::after_gap) != 0;
+  }
+  const double dropped = static_cast<double>(bench.camera.counters().dropped);
+  EXPECT_NEAR(dropped / (dropped + 300.0), 0.2, 0.05);
+  EXPECT_GT(after_gap, 0);
+  EXPECT_EQ(f.sequence, 300 + bench.camera.counters().dropped - 1);
+}
+
+double sharpness(const cv::Mat& bgr) {
+  cv::Mat grey;
+  cv::Mat dx;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  cv::Sobel(grey, dx, CV_32F, 1, 0);
+  return cv::mean(cv::abs(dx))[0];
+}
+
+TEST(SimCamera, BlursWithTheTablesRate) {
+  SimCameraConfig c = quiet(Band::visible);
+  c.exposure_s = 0.02;
+  Bench bench(c);
+  Turntable table(TurntableMechanics{}, bench.rig.gpio());
+  bench.rig.attach(&table);
+  const double still = sharpness(bench.grab());
+  table.enable();
+  table.set_rate(50.0);
+  for (int k = 0; k < 15; ++k) bench.grab();  // up to speed
+  EXPECT_NEAR(table.rate_deg_s(), 50.0, 0.5);
+  EXPECT_LT(sharpness(bench.grab()), 0.7 * still);
+}
+
+TEST(SimScene, BuildsFromRealAlignedPairs) {
+  RGBT_REQUIRE_SHARED_DATA(roadscene, "roadscene");
+  SceneConfig config;
+  config.pairs_folder = roadscene.string();
+  const Scene scene(config);
+  EXPECT_EQ(scene.visible().cols, 2880);
+  EXPECT_EQ(scene.temperature().size(), scene.visible().size());
+  cv::Scalar mean;
+  cv::Scalar spread;
+  cv::meanStdDev(scene.temperature(), mean, spread);
+  EXPECT_GT(spread[0], 3.0);  // real thermal structure, 260–311 K
+  config.pairs_folder = (roadscene / "absent").string();
+  EXPECT_THROW(Scene{config}, std::runtime_error);
+}
+
+}  // namespace
+}  // namespace rgbt::drivers::sim

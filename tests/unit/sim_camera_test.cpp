@@ -115,6 +115,25 @@ TEST(SimCamera, MisalignmentShiftsTheThermalImageAndItsBox) {
   EXPECT_LT(cv::norm(a(middle), b(middle + cv::Point(5, 0)), cv::NORM_L1) / middle.area(), 3.0);
 }
 
+TEST(SimCamera, AnOccluderHidesTheTargetInBothBands) {
+  SceneConfig scene = one_target();
+  scene.occluders.push_back({2.0, 1.0});  // a pole across the target's middle
+  for (const Band band : {Band::visible, Band::thermal}) {
+    Bench bench(quiet(band), scene);
+    const cv::Mat frame = bench.grab();
+    const TruthBox truth = bench.camera.truth().back();
+    const int middle = static_cast<int>(truth.x + truth.w / 2.0);
+    const int row = static_cast<int>(truth.y + truth.h / 2.0);
+    if (band == Band::visible) {
+      const cv::Vec3b pole = frame.at<cv::Vec3b>(row, middle);
+      EXPECT_EQ(pole[0], pole[1]);  // grey, not the target's colours
+      EXPECT_LE(pole[0], 80);
+    } else {
+      EXPECT_NEAR(frame.at<std::uint16_t>(row, middle), 2000 + 100 * 28, 5);  // 278 K
+    }
+  }
+}
+
 TEST(SimCamera, DropsFramesAndSaysSo) {
   SimCameraConfig c;
   c.dropout_probability = 0.2;

@@ -1,10 +1,15 @@
 # The rgbt-rig executable: the composition root; its subcommands form a library the tests share.
 add_library(rgbt_app STATIC
   camera_commands.cpp
+  capture_thread.cpp
   convert_command.cpp
   demo_command.cpp
   eval_command.cpp
+  loop_report.cpp
   make_sequence_command.cpp
+  rig_loop.cpp
+  run_command.cpp
+  simulated_rig.cpp
   track_command.cpp
   tracking_job.cpp
 )

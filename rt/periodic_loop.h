@@ -36,6 +36,7 @@ class PeriodicLoop {
   std::uint64_t miss_streak() const { return miss_streak_; }  // consecutive cycles that overran
   const LatencyHistogram& lateness() const { return lateness_; }
   const LatencyHistogram& compute() const { return compute_; }
+  std::int64_t last_compute_ns() const { return last_compute_ns_; }
 
  private:
   Clock& clock_;
@@ -47,6 +48,7 @@ class PeriodicLoop {
   std::uint64_t misses_ = 0;
   std::uint64_t miss_streak_ = 0;
   std::int64_t work_started_ns_ = 0;
+  std::int64_t last_compute_ns_ = 0;
   LatencyHistogram lateness_;
   LatencyHistogram compute_;
 };
@@ -80,6 +82,9 @@ inline CycleStart PeriodicLoop::wait() {
   return start;
 }
 
-inline void PeriodicLoop::done() { compute_.add(work_.now_ns() - work_started_ns_); }
+inline void PeriodicLoop::done() {
+  last_compute_ns_ = work_.now_ns() - work_started_ns_;
+  compute_.add(last_compute_ns_);
+}
 
 }  // namespace rgbt::rt

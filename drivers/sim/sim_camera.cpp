@@ -41,6 +41,7 @@ void SimCamera::configure(const CameraConfig& config) {
   noise_.resize(noise_texture);
   for (float& n : noise_) n = gauss(generator);
   truth_.clear();
+  truth_.reserve(c_.truth_capacity);
 }
 
 void SimCamera::start() {
@@ -218,7 +219,8 @@ NextStatus SimCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
     const int slot = static_cast<int>(k % slots);
     std::uint8_t* out = pixels_.data() + static_cast<std::size_t>(slot) * frame_bytes_;
     render(due, out);
-    truth_.push_back(truth_at(rig_.seconds_at(due)));
+    last_truth_ = truth_at(rig_.seconds_at(due));
+    if (truth_.size() < truth_.capacity()) truth_.push_back(last_truth_);
     frame.data = out;
     frame.bytes = static_cast<std::uint32_t>(frame_bytes_);
     frame.width = granted_.width;

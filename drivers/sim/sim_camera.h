@@ -27,6 +27,7 @@ struct SimCameraConfig {
   double misalign_y_px = 0.0;
   double dropout_probability = 0.0;
   std::uint64_t seed = 1;
+  std::size_t truth_capacity = 1 << 16;
 };
 
 // A target's box in one frame, RGBT234-style (1-based x, y, w, h); absent when out of view.
@@ -52,7 +53,10 @@ class SimCamera final : public Camera {
   const CameraCounters& counters() const override { return counters_; }
 
   double focal_px() const { return focal_px_; }
-  // The first target's box in each delivered frame, in delivery order.
+  // The first target's box in the frame delivered last.
+  const TruthBox& last_truth() const { return last_truth_; }
+  // Its box in each delivered frame, in delivery order: the first `truth_capacity` frames,
+  // kept in memory reserved at configure() so delivering a frame allocates nothing.
   const std::vector<TruthBox>& truth() const { return truth_; }
   // One "x,y,w,h" line per delivered frame ("0,0,0,0" when out of view), as RGBT234 stores it.
   void write_truth(const std::filesystem::path& file) const;
@@ -80,6 +84,7 @@ class SimCamera final : public Camera {
   std::vector<float> row_;     // a row while blurring
   std::vector<float> noise_;   // a repeating noise texture, offset at random each frame
   std::vector<TruthBox> truth_;
+  TruthBox last_truth_;
   bool streaming_ = false;
   std::uint64_t sequence_ = 0;
   std::int64_t start_ns_ = 0;

@@ -12,15 +12,21 @@
 
 namespace rgbt::drivers::sim {
 
-class SimRig {
+// The rig is also the clock its loop should run on: sleeping on it advances simulated time
+// through the turntable's step events, so nothing skips past them.
+class SimRig final : public rt::Clock {
  public:
   SimRig(rt::Clock& clock, const SceneConfig& scene, const PlantConfig& plant);
+
+  std::int64_t now_ns() const override { return clock_.now_ns(); }
+  void sleep_until_ns(std::int64_t at_ns) override { advance_to(at_ns); }
 
   FakeGpioLines& gpio() { return gpio_; }
   const Scene& scene() const { return scene_; }
   const TurntablePlant& plant() const { return plant_; }
   rt::Clock& clock() { return clock_; }
-  // The turntable whose step events this rig runs on a virtual clock.
+  // The turntable driving the plant. On a virtual clock the rig runs its step events; on the
+  // real clock its own thread does, and the rig only reads its rate (for motion blur).
   void attach(Turntable* table) { table_ = table; }
 
   // Moves time to `t_ns`: on a virtual clock, servicing the turntable at each of its events.

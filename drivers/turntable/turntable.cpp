@@ -230,6 +230,7 @@ bool Turntable::limit_ahead(int direction) {
   if (at_home) {
     const auto home = static_cast<std::int64_t>(std::lround(m_.home_angle_deg * steps_per_degree_));
     position_.store(home, std::memory_order_release);
+    history_.record(last_step_ns_, home);  // the angle history follows the new zero
     homed_.store(true, std::memory_order_release);
     command_ = {};
     come_to_rest();
@@ -262,9 +263,9 @@ void Turntable::plan_next_step(std::int64_t now_ns) {
   const double slowest = std::sqrt(std::max(0.0, u * u - 2.0 * accel_ * (1.0 + 1e-9)));
   const double fastest = std::sqrt(u * u + 2.0 * accel_);
   const double next = std::clamp(goal_speed(dir_), slowest, fastest);
-  if (next <= 1e-9) {
+  if (next <= 1e-9) {  // at rest after the last step: free to start again, either way
     come_to_rest();
-    next_step_ns_ = std::max(next_step_ns_, last_step_ns_ + 2 * m_.step_pulse_ns);
+    next_step_ns_ = last_step_ns_ + 2 * m_.step_pulse_ns;
     return;
   }
   // Time over one step going from u to `next` as soon as the acceleration allows.

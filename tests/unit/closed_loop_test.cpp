@@ -79,7 +79,7 @@ LoopRecord run_loop(const SceneConfig& scene, TurntableMechanics m, double secon
   const int frames = static_cast<int>(seconds * 30.0);
   for (int k = 0; k < frames; ++k) {
     if (ccd.next(never, v) != NextStatus::frame || ir.next(never, i) != NextStatus::frame) break;
-    const TruthBox truth = ccd.truth().back();
+    const TruthBox truth = ccd.last_truth();
     ServoObservation seen;
     seen.image_centre_px = v.width / 2.0;
     seen.exposure_ns = v.timestamp_ns;

@@ -74,13 +74,13 @@ TEST(SimCamera, TheTrueBoxIsWhereTheTargetIsDrawn) {
   cv::Mat changed;
   cv::cvtColor(cv::abs(with.grab() - without.grab()), changed, cv::COLOR_BGR2GRAY);
   const cv::Rect drawn = cv::boundingRect(changed > 0);
-  const TruthBox truth = with.camera.truth().back();
+  const TruthBox truth = with.camera.last_truth();
   ASSERT_TRUE(truth.visible);
   EXPECT_NEAR(drawn.x + 1, truth.x, 1.0);
   EXPECT_NEAR(drawn.width, truth.w, 1.5);
   EXPECT_NEAR(drawn.y + 1, truth.y, 1.0);
   EXPECT_NEAR(drawn.height, truth.h, 1.0);
-  EXPECT_FALSE(without.camera.truth().back().visible);
+  EXPECT_FALSE(without.camera.last_truth().visible);
 }
 
 double inside_minus_outside(const cv::Mat& counts, const TruthBox& b) {
@@ -95,10 +95,10 @@ TEST(SimCamera, TheTargetIsWarmExceptInAThermalCrossover) {
   const cv::Mat warm = bench.grab();
   EXPECT_EQ(bench.camera.granted().format, PixelFormat::y16);
   // 12 K above the ground at its foot, at 100 counts a kelvin.
-  EXPECT_NEAR(inside_minus_outside(warm, bench.camera.truth().back()), 1200.0, 30.0);
+  EXPECT_NEAR(inside_minus_outside(warm, bench.camera.last_truth()), 1200.0, 30.0);
   for (int k = 0; k < 40; ++k) bench.grab();  // into the crossover, 1 to 2 s
   const cv::Mat crossing = bench.grab();
-  EXPECT_NEAR(inside_minus_outside(crossing, bench.camera.truth().back()), 0.0, 30.0);
+  EXPECT_NEAR(inside_minus_outside(crossing, bench.camera.last_truth()), 0.0, 30.0);
   // Sky at 265 K: 2000 + 100 · 15 counts.
   EXPECT_NEAR(warm.at<std::uint16_t>(2, 10), 3500, 120);
 }
@@ -110,7 +110,7 @@ TEST(SimCamera, MisalignmentShiftsTheThermalImageAndItsBox) {
   Bench offset(shifted);
   const cv::Mat a = aligned.grab();
   const cv::Mat b = offset.grab();
-  EXPECT_NEAR(offset.camera.truth().back().x - aligned.camera.truth().back().x, 5.0, 0.05);
+  EXPECT_NEAR(offset.camera.last_truth().x - aligned.camera.last_truth().x, 5.0, 0.05);
   const cv::Rect middle(60, 0, 200, a.rows);
   EXPECT_LT(cv::norm(a(middle), b(middle + cv::Point(5, 0)), cv::NORM_L1) / middle.area(), 3.0);
 }
@@ -121,7 +121,7 @@ TEST(SimCamera, AnOccluderHidesTheTargetInBothBands) {
   for (const Band band : {Band::visible, Band::thermal}) {
     Bench bench(quiet(band), scene);
     const cv::Mat frame = bench.grab();
-    const TruthBox truth = bench.camera.truth().back();
+    const TruthBox truth = bench.camera.last_truth();
     const int middle = static_cast<int>(truth.x + truth.w / 2.0);
     const int row = static_cast<int>(truth.y + truth.h / 2.0);
     if (band == Band::visible) {

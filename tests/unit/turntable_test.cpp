@@ -207,6 +207,17 @@ TEST(Turntable, StepsOnlyWithEnableOn) {
   EXPECT_FALSE(rig.gpio.level(GpioLine::enable));
 }
 
+// A crawl (one step every few seconds) must not hold up the next command until its step is due.
+TEST(Turntable, AnswersANewCommandAtOnceFromACrawl) {
+  Rig rig;
+  rig.table.enable();
+  rig.table.set_rate(0.01);
+  rig.run_for(0.1);
+  rig.table.set_rate(-20.0);
+  rig.run_for(0.5);
+  EXPECT_LT(rig.table.angle_deg(), -2.0);
+}
+
 TEST(Turntable, TellsWhereTheTableWasAtAnEarlierTime) {
   Rig rig;
   rig.table.enable();

@@ -1,0 +1,96 @@
+// Grabbing, converting and handing over frames in preallocated slots.
+#include "app/capture_thread.h"
+
+#include <cstring>
+
+namespace rgbt::app {
+
+CaptureThread::CaptureThread(drivers::Camera& camera, CaptureBand band,
+                             drivers::ThermalMapping mapping)
+    : camera_(camera),
+      band_(band),
+      thermal_(mapping),
+      simulated_(dynamic_cast<const drivers::sim::SimCamera*>(&camera)) {
+  const drivers::CameraConfig& g = camera.granted();
+  for (int k = 0; k < slots; ++k) {
+    CapturedFrame& f = frames_[static_cast<std::size_t>(k)];
+    f.image.create(g.height, g.width, band == CaptureBand::visible ? CV_8UC3 : CV_8UC1);
+    if (band == CaptureBand::thermal && g.format == drivers::PixelFormat::y16)
+      f.raw16.create(g.height, g.width, CV_16UC1);
+    free_.push(k);
+  }
+}
+
+CaptureThread::~CaptureThread() { stop_thread(); }
+
+void CaptureThread::take(const drivers::CameraFrame& frame) {
+  int slot = -1;
+  if (!free_.pop(slot)) {  // the loop holds every slot: this frame is lost, loudly counted
+    dropped_no_slot_.fetch_add(1, std::memory_order_acq_rel);
+    return;
+  }
+  CapturedFrame& f = frames_[static_cast<std::size_t>(slot)];
+  if (band_ == CaptureBand::visible) {
+    drivers::to_bgr(frame, f.image);
+  } else {
+    thermal_.convert(frame, f.image);
+    if (!f.raw16.empty()) {
+      for (int row = 0; row < frame.height; ++row)
+        std::memcpy(f.raw16.ptr(row), frame.data + static_cast<std::size_t>(row) * frame.stride,
+                    static_cast<std::size_t>(frame.width) * 2);
+    }
+  }
+  f.timestamp_ns = frame.timestamp_ns;
+  f.sequence = frame.sequence;
+  f.flags = frame.flags;
+  if (simulated_ != nullptr) f.truth = simulated_->last_truth();
+  last_frame_ns_.store(frame.timestamp_ns, std::memory_order_release);
+  ended_.store(false, std::memory_order_release);
+  ready_.push(slot);  // never full: there are as many ring places as slots
+}
+
+void CaptureThread::pump(std::int64_t deadline_ns) {
+  drivers::CameraFrame frame;
+  while (true) {
+    const drivers::NextStatus status = camera_.next(deadline_ns, frame);
+    if (status == drivers::NextStatus::lost) {
+      ended_.store(true, std::memory_order_release);
+      return;
+    }
+    if (status == drivers::NextStatus::timeout) return;
+    take(frame);
+    camera_.release(frame);
+  }
+}
+
+void CaptureThread::start_thread(rt::Clock& clock) {
+  running_.store(true, std::memory_order_release);
+  thread_ = std::thread([this, &clock] {
+    while (running_.load(std::memory_order_acquire)) {
+      pump(clock.now_ns() + 100'000'000);
+      if (ended()) clock.sleep_until_ns(clock.now_ns() + 10'000'000);  // a V4L2 reopen's back-off
+    }
+  });
+}
+
+void CaptureThread::stop_thread() {
+  running_.store(false, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+const CapturedFrame* CaptureThread::newest() {
+  int slot = -1;
+  int newest = -1;
+  while (ready_.pop(slot)) {
+    if (newest >= 0) free_.push(newest);
+    newest = slot;
+  }
+  fresh_ = newest >= 0;
+  if (fresh_) {
+    if (held_ >= 0) free_.push(held_);
+    held_ = newest;
+  }
+  return held_ >= 0 ? &frames_[static_cast<std::size_t>(held_)] : nullptr;
+}
+
+}  // namespace rgbt::app

@@ -1,0 +1,73 @@
+// A camera's capture side of the rig loop: grabs frames (on its own thread, or pumped by the
+// loop on a virtual clock), converts each into a preallocated slot (BGR for the CCD, 8-bit for
+// the thermal camera, its raw 16-bit kept beside) and hands slots to the loop through lock-free
+// rings, so neither side waits for the other.
+#pragma once
+
+#include <atomic>
+#include <opencv2/core.hpp>
+#include <thread>
+
+#include "drivers/camera/camera.h"
+#include "drivers/camera/frame_conversion.h"
+#include "drivers/sim/sim_camera.h"
+#include "rt/spsc_ring.h"
+
+namespace rgbt::app {
+
+enum class CaptureBand { visible, thermal };
+
+struct CapturedFrame {
+  cv::Mat image;  // BGR8 (visible) or 8-bit grey (thermal)
+  cv::Mat raw16;  // the thermal camera's Y16 counts, when it gives them
+  std::int64_t timestamp_ns = 0;
+  std::uint64_t sequence = 0;
+  std::uint32_t flags = 0;
+  drivers::sim::TruthBox truth;  // the simulator's box for this frame, when simulated
+};
+
+class CaptureThread {
+ public:
+  static constexpr int slots = 8;
+
+  // `camera` is configured already; slots are sized from what it granted.
+  CaptureThread(drivers::Camera& camera, CaptureBand band, drivers::ThermalMapping mapping = {});
+  ~CaptureThread();
+  CaptureThread(const CaptureThread&) = delete;
+  CaptureThread& operator=(const CaptureThread&) = delete;
+
+  // Grabs and converts every frame the camera delivers until `deadline_ns`.
+  void pump(std::int64_t deadline_ns);
+  void start_thread(rt::Clock& clock);
+  void stop_thread();
+
+  // Loop side: the newest frame handed over since the last call (older ones go back to the
+  // free slots), or the one held before when none is newer; nullptr before the first.
+  const CapturedFrame* newest();
+  bool fresh() const { return fresh_; }  // newest() returned a frame not seen before
+  // The camera said `lost` last: a recording's end, or a V4L2 device being reopened.
+  bool ended() const { return ended_.load(std::memory_order_acquire); }
+  std::int64_t last_frame_ns() const { return last_frame_ns_.load(std::memory_order_acquire); }
+  std::uint64_t dropped_no_slot() const { return dropped_no_slot_.load(std::memory_order_acquire); }
+  const drivers::Camera& camera() const { return camera_; }
+
+ private:
+  void take(const drivers::CameraFrame& frame);
+
+  drivers::Camera& camera_;
+  CaptureBand band_;
+  drivers::ThermalConverter thermal_;
+  const drivers::sim::SimCamera* simulated_;
+  std::array<CapturedFrame, slots> frames_;
+  rt::SpscRing<int, 16> ready_;  // capture → loop
+  rt::SpscRing<int, 16> free_;   // loop → capture
+  int held_ = -1;                // the slot the loop is reading
+  bool fresh_ = false;
+  std::atomic<bool> ended_{false};
+  std::atomic<std::int64_t> last_frame_ns_{0};
+  std::atomic<std::uint64_t> dropped_no_slot_{0};
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+}  // namespace rgbt::app

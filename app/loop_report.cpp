@@ -1,0 +1,114 @@
+// Status line, summary and --stats JSON from the loop's records.
+#include "app/loop_report.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "tracker/eval/atomic_file.h"
+#include "tracker/eval/json.h"
+
+namespace rgbt::app {
+namespace {
+
+double quantile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(p * static_cast<double>(values.size() - 1))];
+}
+
+std::string format(const char* pattern, auto... values) {
+  char text[512];
+  std::snprintf(text, sizeof text, pattern, values...);
+  return text;
+}
+
+}  // namespace
+
+void LoopReport::add(const CycleRecord& r) {
+  if (cycles_ == 0) first_ns_ = line_ns_ = r.deadline_ns;
+  ++cycles_;
+  last_ns_ = r.deadline_ns;
+  latest_ = r;
+  if (!r.tracked) return;
+  centre_errors_.push_back(r.centre_error_px);
+  if (r.truth_visible) {
+    ++truth_frames_;
+    successes_ += r.overlap > 0.5 ? 1 : 0;
+  }
+}
+
+std::string LoopReport::status_line(const RigLoop& loop) {
+  if (last_ns_ - line_ns_ < 1'000'000'000) return "";
+  const double seconds = static_cast<double>(last_ns_ - line_ns_) / 1e9;
+  const double fps = static_cast<double>(cycles_ - cycles_at_line_) / seconds;
+  line_ns_ = last_ns_;
+  cycles_at_line_ = cycles_;
+  const rt::PeriodicLoop& t = loop.timing();
+  return format(
+      "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  unpaired %llu"
+      "  conf %.2f  w %.2f/%.2f  table %7.2f deg%s%s",
+      static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, t.lateness().percentile_us(0.99),
+      t.compute().percentile_us(0.99) / 1000.0, static_cast<unsigned long long>(t.misses()),
+      static_cast<unsigned long long>(loop.unpaired()), latest_.confidence, latest_.visible_weight,
+      latest_.infrared_weight, latest_.table_deg, *latest_.safety ? "  HELD: " : "",
+      latest_.safety);
+}
+
+LoopFigures LoopReport::figures(const RigLoop& loop, std::uint64_t camera_drops) const {
+  const rt::PeriodicLoop& t = loop.timing();
+  LoopFigures f;
+  f.cycles = t.cycles();
+  f.misses = t.misses();
+  f.lateness_us[0] = t.lateness().percentile_us(0.5);
+  f.lateness_us[1] = t.lateness().percentile_us(0.99);
+  f.lateness_us[2] = static_cast<double>(t.lateness().max_ns()) / 1000.0;
+  f.compute_us[0] = t.compute().percentile_us(0.5);
+  f.compute_us[1] = t.compute().percentile_us(0.99);
+  f.compute_us[2] = static_cast<double>(t.compute().max_ns()) / 1000.0;
+  f.drops = camera_drops + loop.records_dropped();
+  f.unpaired = loop.unpaired();
+  f.tracked = centre_errors_.size();
+  f.centre_error_px[0] = quantile(centre_errors_, 0.5);
+  f.centre_error_px[1] = quantile(centre_errors_, 0.95);
+  if (truth_frames_ > 0)
+    f.tracking_success = static_cast<double>(successes_) / static_cast<double>(truth_frames_);
+  f.seconds = static_cast<double>(last_ns_ - first_ns_) / 1e9;
+  return f;
+}
+
+std::string summary_text(const LoopFigures& f) {
+  std::string text = format(
+      "cycles %llu in %.1f s, tracked %llu frames, unpaired %llu, drops %llu, misses %llu\n"
+      "loop lateness p50 %.0f us, p99 %.0f us, max %.0f us\n"
+      "loop compute  p50 %.2f ms, p99 %.2f ms, max %.2f ms\n"
+      "centring error p50 %.1f px, p95 %.1f px\n",
+      static_cast<unsigned long long>(f.cycles), f.seconds,
+      static_cast<unsigned long long>(f.tracked), static_cast<unsigned long long>(f.unpaired),
+      static_cast<unsigned long long>(f.drops), static_cast<unsigned long long>(f.misses),
+      f.lateness_us[0], f.lateness_us[1], f.lateness_us[2], f.compute_us[0] / 1000.0,
+      f.compute_us[1] / 1000.0, f.compute_us[2] / 1000.0, f.centre_error_px[0],
+      f.centre_error_px[1]);
+  if (f.tracking_success >= 0.0)
+    text += format("tracking success %.1f%% of frames (overlap > 0.5 with the simulator's box)\n",
+                   100.0 * f.tracking_success);
+  return text;
+}
+
+void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
+  using eval::json_number;
+  const auto count = [](std::uint64_t n) { return json_number(static_cast<double>(n)); };
+  const auto three = [](const double (&v)[3]) {
+    return "{\"p50\":" + json_number(v[0]) + ",\"p99\":" + json_number(v[1]) +
+           ",\"max\":" + json_number(v[2]) + "}";
+  };
+  std::string json = "{\"cycles\":" + count(f.cycles) + ",\"misses\":" + count(f.misses) +
+                     ",\"lateness_us\":" + three(f.lateness_us) +
+                     ",\"compute_us\":" + three(f.compute_us) + ",\"drops\":" + count(f.drops) +
+                     ",\"unpaired\":" + count(f.unpaired) + ",\"tracked\":" + count(f.tracked) +
+                     ",\"centre_error_px\":{\"p50\":" + json_number(f.centre_error_px[0]) +
+                     ",\"p95\":" + json_number(f.centre_error_px[1]) + "}";
+  if (f.tracking_success >= 0.0) json += ",\"tracking_success\":" + json_number(f.tracking_success);
+  eval::write_file_atomically(file, json + "}\n");
+}
+
+}  // namespace rgbt::app

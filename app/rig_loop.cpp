@@ -1,0 +1,108 @@
+// One cycle of the rig: pair, track, servo, command, publish; and the safety rules around it.
+#include "app/rig_loop.h"
+
+#include <cmath>
+
+#include "tracker/eval/metrics.h"
+#include "tracker/sgt/sgt_tracker.h"
+
+namespace rgbt::app {
+
+RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrared,
+                 Tracker& tracker, drivers::Turntable& table, drivers::AxisServo& servo,
+                 const RigLoopConfig& config)
+    : clock_(clock),
+      visible_(visible),
+      infrared_(infrared),
+      tracker_(tracker),
+      table_(table),
+      servo_(servo),
+      config_(config),
+      loop_(clock, config.period_ns, clock.now_ns()) {}
+
+// The turntable runs only while the loop is healthy: both cameras delivering, deadlines kept.
+const char* RigLoop::safety_check(std::int64_t now_ns) {
+  const char* why = "";
+  if (now_ns - visible_.last_frame_ns() > config_.camera_stall_ns) why = "CCD camera stalled";
+  if (now_ns - infrared_.last_frame_ns() > config_.camera_stall_ns) why = "thermal camera stalled";
+  if (loop_.miss_streak() >= config_.stop_after) why = "deadlines missed";
+  if (*why != '\0') {
+    table_.disable();
+  } else {
+    table_.enable();
+  }
+  return why;
+}
+
+void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record) {
+  record.paired = ir != nullptr && std::abs(ir->timestamp_ns - v.timestamp_ns) <= config_.skew_ns;
+  record.visible_sequence = v.sequence;
+  if (!record.paired) {
+    ++unpaired_;  // the tracker sees registered pairs only
+    return;
+  }
+  record.infrared_sequence = ir->sequence;
+  const FrameSet pair{v.image, ir->image};
+  TrackResult result;
+  if (!started_) {
+    const Box truth{v.truth.x, v.truth.y, v.truth.w, v.truth.h};
+    if (!has_start_box_ && !v.truth.visible) return;  // nothing to start from yet
+    result.box = has_start_box_ ? start_box_ : truth;
+    result.confidence = 1.0;
+    tracker_.init(pair, result.box);
+    started_ = true;
+  } else {
+    result = tracker_.update(pair);
+  }
+  record.tracked = true;
+  record.box = result.box;
+  record.confidence = result.confidence;
+  if (const auto* sgt = dynamic_cast<const sgt::SgtTracker*>(&tracker_)) {
+    record.visible_weight = sgt->modality_weight(0);
+    record.infrared_weight = sgt->modality_weight(1);
+  }
+  drivers::ServoObservation seen;
+  seen.seen = result.confidence > 0.0;
+  seen.confidence = result.confidence;
+  seen.target_px = result.box.x - 1.0 + result.box.w / 2.0;
+  seen.image_centre_px = v.image.cols / 2.0;
+  seen.exposure_ns = v.timestamp_ns;
+  record.centre_error_px = std::abs(seen.target_px - seen.image_centre_px);
+  record.truth_visible = v.truth.visible;
+  if (v.truth.visible) record.overlap = eval::overlap(result.box, {v.truth.x, v.truth.y, v.truth.w, v.truth.h});
+  if (*record.safety == '\0') {
+    table_.set_rate(servo_.update(seen, table_.angle_at(v.timestamp_ns), table_.angle_deg(),
+                                  clock_.now_ns()));
+  }
+}
+
+bool RigLoop::cycle() {
+  const rt::CycleStart start = loop_.wait();
+  heartbeat_ns_.store(start.deadline_ns, std::memory_order_release);
+  CycleRecord record;
+  record.cycle = start.cycle;
+  record.deadline_ns = start.deadline_ns;
+  record.lateness_ns = start.lateness_ns;
+  record.skipped = start.skipped;
+  record.compute_ns = loop_.last_compute_ns();
+  if (pump_) {
+    visible_.pump(start.deadline_ns);
+    infrared_.pump(start.deadline_ns);
+  }
+  const CapturedFrame* v = visible_.newest();
+  const bool fresh = visible_.fresh();
+  const CapturedFrame* ir = infrared_.newest();
+  if (!fresh && visible_.ended()) {
+    loop_.done();
+    return false;
+  }
+  record.safety = safety_check(clock_.now_ns());
+  const bool degraded = loop_.miss_streak() >= config_.degrade_after && start.cycle % 2 == 1;
+  if (v != nullptr && fresh && !degraded) track(*v, ir, record);
+  record.table_deg = table_.angle_deg();
+  loop_.done();
+  if (!records_.push(record)) ++records_dropped_;
+  return true;
+}
+
+}  // namespace rgbt::app

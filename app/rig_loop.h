@@ -1,0 +1,94 @@
+// The rig's fixed-period loop: each cycle pairs the newest CCD and thermal frames, runs the
+// tracker, turns the box into a turntable rate through the servo, and publishes a record for
+// the non-RT consumers (status, recorder) without ever waiting for them. A streak of missed
+// deadlines degrades it: tracking every other cycle, then the turntable stopped.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "app/capture_thread.h"
+#include "drivers/turntable/turntable.h"
+#include "drivers/turntable/visual_servo.h"
+#include "rt/periodic_loop.h"
+#include "rt/spsc_ring.h"
+#include "tracker/tracker.h"
+
+namespace rgbt::app {
+
+struct RigLoopConfig {
+  std::int64_t period_ns = 33'333'333;
+  std::int64_t skew_ns = 20'000'000;  // a CCD and a thermal frame further apart are not a pair
+  std::uint64_t degrade_after = 3;    // consecutive overruns before tracking every other cycle
+  std::uint64_t stop_after = 10;      // … before the turntable is stopped
+  std::int64_t camera_stall_ns = 1'000'000'000;  // no frame this long: the turntable is stopped
+};
+
+// One cycle's outcome, for the status line, the recorder and the summary.
+struct CycleRecord {
+  std::uint64_t cycle = 0;
+  std::int64_t deadline_ns = 0;
+  std::int64_t lateness_ns = 0;
+  std::int64_t compute_ns = 0;  // of the previous cycle
+  std::uint64_t skipped = 0;
+  bool paired = false;
+  bool tracked = false;
+  Box box;
+  double confidence = 0.0;
+  double visible_weight = 0.0;
+  double infrared_weight = 0.0;
+  double table_deg = 0.0;
+  double centre_error_px = 0.0;
+  bool truth_visible = false;  // simulation only: the true box and its overlap with the track
+  double overlap = 0.0;
+  std::uint64_t visible_sequence = 0;
+  std::uint64_t infrared_sequence = 0;
+  const char* safety = "";  // why the turntable is held, if it is
+};
+
+class RigLoop {
+ public:
+  RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrared, Tracker& tracker,
+          drivers::Turntable& table, drivers::AxisServo& servo, const RigLoopConfig& config);
+
+  // When set, each cycle first pumps the cameras up to its deadline on this thread: the
+  // virtual-clock mode, in which a run is deterministic.
+  void pump_cameras_in_loop(bool pump) { pump_ = pump; }
+  // The box to start tracking from; without one, the first frame's true box (simulation).
+  void start_from(const Box& box) { start_box_ = box; has_start_box_ = true; }
+
+  // Runs one cycle; false once a recorded stream has ended.
+  bool cycle();
+  void request_stop() { stop_.store(true, std::memory_order_release); }
+  bool stop_requested() const { return stop_.load(std::memory_order_acquire); }
+
+  const rt::PeriodicLoop& timing() const { return loop_; }
+  rt::SpscRing<CycleRecord, 512>& records() { return records_; }
+  std::uint64_t records_dropped() const { return records_dropped_; }
+  std::uint64_t unpaired() const { return unpaired_; }
+  std::int64_t heartbeat_ns() const { return heartbeat_ns_.load(std::memory_order_acquire); }
+
+ private:
+  void track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record);
+  const char* safety_check(std::int64_t now_ns);
+
+  rt::Clock& clock_;
+  CaptureThread& visible_;
+  CaptureThread& infrared_;
+  Tracker& tracker_;
+  drivers::Turntable& table_;
+  drivers::AxisServo& servo_;
+  RigLoopConfig config_;
+  rt::PeriodicLoop loop_;
+  bool pump_ = false;
+  bool started_ = false;
+  bool has_start_box_ = false;
+  Box start_box_;
+  std::uint64_t unpaired_ = 0;
+  std::uint64_t records_dropped_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::int64_t> heartbeat_ns_{0};
+  rt::SpscRing<CycleRecord, 512> records_;
+};
+
+}  // namespace rgbt::app

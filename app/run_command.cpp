@@ -1,0 +1,152 @@
+// `rgbt-rig run`: the rig loop on the simulated rig (the embedded default), in real time or on
+// a virtual clock, with a status line each second, a summary on exit and --stats JSON.
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "app/commands.h"
+#include "app/loop_report.h"
+#include "app/rig_loop.h"
+#include "app/simulated_rig.h"
+#include "rt/rt_setup.h"
+#include "rt/systemd_notify.h"
+#include "tracker/registry.h"
+
+namespace rgbt::app {
+namespace {
+
+std::atomic<bool> stop_signal{false};
+extern "C" void on_stop_signal(int) { stop_signal.store(true); }
+
+struct RunOptions {
+  double seconds = 10.0;
+  std::uint64_t cycles = 0;
+  std::string stats;
+  bool virtual_clock = false;
+  std::string tracker = "sgt";
+  int width = 640;
+  int height = 480;
+  rt::RtRequest rt;
+};
+
+// Stops the turntable if the loop stops beating, and keeps systemd's watchdog fed while it beats.
+class Watchdog {
+ public:
+  Watchdog(const RigLoop& loop, drivers::Turntable& table, std::int64_t period_ns)
+      : thread_([this, &loop, &table, period_ns] {
+          rt::SystemdNotifier systemd;
+          systemd.ready();
+          while (!done_.load()) {
+            const std::int64_t now = rt::monotonic_ns();
+            const bool beating = loop.heartbeat_ns() == 0 || now - loop.heartbeat_ns() < 10 * period_ns;
+            if (!beating && !tripped_.exchange(true)) {
+              table.disable();
+              std::cerr << "watchdog: the loop stopped beating; turntable disabled\n";
+            }
+            if (beating) systemd.keep_alive(now);
+            rt::sleep_until_ns(now + period_ns);
+          }
+          systemd.stopping();
+        }) {}
+  ~Watchdog() {
+    done_.store(true);
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> done_{false};
+  std::atomic<bool> tripped_{false};
+  std::thread thread_;
+};
+
+void run(const RunOptions& options) {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  rt::VirtualClock virtual_clock(1'000'000'000);
+  rt::Clock& clock = options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
+  SimulatedRig sim(clock, options.width, options.height);
+  sim.home();
+  CaptureThread visible(sim.ccd(), CaptureBand::visible);
+  CaptureThread thermal(sim.thermal(), CaptureBand::thermal);
+  const std::unique_ptr<Tracker> tracker = make_tracker(options.tracker);
+  drivers::ServoConfig servo_config;
+  servo_config.focal_px = sim.ccd().focal_px();
+  drivers::AxisServo servo(servo_config);
+  drivers::convert_on_calling_thread();
+  RigLoopConfig config;
+  sim.ccd().start();
+  sim.thermal().start();
+  RigLoop loop(sim.rig(), visible, thermal, *tracker, sim.table(), servo, config);
+  for (const std::string& warning : rt::apply_rt(options.rt)) std::cerr << "warning: " << warning << "\n";
+  loop.pump_cameras_in_loop(options.virtual_clock);
+  if (!options.virtual_clock) {
+    visible.start_thread(clock);
+    thermal.start_thread(clock);
+  }
+  const std::uint64_t cycles =
+      options.cycles > 0 ? options.cycles
+                         : static_cast<std::uint64_t>(options.seconds * 1e9 / static_cast<double>(config.period_ns));
+  LoopReport report;
+  {
+    const Watchdog watchdog(loop, sim.table(), config.period_ns);
+    std::atomic<bool> loop_done{false};
+    // Real time: the records go to this thread; on a virtual clock, to the loop's after each cycle.
+    std::thread status;
+    const auto drain = [&] {
+      CycleRecord record;
+      while (loop.records().pop(record)) {
+        report.add(record);
+        if (const std::string line = report.status_line(loop); !line.empty()) std::cerr << line << "\n";
+      }
+    };
+    if (!options.virtual_clock) {
+      status = std::thread([&] {
+        while (!loop_done.load()) {
+          drain();
+          rt::sleep_until_ns(rt::monotonic_ns() + 20'000'000);
+        }
+      });
+    }
+    for (std::uint64_t k = 0; k < cycles && !stop_signal.load() && loop.cycle(); ++k) {
+      if (options.virtual_clock) drain();
+    }
+    loop_done.store(true);
+    if (status.joinable()) status.join();
+    drain();
+  }
+  sim.table().disable();
+  visible.stop_thread();
+  thermal.stop_thread();
+  const std::uint64_t camera_drops = sim.ccd().counters().dropped + sim.thermal().counters().dropped +
+                                     visible.dropped_no_slot() + thermal.dropped_no_slot();
+  const LoopFigures figures = report.figures(loop, camera_drops);
+  std::cout << "simulated rig, " << options.tracker << ", " << options.width << "x" << options.height
+            << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")
+            << summary_text(figures);
+  if (!options.stats.empty()) write_stats_json(options.stats, figures);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* command = app.add_subcommand(
+      "run", "Run the rig loop; with no configuration, on the embedded simulated rig");
+  command->add_option("--seconds", options->seconds, "How long to run")->capture_default_str();
+  command->add_option("--cycles", options->cycles, "Run this many cycles instead");
+  command->add_option("--stats", options->stats, "Write the summary as JSON to this file");
+  command->add_flag("--virtual-clock", options->virtual_clock,
+                    "Run on a virtual clock: as fast as the machine allows, deterministic");
+  command->add_option("--tracker", options->tracker, "Tracker to run")->capture_default_str();
+  command->add_option("--width", options->width, "Simulated cameras' width")->capture_default_str();
+  command->add_option("--height", options->height, "Simulated cameras' height")->capture_default_str();
+  command->add_option("--rt-priority", options->rt.fifo_priority,
+                      "SCHED_FIFO priority for the loop thread (0: none)");
+  command->add_flag("--lock-memory", options->rt.lock_memory, "mlockall the process");
+  command->add_option("--cpu", options->rt.cpu, "Pin the loop thread to this CPU");
+  command->callback([options] { run(*options); });
+}
+
+}  // namespace rgbt::app

@@ -1,0 +1,78 @@
+// The embedded simulated rig and its scenario.
+#include "app/simulated_rig.h"
+
+#include <stdexcept>
+
+namespace rgbt::app {
+namespace {
+
+drivers::sim::PlantConfig plant_for(const drivers::TurntableMechanics& m) {
+  drivers::sim::PlantConfig plant;
+  plant.steps_per_degree = m.steps_per_degree();
+  plant.start_angle_deg = 7.0;  // wherever it was left: homing finds 0°
+  return plant;
+}
+
+drivers::sim::SimCameraConfig thermal_camera() {
+  drivers::sim::SimCameraConfig c;
+  c.band = drivers::sim::Band::thermal;
+  c.noise = 0.05;
+  c.seed = 2;
+  return c;
+}
+
+drivers::CameraConfig frame_size(int width, int height) {
+  drivers::CameraConfig c;
+  c.width = width;
+  c.height = height;
+  c.fps = 30;
+  return c;
+}
+
+}  // namespace
+
+// Scene time starts when the rig powers on; homing takes the first second or two.
+drivers::sim::SceneConfig default_scene() {
+  drivers::sim::SceneConfig scene;
+  scene.seed = 1;
+  drivers::sim::SimTarget walker;
+  walker.path = {{0.0, 0.0},   {3.0, 0.0},    {7.0, 30.0},  {9.0, 30.0},
+                 {15.0, -25.0}, {17.0, -25.0}, {21.0, 0.0}};
+  walker.width_deg = 4.0;
+  walker.crossovers = {{10.0, 11.5}};
+  scene.targets.push_back(walker);
+  scene.occluders.push_back({12.0, 1.0});
+  return scene;
+}
+
+SimulatedRig::SimulatedRig(rt::Clock& clock, int width, int height)
+    : clock_(clock),
+      virtual_time_(dynamic_cast<rt::VirtualClock*>(&clock) != nullptr),
+      rig_(clock, [height] {
+        drivers::sim::SceneConfig scene = default_scene();
+        scene.height = height;
+        return scene;
+      }(), plant_for({})),
+      table_({}, rig_.gpio()),
+      ccd_(rig_, {}),
+      thermal_(rig_, thermal_camera()) {
+  ccd_.configure(frame_size(width, height));
+  thermal_.configure(frame_size(width, height));
+  rig_.attach(&table_);  // on the real clock for its rate only: its own thread steps it
+  if (!virtual_time_) table_.start_thread(clock);
+}
+
+SimulatedRig::~SimulatedRig() {
+  table_.disable();
+  table_.stop_thread();
+}
+
+void SimulatedRig::home() {
+  table_.enable();
+  table_.home();
+  const std::int64_t give_up = clock_.now_ns() + 30'000'000'000;
+  while (!table_.homed() && clock_.now_ns() < give_up) rig_.advance_to(clock_.now_ns() + 10'000'000);
+  if (!table_.homed()) throw std::runtime_error("simulated turntable: homing did not finish in 30 s");
+}
+
+}  // namespace rgbt::app

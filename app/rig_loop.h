@@ -19,6 +19,9 @@ namespace rgbt::app {
 struct RigLoopConfig {
   std::int64_t period_ns = 33'333'333;
   std::int64_t skew_ns = 20'000'000;  // a CCD and a thermal frame further apart are not a pair
+  std::int64_t phase_ns = 15'000'000;  // the first deadline after start: mid-frame, when the
+                                       // cameras started together just before, so both frames
+                                       // of a pair have arrived when the loop wakes
   std::uint64_t degrade_after = 3;    // consecutive overruns before tracking every other cycle
   std::uint64_t stop_after = 10;      // … before the turntable is stopped
   std::int64_t camera_stall_ns = 1'000'000'000;  // no frame this long: the turntable is stopped

@@ -145,6 +145,24 @@ case "$case_name" in
       fail "took an unknown fault"
     expect_in 'unknown fault "stall"' "$work/err.txt"
     ;;
+  run-sim-virtual)
+    "$rig" run --virtual-clock --seconds 12 --width 320 --height 240 --stats "$work/stats.json" \
+      >"$work/out.txt" 2>"$work/status.txt" || fail "run exited $?"
+    expect_in "simulated rig, sgt, 320x240, virtual clock" "$work/out.txt"
+    expect_in "cycles 360 in 12.0 s" "$work/out.txt"
+    expect_in "misses 0" "$work/out.txt"
+    for key in '"cycles":360' '"misses":0' '"lateness_us":{"p50":' '"compute_us":{"p50":' \
+      '"drops":0' '"centre_error_px":{"p50":' '"tracking_success":'; do
+      expect_in "$key" "$work/stats.json"
+    done
+    python3 - "$work/stats.json" <<'PY' || fail "the loop did not keep the target"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["tracking_success"] >= 0.95, s
+assert s["centre_error_px"]["p95"] < 0.05 * 320, s
+PY
+    [ "$(grep -c ' fps ' "$work/status.txt")" -ge 10 ] || fail "no status line each second"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

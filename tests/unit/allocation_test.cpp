@@ -9,6 +9,8 @@
 #include <new>
 #include <opencv2/imgcodecs.hpp>
 
+#include "app/rig_loop.h"
+#include "app/simulated_rig.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"
@@ -246,3 +248,46 @@ TEST(CameraAllocations, NoneWhileReplayingAContainerWithFaults) {
 
 }  // namespace
 }  // namespace rgbt::drivers
+
+namespace rgbt::app {
+namespace {
+
+// The whole rig loop on the simulated rig, on a virtual clock so the cameras render and the
+// turntable steps on this thread too: 1,000 cycles of pairing, SGT, servo and stepping.
+TEST(RigLoopAllocations, NoneOverAThousandCycles) {
+  rt::VirtualClock clock(1'000'000'000);
+  SimulatedRig sim(clock, 320, 240);
+  sim.home();
+  CaptureThread visible(sim.ccd(), CaptureBand::visible);
+  CaptureThread thermal(sim.thermal(), CaptureBand::thermal);
+  sgt::SgtTracker tracker;
+  drivers::ServoConfig servo_config;
+  servo_config.focal_px = sim.ccd().focal_px();
+  drivers::AxisServo servo(servo_config);
+  drivers::convert_on_calling_thread();
+  sim.ccd().start();
+  sim.thermal().start();
+  RigLoop loop(sim.rig(), visible, thermal, tracker, sim.table(), servo, {});
+  loop.pump_cameras_in_loop(true);
+  CycleRecord record;
+  for (int k = 0; k < 30; ++k) {  // start-up: the tracker's first frame, the first records
+    loop.cycle();
+    while (loop.records().pop(record)) {
+    }
+  }
+  allocations = 0;
+  counting = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  int tracked = 0;
+  for (int k = 0; k < 1000; ++k) {
+    ASSERT_TRUE(loop.cycle());
+    while (loop.records().pop(record)) tracked += record.tracked ? 1 : 0;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(tracked, 1000);
+}
+
+}  // namespace
+}  // namespace rgbt::app

@@ -9,6 +9,7 @@ add_library(rgbt_app STATIC
   make_sequence_command.cpp
   rig_loop.cpp
   run_command.cpp
+  session_recorder.cpp
   simulated_rig.cpp
   track_command.cpp
   tracking_job.cpp
@@ -16,7 +17,7 @@ add_library(rgbt_app STATIC
 target_include_directories(rgbt_app PUBLIC ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
 target_link_libraries(rgbt_app PUBLIC rgbt_tracker rgbt_eval rgbt_rt rgbt_drivers rgbt_calibration)
 target_compile_definitions(rgbt_app PRIVATE
-  RGBT_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  RGBT_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data" RGBT_VERSION="${PROJECT_VERSION}")
 rgbt_target_defaults(rgbt_app)
 
 add_executable(rgbt-rig main.cpp)

@@ -97,7 +97,7 @@ std::string summary_text(const LoopFigures& f) {
 void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
   using eval::json_number;
   const auto count = [](std::uint64_t n) { return json_number(static_cast<double>(n)); };
-  const auto three = [](const double (&v)[3]) {
+  const auto three = [](const double(&v)[3]) {
     return "{\"p50\":" + json_number(v[0]) + ",\"p99\":" + json_number(v[1]) +
            ",\"max\":" + json_number(v[2]) + "}";
   };

@@ -68,12 +68,15 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   seen.image_centre_px = v.image.cols / 2.0;
   seen.exposure_ns = v.timestamp_ns;
   record.centre_error_px = std::abs(seen.target_px - seen.image_centre_px);
+  record.table_at_exposure_deg = table_.angle_at(v.timestamp_ns);
   record.truth_visible = v.truth.visible;
-  if (v.truth.visible) record.overlap = eval::overlap(result.box, {v.truth.x, v.truth.y, v.truth.w, v.truth.h});
+  if (v.truth.visible)
+    record.overlap = eval::overlap(result.box, {v.truth.x, v.truth.y, v.truth.w, v.truth.h});
   if (*record.safety == '\0') {
-    table_.set_rate(servo_.update(seen, table_.angle_at(v.timestamp_ns), table_.angle_deg(),
-                                  clock_.now_ns()));
+    table_.set_rate(
+        servo_.update(seen, record.table_at_exposure_deg, table_.angle_deg(), clock_.now_ns()));
   }
+  if (tap_ != nullptr) tap_->offer(v, *ir, record);
 }
 
 bool RigLoop::cycle() {

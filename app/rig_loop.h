@@ -18,12 +18,12 @@ namespace rgbt::app {
 
 struct RigLoopConfig {
   std::int64_t period_ns = 33'333'333;
-  std::int64_t skew_ns = 20'000'000;  // a CCD and a thermal frame further apart are not a pair
+  std::int64_t skew_ns = 20'000'000;   // a CCD and a thermal frame further apart are not a pair
   std::int64_t phase_ns = 15'000'000;  // the first deadline after start: mid-frame, when the
                                        // cameras started together just before, so both frames
                                        // of a pair have arrived when the loop wakes
-  std::uint64_t degrade_after = 3;    // consecutive overruns before tracking every other cycle
-  std::uint64_t stop_after = 10;      // … before the turntable is stopped
+  std::uint64_t degrade_after = 3;     // consecutive overruns before tracking every other cycle
+  std::uint64_t stop_after = 10;       // … before the turntable is stopped
   std::int64_t camera_stall_ns = 1'000'000'000;  // no frame this long: the turntable is stopped
 };
 
@@ -41,12 +41,21 @@ struct CycleRecord {
   double visible_weight = 0.0;
   double infrared_weight = 0.0;
   double table_deg = 0.0;
+  double table_at_exposure_deg = 0.0;
   double centre_error_px = 0.0;
   bool truth_visible = false;  // simulation only: the true box and its overlap with the track
   double overlap = 0.0;
   std::uint64_t visible_sequence = 0;
   std::uint64_t infrared_sequence = 0;
   const char* safety = "";  // why the turntable is held, if it is
+};
+
+// Takes each tracked pair as the loop finishes with it, without blocking (the recorder).
+class PairTap {
+ public:
+  virtual ~PairTap() = default;
+  virtual void offer(const CapturedFrame& visible, const CapturedFrame& infrared,
+                     const CycleRecord& record) = 0;
 };
 
 class RigLoop {
@@ -58,8 +67,12 @@ class RigLoop {
   // virtual-clock mode, in which a run is deterministic.
   void pump_cameras_in_loop(bool pump) { pump_ = pump; }
   // The box to start tracking from; without one, the first frame's true box (simulation).
-  void start_from(const Box& box) { start_box_ = box; has_start_box_ = true; }
+  void start_from(const Box& box) {
+    start_box_ = box;
+    has_start_box_ = true;
+  }
 
+  void tap(PairTap* tap) { tap_ = tap; }
   // Runs one cycle; false once a recorded stream has ended.
   bool cycle();
   void request_stop() { stop_.store(true, std::memory_order_release); }
@@ -84,6 +97,7 @@ class RigLoop {
   RigLoopConfig config_;
   rt::PeriodicLoop loop_;
   bool pump_ = false;
+  PairTap* tap_ = nullptr;
   bool started_ = false;
   bool has_start_box_ = false;
   Box start_box_;

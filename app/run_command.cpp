@@ -1,5 +1,6 @@
-// `rgbt-rig run`: the rig loop on the simulated rig (the embedded default), in real time or on
-// a virtual clock, with a status line each second, a summary on exit and --stats JSON.
+// `rgbt-rig run` and `rgbt-rig capture`: the rig loop on the simulated rig (the embedded
+// default), in real time or on a virtual clock, with a status line each second, a summary on
+// exit and --stats JSON; `capture` also records the session.
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "app/commands.h"
 #include "app/loop_report.h"
 #include "app/rig_loop.h"
+#include "app/session_recorder.h"
 #include "app/simulated_rig.h"
 #include "rt/rt_setup.h"
 #include "rt/systemd_notify.h"
@@ -29,7 +31,15 @@ struct RunOptions {
   int width = 640;
   int height = 480;
   rt::RtRequest rt;
+  SessionOptions session;  // capture only
 };
+
+// What `capture` keeps in session.yaml about the run it recorded.
+std::string described(const RunOptions& o) {
+  return "source: simulated rig (embedded default scenario)\ntracker: " + o.tracker +
+         "\nsize: " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+         "\nclock: " + (o.virtual_clock ? "virtual" : "real time") + "\n";
+}
 
 // Stops the turntable if the loop stops beating, and keeps systemd's watchdog fed while it beats.
 class Watchdog {
@@ -40,7 +50,8 @@ class Watchdog {
           systemd.ready();
           while (!done_.load()) {
             const std::int64_t now = rt::monotonic_ns();
-            const bool beating = loop.heartbeat_ns() == 0 || now - loop.heartbeat_ns() < 10 * period_ns;
+            const bool beating =
+                loop.heartbeat_ns() == 0 || now - loop.heartbeat_ns() < 10 * period_ns;
             if (!beating && !tripped_.exchange(true)) {
               table.disable();
               std::cerr << "watchdog: the loop stopped beating; turntable disabled\n";
@@ -61,11 +72,13 @@ class Watchdog {
   std::thread thread_;
 };
 
-void run(const RunOptions& options) {
+void run(const RunOptions& options, bool recording) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
+  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a failed write, not the rig's death
   rt::VirtualClock virtual_clock(1'000'000'000);
-  rt::Clock& clock = options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
+  rt::Clock& clock =
+      options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
   SimulatedRig sim(clock, options.width, options.height);
   sim.home();
   CaptureThread visible(sim.ccd(), CaptureBand::visible);
@@ -79,15 +92,25 @@ void run(const RunOptions& options) {
   sim.ccd().start();
   sim.thermal().start();
   RigLoop loop(sim.rig(), visible, thermal, *tracker, sim.table(), servo, config);
-  for (const std::string& warning : rt::apply_rt(options.rt)) std::cerr << "warning: " << warning << "\n";
+  for (const std::string& warning : rt::apply_rt(options.rt))
+    std::cerr << "warning: " << warning << "\n";
   loop.pump_cameras_in_loop(options.virtual_clock);
+  std::unique_ptr<SessionRecorder> recorder;
+  if (recording) {
+    SessionOptions session = options.session;
+    session.configuration = described(options);
+    recorder = std::make_unique<SessionRecorder>(session, visible, thermal);
+    loop.tap(recorder.get());
+  }
+  bool failure_told = false;
   if (!options.virtual_clock) {
     visible.start_thread(clock);
     thermal.start_thread(clock);
   }
   const std::uint64_t cycles =
       options.cycles > 0 ? options.cycles
-                         : static_cast<std::uint64_t>(options.seconds * 1e9 / static_cast<double>(config.period_ns));
+                         : static_cast<std::uint64_t>(options.seconds * 1e9 /
+                                                      static_cast<double>(config.period_ns));
   LoopReport report;
   {
     const Watchdog watchdog(loop, sim.table(), config.period_ns);
@@ -98,7 +121,8 @@ void run(const RunOptions& options) {
       CycleRecord record;
       while (loop.records().pop(record)) {
         report.add(record);
-        if (const std::string line = report.status_line(loop); !line.empty()) std::cerr << line << "\n";
+        if (const std::string line = report.status_line(loop); !line.empty())
+          std::cerr << line << "\n";
       }
     };
     if (!options.virtual_clock) {
@@ -111,6 +135,10 @@ void run(const RunOptions& options) {
     }
     for (std::uint64_t k = 0; k < cycles && !stop_signal.load() && loop.cycle(); ++k) {
       if (options.virtual_clock) drain();
+      if (recorder && !failure_told && !recorder->failure().empty()) {
+        std::cerr << "recording stopped, tracking goes on: " << recorder->failure() << "\n";
+        failure_told = true;
+      }
     }
     loop_done.store(true);
     if (status.joinable()) status.join();
@@ -119,34 +147,57 @@ void run(const RunOptions& options) {
   sim.table().disable();
   visible.stop_thread();
   thermal.stop_thread();
-  const std::uint64_t camera_drops = sim.ccd().counters().dropped + sim.thermal().counters().dropped +
-                                     visible.dropped_no_slot() + thermal.dropped_no_slot();
+  if (recorder) {
+    loop.tap(nullptr);
+    recorder->finish();
+    std::cout << "recorded " << recorder->written() << " pairs to "
+              << options.session.folder.string() << "; dropped " << recorder->dropped()
+              << " the disk could not keep up with\n";
+    if (!recorder->failure().empty())
+      std::cout << "recording stopped: " << recorder->failure() << "\n";
+  }
+  const std::uint64_t camera_drops = sim.ccd().counters().dropped +
+                                     sim.thermal().counters().dropped + visible.dropped_no_slot() +
+                                     thermal.dropped_no_slot();
   const LoopFigures figures = report.figures(loop, camera_drops);
-  std::cout << "simulated rig, " << options.tracker << ", " << options.width << "x" << options.height
-            << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")
+  std::cout << "simulated rig, " << options.tracker << ", " << options.width << "x"
+            << options.height << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")
             << summary_text(figures);
   if (!options.stats.empty()) write_stats_json(options.stats, figures);
+}
+
+// The options `run` and `capture` share.
+void add_loop_options(CLI::App* command, RunOptions& options) {
+  command->add_option("--seconds", options.seconds, "How long to run")->capture_default_str();
+  command->add_option("--cycles", options.cycles, "Run this many cycles instead");
+  command->add_option("--stats", options.stats, "Write the summary as JSON to this file");
+  command->add_flag("--virtual-clock", options.virtual_clock,
+                    "Run on a virtual clock: as fast as the machine allows, deterministic");
+  command->add_option("--tracker", options.tracker, "Tracker to run")->capture_default_str();
+  command->add_option("--width", options.width, "Simulated cameras' width")->capture_default_str();
+  command->add_option("--height", options.height, "Simulated cameras' height")
+      ->capture_default_str();
+  command->add_option("--rt-priority", options.rt.fifo_priority,
+                      "SCHED_FIFO priority for the loop thread (0: none)");
+  command->add_flag("--lock-memory", options.rt.lock_memory, "mlockall the process");
+  command->add_option("--cpu", options.rt.cpu, "Pin the loop thread to this CPU");
 }
 
 }  // namespace
 
 void add_run_command(CLI::App& app) {
   auto options = std::make_shared<RunOptions>();
-  CLI::App* command = app.add_subcommand(
+  CLI::App* run_command = app.add_subcommand(
       "run", "Run the rig loop; with no configuration, on the embedded simulated rig");
-  command->add_option("--seconds", options->seconds, "How long to run")->capture_default_str();
-  command->add_option("--cycles", options->cycles, "Run this many cycles instead");
-  command->add_option("--stats", options->stats, "Write the summary as JSON to this file");
-  command->add_flag("--virtual-clock", options->virtual_clock,
-                    "Run on a virtual clock: as fast as the machine allows, deterministic");
-  command->add_option("--tracker", options->tracker, "Tracker to run")->capture_default_str();
-  command->add_option("--width", options->width, "Simulated cameras' width")->capture_default_str();
-  command->add_option("--height", options->height, "Simulated cameras' height")->capture_default_str();
-  command->add_option("--rt-priority", options->rt.fifo_priority,
-                      "SCHED_FIFO priority for the loop thread (0: none)");
-  command->add_flag("--lock-memory", options->rt.lock_memory, "mlockall the process");
-  command->add_option("--cpu", options->rt.cpu, "Pin the loop thread to this CPU");
-  command->callback([options] { run(*options); });
+  add_loop_options(run_command, *options);
+  run_command->callback([options] { run(*options, false); });
+  CLI::App* capture = app.add_subcommand(
+      "capture",
+      "Run the rig loop and record the session in the RGBT234 layout (docs/sessions.md)");
+  add_loop_options(capture, *options);
+  capture->add_option("--out", options->session.folder, "The session folder")->required();
+  capture->add_flag("--append", options->session.append, "Add to an existing session");
+  capture->callback([options] { run(*options, true); });
 }
 
 }  // namespace rgbt::app

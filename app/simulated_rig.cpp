@@ -36,7 +36,7 @@ drivers::sim::SceneConfig default_scene() {
   drivers::sim::SceneConfig scene;
   scene.seed = 1;
   drivers::sim::SimTarget walker;
-  walker.path = {{0.0, 0.0},   {3.0, 0.0},    {7.0, 30.0},  {9.0, 30.0},
+  walker.path = {{0.0, 0.0},    {3.0, 0.0},    {7.0, 30.0}, {9.0, 30.0},
                  {15.0, -25.0}, {17.0, -25.0}, {21.0, 0.0}};
   walker.width_deg = 4.0;
   walker.crossovers = {{10.0, 11.5}};
@@ -48,11 +48,14 @@ drivers::sim::SceneConfig default_scene() {
 SimulatedRig::SimulatedRig(rt::Clock& clock, int width, int height)
     : clock_(clock),
       virtual_time_(dynamic_cast<rt::VirtualClock*>(&clock) != nullptr),
-      rig_(clock, [height] {
-        drivers::sim::SceneConfig scene = default_scene();
-        scene.height = height;
-        return scene;
-      }(), plant_for({})),
+      rig_(
+          clock,
+          [height] {
+            drivers::sim::SceneConfig scene = default_scene();
+            scene.height = height;
+            return scene;
+          }(),
+          plant_for({})),
       table_({}, rig_.gpio()),
       ccd_(rig_, {}),
       thermal_(rig_, thermal_camera()) {
@@ -71,8 +74,10 @@ void SimulatedRig::home() {
   table_.enable();
   table_.home();
   const std::int64_t give_up = clock_.now_ns() + 30'000'000'000;
-  while (!table_.homed() && clock_.now_ns() < give_up) rig_.advance_to(clock_.now_ns() + 10'000'000);
-  if (!table_.homed()) throw std::runtime_error("simulated turntable: homing did not finish in 30 s");
+  while (!table_.homed() && clock_.now_ns() < give_up)
+    rig_.advance_to(clock_.now_ns() + 10'000'000);
+  if (!table_.homed())
+    throw std::runtime_error("simulated turntable: homing did not finish in 30 s");
 }
 
 }  // namespace rgbt::app

@@ -163,6 +163,74 @@ assert s["centre_error_px"]["p95"] < 0.05 * 320, s
 PY
     [ "$(grep -c ' fps ' "$work/status.txt")" -ge 10 ] || fail "no status line each second"
     ;;
+  capture-session)
+    "$rig" capture --out "$work/s" --virtual-clock --seconds 3 --width 320 --height 240 \
+      >"$work/out.txt" 2>/dev/null || fail "capture exited $?"
+    expect_in "recorded 90 pairs to $work/s; dropped 0" "$work/out.txt"
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+      [ "$(wc -l <"$work/s/$f")" -eq 90 ] || fail "$f does not have 90 lines"
+    done
+    [ -f "$work/s/visible/00090v.png" ] && [ -f "$work/s/infrared/00090i.png" ] || fail "images"
+    expect_in "annotations: tracker output" "$work/s/session.yaml"
+    expect_in "software_version:" "$work/s/session.yaml"
+    "$rig" convert "$work/s/infrared" "$work/ir.rgbtraw" >"$work/conv.txt" || fail "unreadable"
+    expect_in "90 frames 320x240 Y16 , with timestamps" "$work/conv.txt"  # 16-bit thermal kept
+    "$rig" capture --out "$work/s" --virtual-clock --seconds 1 2>"$work/err.txt" && fail "overwrote"
+    expect_in "the session already exists; --append adds to it" "$work/err.txt"
+    "$rig" capture --out "$work/s" --append --virtual-clock --seconds 1 --width 320 --height 240 \
+      >/dev/null 2>&1 || fail "append exited $?"
+    [ "$(wc -l <"$work/s/visible.txt")" -eq 120 ] && [ -f "$work/s/visible/00120v.png" ] ||
+      fail "append did not number on"
+    ;;
+  capture-killed)
+    "$rig" capture --out "$work/s" --seconds 30 --width 320 --height 240 >/dev/null 2>&1 &
+    pid=$!
+    sleep 4
+    kill -9 "$pid"
+    wait "$pid" 2>/dev/null
+    n=$(wc -l <"$work/s/visible/timestamps.txt")
+    [ "$n" -gt 10 ] || fail "only $n frames before the kill"
+    for f in infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+      m=$(wc -l <"$work/s/$f")
+      [ "$m" -ge $((n - 1)) ] && [ "$m" -le $((n + 1)) ] || fail "$f has $m lines for $n frames"
+      [ -z "$(tail -c 1 "$work/s/$f")" ] || fail "$f ends in a torn line"
+    done
+    # Every complete image decodes: convert reads them all and names any it cannot.
+    "$rig" convert "$work/s/visible" "$work/v.rgbtraw" >/dev/null 2>"$work/err.txt" ||
+      grep -q "timestamps for" "$work/err.txt" || fail "a torn image: $(cat "$work/err.txt")"
+    "$rig" capture --out "$work/s" --append --virtual-clock --seconds 1 --width 320 --height 240 \
+      >/dev/null 2>&1 || fail "append after the kill exited $?"
+    m=$(wc -l <"$work/s/visible.txt")
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+      [ "$(wc -l <"$work/s/$f")" -eq "$m" ] || fail "$f disagrees after the repair"
+    done
+    "$rig" convert "$work/s/visible" "$work/v2.rgbtraw" >/dev/null || fail "unreadable after append"
+    ;;
+  capture-disk-full)
+    # A 3 MB tmpfs fills after about 15 pairs; without the right to mount, a 90 KB file-size
+    # limit makes the first image fail the same way.
+    mkdir -p "$work/disk"
+    if mount -t tmpfs -o size=3m tmpfs "$work/disk" 2>/dev/null; then
+      trap 'umount "$work/disk"; rm -rf "$work"' EXIT
+      limit=unlimited
+    else
+      limit=90
+    fi
+    (
+      ulimit -f "$limit"
+      "$rig" capture --out "$work/disk/s" --virtual-clock --seconds 2 --width 320 --height 240 \
+        >"$work/out.txt" 2>"$work/err.txt"
+    ) || fail "capture exited $? on a full disk"
+    expect_in "recording stopped, tracking goes on:" "$work/err.txt"
+    grep -qE "No space left on device|File too large" "$work/err.txt" || fail "no reason given"
+    expect_in "cycles 60 in 2.0 s" "$work/out.txt"  # the loop ran to the end
+    expect_in "recording stopped:" "$work/out.txt"
+    n=$(wc -l <"$work/disk/s/visible.txt")
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+      [ "$(wc -l <"$work/disk/s/$f")" -eq "$n" ] || fail "$f disagrees with visible.txt"
+    done
+    [ "$n" -eq 0 ] || [ -f "$work/disk/s/infrared/$(printf %05d "$n")i.png" ] || fail "frame $n"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -29,7 +29,10 @@ std::vector<fs::path> images_in(const fs::path& directory,
     if (!fs::is_directory(folder)) continue;
     std::vector<fs::path> images;
     for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-      if (entry.is_regular_file() && is_image(entry.path())) images.push_back(entry.path());
+      // Hidden names are a writer's temporary files (an interrupted capture), never frames.
+      if (entry.is_regular_file() && is_image(entry.path()) &&
+          entry.path().filename().string()[0] != '.')
+        images.push_back(entry.path());
     }
     std::sort(images.begin(), images.end());
     return images;

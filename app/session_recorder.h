@@ -1,0 +1,100 @@
+// A dataset capture session in the RGBT234 layout, written off the RT thread: the loop offers
+// each tracked pair, the recorder copies it into one of a fixed set of slots (or drops it and
+// counts the drop when the disk is slow), and its own thread writes it out.
+//
+//   SESSION/visible/00001v.png      BGR, lossless
+//   SESSION/infrared/00001i.png     16-bit counts when the camera gives them, else 8-bit
+//   SESSION/visible/timestamps.txt  capture times (ns), one line per frame; infrared/ alike
+//   SESSION/turntable.txt           the table's angle (degrees) at each CCD frame's exposure
+//   SESSION/visible.txt             the tracker's boxes, x,y,w,h: first-stage annotations
+//   SESSION/infrared.txt            the same boxes (the pair is registered)
+//   SESSION/session.yaml            software version, start time, configuration, counts
+//
+// Crash safety: each image is written to a temporary name and renamed, then one line is
+// appended to each text file; a frame is complete when its line is in all of them. Text files
+// are flushed every frame and fsync'ed every `fsync_every` frames and at the end, so a power
+// loss costs at most that many frames' lines and never a torn image (docs/sessions.md).
+#pragma once
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "app/capture_thread.h"
+#include "app/rig_loop.h"
+#include "rt/spsc_ring.h"
+
+namespace rgbt::app {
+
+struct SessionOptions {
+  std::filesystem::path folder;
+  bool append = false;  // continue a session already there, numbering on
+  int fsync_every = 30;
+  std::string configuration;  // the configuration in force, as text, kept in session.yaml
+};
+
+class SessionRecorder final : public PairTap {
+ public:
+  static constexpr int slots = 16;
+
+  // Creates the folder, or refuses an existing one without `append`. Slots are sized from the
+  // two captures' frames.
+  SessionRecorder(const SessionOptions& options, const CaptureThread& visible,
+                  const CaptureThread& infrared);
+  ~SessionRecorder() override;  // finishes writing what was offered, then the metadata
+  SessionRecorder(const SessionRecorder&) = delete;
+  SessionRecorder& operator=(const SessionRecorder&) = delete;
+
+  // Loop side, never blocking: copies the pair into a free slot, or counts a drop.
+  void offer(const CapturedFrame& visible, const CapturedFrame& infrared,
+             const CycleRecord& record) override;
+  void finish();
+
+  std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
+  std::uint64_t dropped() const { return dropped_.load(std::memory_order_acquire); }
+  // Set when writing failed (disk full): recording stopped, tracking goes on.
+  std::string failure() const;
+
+ private:
+  struct Slot {
+    cv::Mat visible;
+    cv::Mat infrared;  // 16-bit when the camera gives counts, else 8-bit
+    std::int64_t visible_ns = 0;
+    std::int64_t infrared_ns = 0;
+    Box box;
+    double table_deg = 0.0;
+  };
+  void write(const Slot& slot);
+  void write_metadata();
+  void append_line(std::FILE* file, const std::string& line);
+  void run();
+
+  SessionOptions options_;
+  std::array<Slot, slots> slots_;
+  rt::SpscRing<int, 32> ready_;
+  rt::SpscRing<int, 32> free_;
+  std::FILE* visible_stamps_ = nullptr;
+  std::FILE* infrared_stamps_ = nullptr;
+  std::FILE* angles_ = nullptr;
+  std::FILE* visible_boxes_ = nullptr;
+  std::FILE* infrared_boxes_ = nullptr;
+  std::uint64_t next_number_ = 1;
+  std::int64_t last_stamp_ns_ = 0;  // the session's last timestamp, when appending
+  std::int64_t stamp_shift_ns_ = 0;
+  std::string started_;
+  std::atomic<std::uint64_t> written_{0};
+  std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<bool> failed_{false};
+  std::string failure_;
+  std::atomic<bool> running_{true};
+  std::thread thread_;
+};
+
+// The number of complete frames of a session: images present and a line in every text file.
+// Throws std::runtime_error naming the file when the session's files disagree beyond what a
+// crash can leave (a missing image for a complete line).
+std::size_t complete_frames(const std::filesystem::path& session);
+
+}  // namespace rgbt::app

@@ -6,7 +6,9 @@ add_library(rgbt_app STATIC
   demo_command.cpp
   eval_command.cpp
   loop_report.cpp
+  loop_runner.cpp
   make_sequence_command.cpp
+  replay_command.cpp
   rig_loop.cpp
   run_command.cpp
   session_recorder.cpp

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", RGBT_VERSION);
   app.require_subcommand(1);
   rgbt::app::add_run_command(app);
+  rgbt::app::add_replay_command(app);
   rgbt::app::add_demo_command(app);
   rgbt::app::add_track_command(app);
   rgbt::app::add_eval_command(app);

@@ -1,26 +1,17 @@
 // `rgbt-rig run` and `rgbt-rig capture`: the rig loop on the simulated rig (the embedded
 // default), in real time or on a virtual clock, with a status line each second, a summary on
 // exit and --stats JSON; `capture` also records the session.
-#include <atomic>
-#include <csignal>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "app/commands.h"
-#include "app/loop_report.h"
-#include "app/rig_loop.h"
+#include "app/loop_runner.h"
 #include "app/session_recorder.h"
 #include "app/simulated_rig.h"
-#include "rt/rt_setup.h"
-#include "rt/systemd_notify.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
 namespace {
-
-std::atomic<bool> stop_signal{false};
-extern "C" void on_stop_signal(int) { stop_signal.store(true); }
 
 struct RunOptions {
   double seconds = 10.0;
@@ -41,41 +32,7 @@ std::string described(const RunOptions& o) {
          "\nclock: " + (o.virtual_clock ? "virtual" : "real time") + "\n";
 }
 
-// Stops the turntable if the loop stops beating, and keeps systemd's watchdog fed while it beats.
-class Watchdog {
- public:
-  Watchdog(const RigLoop& loop, drivers::Turntable& table, std::int64_t period_ns)
-      : thread_([this, &loop, &table, period_ns] {
-          rt::SystemdNotifier systemd;
-          systemd.ready();
-          while (!done_.load()) {
-            const std::int64_t now = rt::monotonic_ns();
-            const bool beating =
-                loop.heartbeat_ns() == 0 || now - loop.heartbeat_ns() < 10 * period_ns;
-            if (!beating && !tripped_.exchange(true)) {
-              table.disable();
-              std::cerr << "watchdog: the loop stopped beating; turntable disabled\n";
-            }
-            if (beating) systemd.keep_alive(now);
-            rt::sleep_until_ns(now + period_ns);
-          }
-          systemd.stopping();
-        }) {}
-  ~Watchdog() {
-    done_.store(true);
-    thread_.join();
-  }
-
- private:
-  std::atomic<bool> done_{false};
-  std::atomic<bool> tripped_{false};
-  std::thread thread_;
-};
-
 void run(const RunOptions& options, bool recording) {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a failed write, not the rig's death
   rt::VirtualClock virtual_clock(1'000'000'000);
   rt::Clock& clock =
       options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
@@ -88,67 +45,26 @@ void run(const RunOptions& options, bool recording) {
   servo_config.focal_px = sim.ccd().focal_px();
   drivers::AxisServo servo(servo_config);
   drivers::convert_on_calling_thread();
-  RigLoopConfig config;
+  const RigLoopConfig config;
   sim.ccd().start();
   sim.thermal().start();
   RigLoop loop(sim.rig(), visible, thermal, *tracker, sim.table(), servo, config);
-  for (const std::string& warning : rt::apply_rt(options.rt))
-    std::cerr << "warning: " << warning << "\n";
-  loop.pump_cameras_in_loop(options.virtual_clock);
   std::unique_ptr<SessionRecorder> recorder;
   if (recording) {
     SessionOptions session = options.session;
     session.configuration = described(options);
     recorder = std::make_unique<SessionRecorder>(session, visible, thermal);
-    loop.tap(recorder.get());
   }
-  bool failure_told = false;
-  if (!options.virtual_clock) {
-    visible.start_thread(clock);
-    thermal.start_thread(clock);
-  }
-  const std::uint64_t cycles =
-      options.cycles > 0 ? options.cycles
-                         : static_cast<std::uint64_t>(options.seconds * 1e9 /
-                                                      static_cast<double>(config.period_ns));
-  LoopReport report;
-  {
-    const Watchdog watchdog(loop, sim.table(), config.period_ns);
-    std::atomic<bool> loop_done{false};
-    // Real time: the records go to this thread; on a virtual clock, to the loop's after each cycle.
-    std::thread status;
-    const auto drain = [&] {
-      CycleRecord record;
-      while (loop.records().pop(record)) {
-        report.add(record);
-        if (const std::string line = report.status_line(loop); !line.empty())
-          std::cerr << line << "\n";
-      }
-    };
-    if (!options.virtual_clock) {
-      status = std::thread([&] {
-        while (!loop_done.load()) {
-          drain();
-          rt::sleep_until_ns(rt::monotonic_ns() + 20'000'000);
-        }
-      });
-    }
-    for (std::uint64_t k = 0; k < cycles && !stop_signal.load() && loop.cycle(); ++k) {
-      if (options.virtual_clock) drain();
-      if (recorder && !failure_told && !recorder->failure().empty()) {
-        std::cerr << "recording stopped, tracking goes on: " << recorder->failure() << "\n";
-        failure_told = true;
-      }
-    }
-    loop_done.store(true);
-    if (status.joinable()) status.join();
-    drain();
-  }
-  sim.table().disable();
-  visible.stop_thread();
-  thermal.stop_thread();
+  LoopRun drive;
+  drive.virtual_clock = options.virtual_clock;
+  drive.cycles = options.cycles > 0
+                     ? options.cycles
+                     : static_cast<std::uint64_t>(options.seconds * 1e9 /
+                                                  static_cast<double>(config.period_ns));
+  drive.rt = options.rt;
+  drive.recorder = recorder.get();
+  const LoopReport report = drive_loop(loop, visible, thermal, sim.table(), clock, drive);
   if (recorder) {
-    loop.tap(nullptr);
     recorder->finish();
     std::cout << "recorded " << recorder->written() << " pairs to "
               << options.session.folder.string() << "; dropped " << recorder->dropped()

@@ -231,6 +231,28 @@ PY
     done
     [ "$n" -eq 0 ] || [ -f "$work/disk/s/infrared/$(printf %05d "$n")i.png" ] || fail "frame $n"
     ;;
+  replay-deterministic)
+    "$rig" capture --out "$work/s" --virtual-clock --seconds 3 --width 320 --height 240 \
+      >/dev/null 2>&1 || fail "capture exited $?"
+    for run in 1 2; do
+      "$rig" replay "$work/s" --virtual-clock --out "$work/out$run" --stats "$work/st$run.json" \
+        >"$work/replay$run.txt" 2>/dev/null || fail "replay exited $?"
+    done
+    for f in boxes.txt turntable.txt gpio-trace.txt; do
+      cmp "$work/out1/$f" "$work/out2/$f" || fail "$f differs between two virtual-clock replays"
+    done
+    [ "$(wc -l <"$work/out1/boxes.txt")" -eq 90 ] || fail "not every frame tracked"
+    expect_in "replayed $work/s (90 frames, virtual clock), sgt" "$work/replay1.txt"
+    expect_in '"cycles":' "$work/st1.json"
+    "$rig" make-sequence --out "$work/seq" --frames 40 >/dev/null || fail "make-sequence"
+    "$rig" replay "$work/seq" --out "$work/seqout" >/dev/null 2>&1 || fail "replay of a sequence"
+    [ "$(wc -l <"$work/seqout/boxes.txt")" -eq 40 ] || fail "sequence frames not all tracked"
+    head -n 60 "$work/s/visible.txt" >"$work/cut" && mv "$work/cut" "$work/s/visible.txt"
+    "$rig" replay "$work/s" 2>"$work/err.txt" && fail "replayed an interrupted session"
+    expect_in "60 complete frames but 90 images: the session was interrupted" "$work/err.txt"
+    "$rig" replay "$work/nowhere" 2>"$work/err.txt" && fail "replayed nothing"
+    expect_in "not a session or sequence" "$work/err.txt"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

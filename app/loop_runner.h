@@ -1,0 +1,28 @@
+// Drives a RigLoop to its end the same way for `run`, `capture` and `replay`: RT set-up, the
+// capture threads (real time) or cameras pumped in the loop (virtual clock), the watchdog, the
+// status line, SIGINT/SIGTERM, and the turntable disabled at the end.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "app/loop_report.h"
+#include "app/rig_loop.h"
+#include "app/session_recorder.h"
+#include "rt/rt_setup.h"
+
+namespace rgbt::app {
+
+struct LoopRun {
+  bool virtual_clock = false;
+  std::uint64_t cycles = 0;  // 0: until the recorded streams end
+  rt::RtRequest rt;
+  SessionRecorder* recorder = nullptr;
+  std::function<void(const CycleRecord&)> on_record;  // off the RT thread (or after the cycle)
+};
+
+// Runs the loop; the capture threads and the turntable's state are left stopped and disabled.
+LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infrared,
+                      drivers::Turntable& table, rt::Clock& clock, const LoopRun& run);
+
+}  // namespace rgbt::app

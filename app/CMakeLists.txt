@@ -4,11 +4,13 @@ add_library(rgbt_app STATIC
   capture_thread.cpp
   convert_command.cpp
   demo_command.cpp
+  hardware_rig.cpp
   eval_command.cpp
   loop_report.cpp
   loop_runner.cpp
   make_sequence_command.cpp
   replay_command.cpp
+  rig_config.cpp
   rig_loop.cpp
   run_command.cpp
   session_recorder.cpp
@@ -17,7 +19,8 @@ add_library(rgbt_app STATIC
   tracking_job.cpp
 )
 target_include_directories(rgbt_app PUBLIC ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
-target_link_libraries(rgbt_app PUBLIC rgbt_tracker rgbt_eval rgbt_rt rgbt_drivers rgbt_calibration)
+target_link_libraries(rgbt_app PUBLIC rgbt_tracker rgbt_eval rgbt_rt rgbt_drivers rgbt_calibration
+  PRIVATE yaml-cpp)
 target_compile_definitions(rgbt_app PRIVATE
   RGBT_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data" RGBT_VERSION="${PROJECT_VERSION}")
 rgbt_target_defaults(rgbt_app)

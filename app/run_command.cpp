@@ -1,10 +1,14 @@
-// `rgbt-rig run` and `rgbt-rig capture`: the rig loop on the simulated rig (the embedded
-// default), in real time or on a virtual clock, with a status line each second, a summary on
-// exit and --stats JSON; `capture` also records the session.
+// `rgbt-rig run`, `capture` and `config --check`: the rig loop on the simulated rig (the
+// default) or the hardware a configuration names, in real time or (simulated) on a virtual
+// clock, with a status line each second, a summary on exit and --stats JSON; `capture` also
+// records the session.
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <numbers>
 
 #include "app/commands.h"
+#include "app/hardware_rig.h"
 #include "app/loop_runner.h"
 #include "app/session_recorder.h"
 #include "app/simulated_rig.h"
@@ -14,45 +18,55 @@ namespace rgbt::app {
 namespace {
 
 struct RunOptions {
+  std::string config_file;
   double seconds = 10.0;
   std::uint64_t cycles = 0;
   std::string stats;
   bool virtual_clock = false;
-  std::string tracker = "sgt";
-  int width = 640;
-  int height = 480;
+  std::string tracker;  // empty: the configuration's
+  int width = 0;        // 0: the configuration's (simulated cameras)
+  int height = 0;
   rt::RtRequest rt;
   SessionOptions session;  // capture only
 };
 
-// What `capture` keeps in session.yaml about the run it recorded.
-std::string described(const RunOptions& o) {
-  return "source: simulated rig (embedded default scenario)\ntracker: " + o.tracker +
-         "\nsize: " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-         "\nclock: " + (o.virtual_clock ? "virtual" : "real time") + "\n";
+// The configuration in force: the file's (or the defaults), then what the command line says.
+RigConfig configuration(const RunOptions& o) {
+  RigConfig c = o.config_file.empty() ? default_rig_config() : load_rig_config(o.config_file);
+  if (!o.tracker.empty()) c.tracker = o.tracker;
+  if (o.width > 0) c.sim.width = o.width;
+  if (o.height > 0) c.sim.height = o.height;
+  if (o.rt.fifo_priority > 0) c.rt.fifo_priority = o.rt.fifo_priority;
+  if (o.rt.lock_memory) c.rt.lock_memory = true;
+  if (o.rt.cpu >= 0) c.rt.cpu = o.rt.cpu;
+  if (c.text.empty()) c.text = "# the embedded defaults (rig: sim)\n";
+  return c;
 }
 
-void run(const RunOptions& options, bool recording) {
-  rt::VirtualClock virtual_clock(1'000'000'000);
-  rt::Clock& clock =
-      options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
-  SimulatedRig sim(clock, options.width, options.height);
-  sim.home();
-  CaptureThread visible(sim.ccd(), CaptureBand::visible);
-  CaptureThread thermal(sim.thermal(), CaptureBand::thermal);
-  const std::unique_ptr<Tracker> tracker = make_tracker(options.tracker);
-  drivers::ServoConfig servo_config;
-  servo_config.focal_px = sim.ccd().focal_px();
+// The loop, the recorder and the report around the rig's two cameras and turntable.
+void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loop_clock,
+              drivers::Camera& ccd, drivers::Camera& ir, drivers::Turntable& table, double focal_px,
+              bool recording) {
+  CaptureThread visible(ccd, CaptureBand::visible, config.thermal_mapping);
+  CaptureThread thermal(ir, CaptureBand::thermal, config.thermal_mapping);
+  const std::unique_ptr<Tracker> tracker = make_tracker(config.tracker);
+  drivers::ServoConfig servo_config = config.servo;
+  servo_config.focal_px = focal_px;
   drivers::AxisServo servo(servo_config);
   drivers::convert_on_calling_thread();
-  const RigLoopConfig config;
-  sim.ccd().start();
-  sim.thermal().start();
-  RigLoop loop(sim.rig(), visible, thermal, *tracker, sim.table(), servo, config);
+  ccd.start();
+  ir.start();
+  RigLoop loop(loop_clock, visible, thermal, *tracker, table, servo, config.loop);
+  if (!config.simulated) {
+    const int w = ccd.granted().width;
+    const int h = ccd.granted().height;
+    const Box centre{w * 3.0 / 8.0 + 1.0, h * 3.0 / 8.0 + 1.0, w / 4.0, h / 4.0};
+    loop.start_from(config.start_box.w > 0 ? config.start_box : centre);
+  }
   std::unique_ptr<SessionRecorder> recorder;
   if (recording) {
     SessionOptions session = options.session;
-    session.configuration = described(options);
+    session.configuration = config.text;
     recorder = std::make_unique<SessionRecorder>(session, visible, thermal);
   }
   LoopRun drive;
@@ -60,10 +74,10 @@ void run(const RunOptions& options, bool recording) {
   drive.cycles = options.cycles > 0
                      ? options.cycles
                      : static_cast<std::uint64_t>(options.seconds * 1e9 /
-                                                  static_cast<double>(config.period_ns));
-  drive.rt = options.rt;
+                                                  static_cast<double>(config.loop.period_ns));
+  drive.rt = config.rt;
   drive.recorder = recorder.get();
-  const LoopReport report = drive_loop(loop, visible, thermal, sim.table(), clock, drive);
+  const LoopReport report = drive_loop(loop, visible, thermal, table, loop_clock, drive);
   if (recorder) {
     recorder->finish();
     std::cout << "recorded " << recorder->written() << " pairs to "
@@ -72,27 +86,56 @@ void run(const RunOptions& options, bool recording) {
     if (!recorder->failure().empty())
       std::cout << "recording stopped: " << recorder->failure() << "\n";
   }
-  const std::uint64_t camera_drops = sim.ccd().counters().dropped +
-                                     sim.thermal().counters().dropped + visible.dropped_no_slot() +
-                                     thermal.dropped_no_slot();
+  const std::uint64_t camera_drops = ccd.counters().dropped + ir.counters().dropped +
+                                     visible.dropped_no_slot() + thermal.dropped_no_slot();
   const LoopFigures figures = report.figures(loop, camera_drops);
-  std::cout << "simulated rig, " << options.tracker << ", " << options.width << "x"
-            << options.height << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")
+  std::cout << (config.simulated ? "simulated rig, " : "rig, ") << config.tracker << ", "
+            << ccd.granted().width << "x" << ccd.granted().height
+            << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")
             << summary_text(figures);
   if (!options.stats.empty()) write_stats_json(options.stats, figures);
 }
 
+void run(const RunOptions& options, bool recording) {
+  const RigConfig config = configuration(options);
+  if (config.simulated) {
+    rt::VirtualClock virtual_clock(1'000'000'000);
+    rt::Clock& clock =
+        options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
+    SimulatedRig sim(clock, config);
+    sim.home();
+    return run_loop(options, config, sim.rig(), sim.ccd(), sim.thermal(), sim.table(),
+                    sim.ccd().focal_px(), recording);
+  }
+  if (options.virtual_clock)
+    throw std::invalid_argument("--virtual-clock runs the simulated rig or a replay, not hardware");
+  HardwareRig rig(config);
+  rig.home();
+  const double focal_px =
+      rig.ccd().granted().width / 2.0 / std::tan(config.hfov_deg / 2.0 * std::numbers::pi / 180.0);
+  run_loop(options, config, rt::monotonic_clock(), rig.ccd(), rig.thermal(), rig.table(), focal_px,
+           recording);
+}
+
+void check_config(const std::string& file) {
+  const RigConfig config = load_rig_config(file);
+  std::cout << file << ": valid (rig: " << (config.simulated ? "sim" : "hardware")
+            << ", tracker: " << config.tracker << ")\n";
+}
+
 // The options `run` and `capture` share.
 void add_loop_options(CLI::App* command, RunOptions& options) {
+  command->add_option("--config", options.config_file,
+                      "Rig configuration (YAML; config/sim.yaml, config/rig.yaml); none: the "
+                      "simulated rig");
   command->add_option("--seconds", options.seconds, "How long to run")->capture_default_str();
   command->add_option("--cycles", options.cycles, "Run this many cycles instead");
   command->add_option("--stats", options.stats, "Write the summary as JSON to this file");
   command->add_flag("--virtual-clock", options.virtual_clock,
                     "Run on a virtual clock: as fast as the machine allows, deterministic");
-  command->add_option("--tracker", options.tracker, "Tracker to run")->capture_default_str();
-  command->add_option("--width", options.width, "Simulated cameras' width")->capture_default_str();
-  command->add_option("--height", options.height, "Simulated cameras' height")
-      ->capture_default_str();
+  command->add_option("--tracker", options.tracker, "Tracker to run (default: sgt)");
+  command->add_option("--width", options.width, "Simulated cameras' width (default: 640)");
+  command->add_option("--height", options.height, "Simulated cameras' height (default: 480)");
   command->add_option("--rt-priority", options.rt.fifo_priority,
                       "SCHED_FIFO priority for the loop thread (0: none)");
   command->add_flag("--lock-memory", options.rt.lock_memory, "mlockall the process");
@@ -114,6 +157,10 @@ void add_run_command(CLI::App& app) {
   capture->add_option("--out", options->session.folder, "The session folder")->required();
   capture->add_flag("--append", options->session.append, "Add to an existing session");
   capture->callback([options] { run(*options, true); });
+  auto file = std::make_shared<std::string>();
+  CLI::App* config = app.add_subcommand("config", "Check a rig configuration");
+  config->add_option("--check", *file, "The YAML file to check")->required();
+  config->callback([file] { check_config(*file); });
 }
 
 }  // namespace rgbt::app

@@ -6,18 +6,34 @@
 namespace rgbt::app {
 namespace {
 
-drivers::sim::PlantConfig plant_for(const drivers::TurntableMechanics& m) {
+drivers::sim::PlantConfig plant_for(const RigConfig& config) {
   drivers::sim::PlantConfig plant;
-  plant.steps_per_degree = m.steps_per_degree();
-  plant.start_angle_deg = 7.0;  // wherever it was left: homing finds 0°
+  plant.steps_per_degree = config.turntable.steps_per_degree();
+  plant.start_angle_deg = config.sim.start_angle_deg;  // wherever it was left: homing finds 0°
+  plant.home_deg = config.turntable.home_angle_deg;
   return plant;
 }
 
-drivers::sim::SimCameraConfig thermal_camera() {
+drivers::sim::SceneConfig scene_for(const RigConfig& config) {
+  drivers::sim::SceneConfig scene = default_scene();
+  scene.height = config.sim.height;
+  scene.seed = config.sim.seed;
+  scene.pairs_folder = config.sim.pairs_folder;
+  return scene;
+}
+
+drivers::sim::SimCameraConfig camera_for(const RigConfig& config, drivers::sim::Band band) {
   drivers::sim::SimCameraConfig c;
-  c.band = drivers::sim::Band::thermal;
-  c.noise = 0.05;
-  c.seed = 2;
+  c.band = band;
+  c.hfov_deg = config.sim.hfov_deg;
+  c.dropout_probability = config.sim.dropout_probability;
+  c.seed = config.sim.seed;
+  if (band == drivers::sim::Band::thermal) {
+    c.noise = 0.05;
+    c.seed = config.sim.seed + 1;
+    c.misalign_x_px = config.sim.misalign_x_px;
+    c.misalign_y_px = config.sim.misalign_y_px;
+  }
   return c;
 }
 
@@ -45,22 +61,15 @@ drivers::sim::SceneConfig default_scene() {
   return scene;
 }
 
-SimulatedRig::SimulatedRig(rt::Clock& clock, int width, int height)
+SimulatedRig::SimulatedRig(rt::Clock& clock, const RigConfig& config)
     : clock_(clock),
       virtual_time_(dynamic_cast<rt::VirtualClock*>(&clock) != nullptr),
-      rig_(
-          clock,
-          [height] {
-            drivers::sim::SceneConfig scene = default_scene();
-            scene.height = height;
-            return scene;
-          }(),
-          plant_for({})),
-      table_({}, rig_.gpio()),
-      ccd_(rig_, {}),
-      thermal_(rig_, thermal_camera()) {
-  ccd_.configure(frame_size(width, height));
-  thermal_.configure(frame_size(width, height));
+      rig_(clock, scene_for(config), plant_for(config)),
+      table_(config.turntable, rig_.gpio()),
+      ccd_(rig_, camera_for(config, drivers::sim::Band::visible)),
+      thermal_(rig_, camera_for(config, drivers::sim::Band::thermal)) {
+  ccd_.configure(frame_size(config.sim.width, config.sim.height));
+  thermal_.configure(frame_size(config.sim.width, config.sim.height));
   rig_.attach(&table_);  // on the real clock for its rate only: its own thread steps it
   if (!virtual_time_) table_.start_thread(clock);
 }

@@ -253,6 +253,43 @@ PY
     "$rig" replay "$work/nowhere" 2>"$work/err.txt" && fail "replayed nothing"
     expect_in "not a session or sequence" "$work/err.txt"
     ;;
+  config-check)
+    config="$(dirname "$0")/../../config"
+    "$rig" config --check "$config/sim.yaml" >"$work/out.txt" || fail "sim.yaml refused"
+    expect_in "sim.yaml: valid (rig: sim" "$work/out.txt"
+    "$rig" config --check "$config/rig.yaml" >"$work/out.txt" || fail "rig.yaml refused"
+    expect_in "rig.yaml: valid (rig: hardware" "$work/out.txt"
+    printf 'loop:\n  period_ms: 33\n  perod: 3\n' >"$work/a.yaml"
+    "$rig" config --check "$work/a.yaml" 2>"$work/err.txt" && fail "took an unknown key"
+    expect_in 'a.yaml:3: unknown key "loop.perod" (known: period_ms' "$work/err.txt"
+    printf 'turntable:\n  microsteps: lots\n' >"$work/b.yaml"
+    "$rig" config --check "$work/b.yaml" 2>"$work/err.txt" && fail "took a word for a number"
+    expect_in 'b.yaml:2: turntable.microsteps: "lots" is not an integer' "$work/err.txt"
+    printf 'gpio:\n  step: {chip: gpiochip0, ofset: 3}\n' >"$work/c.yaml"
+    "$rig" config --check "$work/c.yaml" 2>"$work/err.txt" && fail "took a misspelt line key"
+    expect_in 'c.yaml:2: unknown key "gpio.step.ofset"' "$work/err.txt"
+    printf 'loop: [1, 2\n' >"$work/d.yaml"
+    "$rig" config --check "$work/d.yaml" 2>"$work/err.txt" && fail "took broken YAML"
+    expect_in "d.yaml:2:" "$work/err.txt"
+    "$rig" run --config "$config/sim.yaml" --virtual-clock --seconds 2 --width 320 --height 240 \
+      >"$work/out.txt" 2>/dev/null || fail "run --config sim.yaml exited $?"
+    expect_in "cycles 60 in 2.0 s" "$work/out.txt"
+    ;;
+  run-hardware-absent)
+    ls /dev/gpiochip* >/dev/null 2>&1 && { echo "SKIPPED: this machine has GPIO chips"; exit 77; }
+    "$rig" run --config "$(dirname "$0")/../../config/rig.yaml" --seconds 1 2>"$work/err.txt" &&
+      fail "ran without hardware"
+    expect_in "GPIO STEP (gpiochip0 line 17): cannot open the chip" "$work/err.txt"
+    ;;
+  run-sigint)
+    "$rig" run --seconds 60 --width 320 --height 240 >"$work/out.txt" 2>/dev/null &
+    pid=$!
+    sleep 3
+    kill -INT "$pid"
+    wait "$pid" || fail "run exited $? after SIGINT"
+    expect_in "simulated rig, sgt, 320x240, real time" "$work/out.txt"
+    expect_in "loop lateness p50" "$work/out.txt"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -256,7 +256,10 @@ namespace {
 // turntable steps on this thread too: 1,000 cycles of pairing, SGT, servo and stepping.
 TEST(RigLoopAllocations, NoneOverAThousandCycles) {
   rt::VirtualClock clock(1'000'000'000);
-  SimulatedRig sim(clock, 320, 240);
+  RigConfig config = default_rig_config();
+  config.sim.width = 320;
+  config.sim.height = 240;
+  SimulatedRig sim(clock, config);
   sim.home();
   CaptureThread visible(sim.ccd(), CaptureBand::visible);
   CaptureThread thermal(sim.thermal(), CaptureBand::thermal);

@@ -1,0 +1,55 @@
+// The rig's configuration: which rig (the simulated one, or hardware), the loop, the cameras,
+// the GPIO lines, the turntable's mechanics, the servo and the simulation, read from YAML with
+// errors that name the file, line and key; unknown keys are errors.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "app/rig_loop.h"
+#include "drivers/camera/camera.h"
+#include "drivers/camera/frame_conversion.h"
+#include "drivers/gpio/gpio_lines.h"
+#include "drivers/turntable/turntable.h"
+#include "drivers/turntable/visual_servo.h"
+#include "rt/rt_setup.h"
+#include "tracker/box.h"
+
+namespace rgbt::app {
+
+struct SimSettings {
+  int width = 640;
+  int height = 480;
+  std::uint64_t seed = 1;
+  std::string pairs_folder;  // build the scene from aligned pairs instead of procedurally
+  double start_angle_deg = 7.0;
+  double hfov_deg = 40.0;
+  double misalign_x_px = 0.0;
+  double misalign_y_px = 0.0;
+  double dropout_probability = 0.0;
+};
+
+struct RigConfig {
+  bool simulated = true;  // `rig: sim` (the default) or `rig: hardware`
+  RigLoopConfig loop;
+  rt::RtRequest rt;
+  std::string tracker = "sgt";
+  Box start_box;  // hardware: where to start tracking (x, y, w, h); zero: the frame's centre
+  drivers::CameraConfig visible;
+  drivers::CameraConfig infrared;
+  drivers::ThermalMapping thermal_mapping;
+  double hfov_deg = 40.0;
+  drivers::GpioConfig gpio;
+  drivers::TurntableMechanics turntable;
+  drivers::ServoConfig servo;
+  SimSettings sim;
+  std::string text;  // the file as read, kept with a capture session
+};
+
+// Throws std::runtime_error "FILE:LINE: key: what is wrong" for malformed YAML, an unknown key,
+// a value of the wrong type, or mechanics the turntable refuses.
+RigConfig load_rig_config(const std::filesystem::path& file);
+// The defaults, as `rgbt-rig run` uses them with no --config.
+RigConfig default_rig_config();
+
+}  // namespace rgbt::app

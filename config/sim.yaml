@@ -1,0 +1,37 @@
+# The simulated rig: what `rgbt-rig run` uses with no --config, written out. Every key is
+# optional; an unknown key is an error (`rgbt-rig config --check config/sim.yaml`).
+rig: sim
+tracker: sgt
+loop:
+  period_ms: 33.333
+  skew_ms: 20            # a CCD and a thermal frame further apart are not a pair
+  phase_ms: 15           # the first deadline after the cameras start
+  camera_stall_ms: 1000  # no frame this long: the turntable is disabled
+  degrade_after_misses: 3
+  stop_after_misses: 10
+  rt: {fifo_priority: 0, lock_memory: false, cpu: -1}
+turntable:
+  full_steps_per_turn: 200
+  microsteps: 16
+  gear_ratio: 5
+  max_rate_deg_s: 60
+  max_accel_deg_s2: 240
+  soft_min_deg: -170
+  soft_max_deg: 170
+  step_pulse_ns: 2000
+  dir_setup_ns: 1000
+  homing_rate_deg_s: 10
+  homing_direction: -1
+  home_angle_deg: 0
+servo: {kp: 5, ki: 6, deadband_deg: 0.1, max_rate_deg_s: 60, max_accel_deg_s2: 240,
+        min_confidence: 0.3, hold_s: 0.5}
+sim:
+  width: 640
+  height: 480
+  seed: 1
+  pairs_folder: ""       # e.g. ../shared/data/roadscene: a scene from real aligned pairs
+  start_angle_deg: 7
+  hfov_deg: 40
+  misalign_x_px: 0
+  misalign_y_px: 0
+  dropout_probability: 0

@@ -25,7 +25,7 @@ const char* RigLoop::safety_check(std::int64_t now_ns) {
   const char* why = "";
   if (now_ns - visible_.last_frame_ns() > config_.camera_stall_ns) why = "CCD camera stalled";
   if (now_ns - infrared_.last_frame_ns() > config_.camera_stall_ns) why = "thermal camera stalled";
-  if (loop_.miss_streak() >= config_.stop_after) why = "deadlines missed";
+  if (recent_misses() >= config_.stop_after) why = "deadlines missed";
   if (*why != '\0') {
     table_.disable();
   } else {
@@ -79,9 +79,16 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   if (tap_ != nullptr) tap_->offer(v, *ir, record);
 }
 
+std::uint64_t RigLoop::recent_misses() const {
+  std::uint64_t n = 0;
+  for (const std::uint8_t m : missed_) n += m;
+  return n;
+}
+
 bool RigLoop::cycle() {
   const rt::CycleStart start = loop_.wait();
   heartbeat_ns_.store(start.deadline_ns, std::memory_order_release);
+  missed_[loop_.cycles() % miss_window] = start.skipped > 0 ? 1 : 0;
   CycleRecord record;
   record.cycle = start.cycle;
   record.deadline_ns = start.deadline_ns;
@@ -100,7 +107,7 @@ bool RigLoop::cycle() {
     return false;
   }
   record.safety = safety_check(clock_.now_ns());
-  const bool degraded = loop_.miss_streak() >= config_.degrade_after && start.cycle % 2 == 1;
+  const bool degraded = recent_misses() >= config_.degrade_after && loop_.cycles() % 2 == 1;
   if (v != nullptr && fresh && !degraded) track(*v, ir, record);
   record.table_deg = table_.angle_deg();
   loop_.done();

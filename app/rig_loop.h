@@ -1,9 +1,11 @@
 // The rig's fixed-period loop: each cycle pairs the newest CCD and thermal frames, runs the
 // tracker, turns the box into a turntable rate through the servo, and publishes a record for
 // the non-RT consumers (status, recorder) without ever waiting for them. A streak of missed
-// deadlines degrades it: tracking every other cycle, then the turntable stopped.
+// deadlines degrades it: tracking every other cycle, then the turntable stopped, until the last
+// 30 cycles (a second) are clear again.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 
@@ -101,6 +103,9 @@ class RigLoop {
   bool started_ = false;
   bool has_start_box_ = false;
   Box start_box_;
+  std::uint64_t recent_misses() const;
+  static constexpr std::size_t miss_window = 30;
+  std::array<std::uint8_t, miss_window> missed_{};  // overran before this cycle, by cycle
   std::uint64_t unpaired_ = 0;
   std::uint64_t records_dropped_ = 0;
   std::atomic<bool> stop_{false};

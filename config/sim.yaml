@@ -7,8 +7,8 @@ loop:
   skew_ms: 20            # a CCD and a thermal frame further apart are not a pair
   phase_ms: 15           # the first deadline after the cameras start
   camera_stall_ms: 1000  # no frame this long: the turntable is disabled
-  degrade_after_misses: 3
-  stop_after_misses: 10
+  degrade_after_misses: 3   # overruns within the last second: track every other cycle
+  stop_after_misses: 10     # … and from this many, the turntable is stopped
   rt: {fifo_priority: 0, lock_memory: false, cpu: -1}
 turntable:
   full_steps_per_turn: 200

@@ -23,6 +23,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/metrics_test.cpp
   unit/reference_scores_test.cpp
   unit/reset_metrics_test.cpp
+  unit/rig_loop_test.cpp
   unit/rt_test.cpp
   unit/servo_test.cpp
   unit/sgt_test.cpp

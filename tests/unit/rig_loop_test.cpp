@@ -1,0 +1,120 @@
+// The rig loop's safety rules on the simulated rig, in virtual time: the turntable is enabled
+// only while both cameras deliver and deadlines are kept; overruns degrade tracking to every
+// other cycle and then stop the table; records reach a consumer that drains them.
+#include "app/rig_loop.h"
+
+#include <gtest/gtest.h>
+
+#include "app/simulated_rig.h"
+#include "tracker/sgt/sgt_tracker.h"
+
+namespace rgbt::app {
+namespace {
+
+// A tracker that costs a fixed stretch of virtual time: overruns on demand.
+class SlowTracker final : public Tracker {
+ public:
+  explicit SlowTracker(rt::Clock& clock) : clock_(clock) {}
+  Modalities uses() const override { return {true, true}; }
+  void init(const FrameSet&, const Box& box) override { box_ = box; }
+  TrackResult update(const FrameSet&) override {
+    clock_.sleep_until_ns(clock_.now_ns() + cost_ns);
+    return {box_, 1.0};
+  }
+  std::int64_t cost_ns = 0;
+
+ private:
+  rt::Clock& clock_;
+  Box box_;
+};
+
+struct Bench {
+  Bench()
+      : sim(clock, small()),
+        visible(sim.ccd(), CaptureBand::visible),
+        thermal(sim.thermal(), CaptureBand::thermal),
+        tracker(sim.rig()),
+        servo(servo_for(sim)) {
+    sim.home();
+    sim.ccd().start();
+    sim.thermal().start();
+    loop = std::make_unique<RigLoop>(sim.rig(), visible, thermal, tracker, sim.table(), servo,
+                                     RigLoopConfig{});
+    loop->pump_cameras_in_loop(true);
+  }
+  static RigConfig small() {
+    RigConfig c = default_rig_config();
+    c.sim.width = 160;
+    c.sim.height = 120;
+    return c;
+  }
+  static drivers::ServoConfig servo_for(SimulatedRig& s) {
+    drivers::ServoConfig c;
+    c.focal_px = s.ccd().focal_px();
+    return c;
+  }
+  std::vector<CycleRecord> cycles(int n) {
+    std::vector<CycleRecord> out;
+    CycleRecord r;
+    for (int k = 0; k < n; ++k) {
+      loop->cycle();
+      while (loop->records().pop(r)) out.push_back(r);
+    }
+    return out;
+  }
+  rt::VirtualClock clock{1'000'000'000};
+  SimulatedRig sim;
+  CaptureThread visible;
+  CaptureThread thermal;
+  SlowTracker tracker;
+  drivers::AxisServo servo;
+  std::unique_ptr<RigLoop> loop;
+};
+
+TEST(RigLoop, TracksEveryPairAndEnablesTheTableWhileHealthy) {
+  Bench b;
+  const std::vector<CycleRecord> records = b.cycles(30);
+  ASSERT_EQ(records.size(), 30u);
+  int tracked = 0;
+  for (const CycleRecord& r : records) tracked += r.tracked && r.paired ? 1 : 0;
+  EXPECT_EQ(tracked, 30);
+  EXPECT_STREQ(records.back().safety, "");
+  EXPECT_TRUE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_EQ(b.loop->timing().misses(), 0u);
+}
+
+TEST(RigLoop, AStalledCameraDisablesTheTableUntilFramesReturn) {
+  Bench b;
+  b.cycles(10);
+  b.sim.thermal().stop();                                 // the thermal camera stops delivering
+  const std::vector<CycleRecord> records = b.cycles(45);  // 1.5 s
+  EXPECT_STREQ(records.back().safety, "thermal camera stalled");
+  b.cycles(2);
+  EXPECT_FALSE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  b.sim.thermal().start();
+  const std::vector<CycleRecord> after = b.cycles(5);
+  EXPECT_STREQ(after.back().safety, "");
+  b.cycles(1);
+  EXPECT_TRUE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+}
+
+TEST(RigLoop, OverrunsDegradeTrackingThenStopTheTable) {
+  Bench b;
+  b.cycles(5);
+  b.tracker.cost_ns = 40'000'000;  // longer than the 33.3 ms period
+  const std::vector<CycleRecord> records = b.cycles(40);
+  EXPECT_GT(b.loop->timing().misses(), 10u);
+  // From three overruns in a second, every other cycle skips tracking so the loop can catch up.
+  int skipped = 0;
+  for (std::size_t k = 10; k < records.size(); ++k) skipped += records[k].tracked ? 0 : 1;
+  EXPECT_GT(skipped, 5);
+  EXPECT_STREQ(records.back().safety, "deadlines missed");
+  b.cycles(1);
+  EXPECT_FALSE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  b.tracker.cost_ns = 0;
+  b.cycles(30);  // a clear second
+  EXPECT_STREQ(b.cycles(1).back().safety, "");
+}
+
+}  // namespace
+}  // namespace rgbt::app

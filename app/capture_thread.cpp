@@ -1,6 +1,7 @@
 // Grabbing, converting and handing over frames in preallocated slots.
 #include "app/capture_thread.h"
 
+#include <cstdio>
 #include <cstring>
 
 namespace rgbt::app {
@@ -63,9 +64,11 @@ void CaptureThread::pump(std::int64_t deadline_ns) {
   }
 }
 
-void CaptureThread::start_thread(rt::Clock& clock) {
+void CaptureThread::start_thread(rt::Clock& clock, const rt::RtRequest& rt) {
   running_.store(true, std::memory_order_release);
-  thread_ = std::thread([this, &clock] {
+  thread_ = std::thread([this, &clock, rt] {
+    for (const std::string& warning : rt::apply_rt(rt))
+      std::fprintf(stderr, "warning: capture thread: %s\n", warning.c_str());
     while (running_.load(std::memory_order_acquire)) {
       pump(clock.now_ns() + 100'000'000);
       if (ended()) clock.sleep_until_ns(clock.now_ns() + 10'000'000);  // a V4L2 reopen's back-off

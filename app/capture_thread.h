@@ -11,6 +11,7 @@
 #include "drivers/camera/camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/sim/sim_camera.h"
+#include "rt/rt_setup.h"
 #include "rt/spsc_ring.h"
 
 namespace rgbt::app {
@@ -38,7 +39,8 @@ class CaptureThread {
 
   // Grabs and converts every frame the camera delivers until `deadline_ns`.
   void pump(std::int64_t deadline_ns);
-  void start_thread(rt::Clock& clock);
+  // The capture thread, with its own RT set-up (a refused part is said on stderr).
+  void start_thread(rt::Clock& clock, const rt::RtRequest& rt = {});
   void stop_thread();
 
   // Loop side: the newest frame handed over since the last call (older ones go back to the

@@ -9,7 +9,7 @@ HardwareRig::HardwareRig(const RigConfig& config)
     : ccd_(io_), thermal_(io_), gpio_(config.gpio), table_(config.turntable, gpio_) {
   ccd_.configure(config.visible);
   thermal_.configure(config.infrared);
-  table_.start_thread(rt::monotonic_clock());
+  table_.start_thread(rt::monotonic_clock(), config.step_rt);
 }
 
 HardwareRig::~HardwareRig() {

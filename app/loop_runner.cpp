@@ -57,8 +57,8 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
   loop.pump_cameras_in_loop(run.virtual_clock);
   loop.tap(run.recorder);
   if (!run.virtual_clock) {
-    visible.start_thread(clock);
-    infrared.start_thread(clock);
+    visible.start_thread(clock, run.capture_rt);
+    infrared.start_thread(clock, run.capture_rt);
   }
   LoopReport report;
   {

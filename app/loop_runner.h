@@ -16,7 +16,8 @@ namespace rgbt::app {
 struct LoopRun {
   bool virtual_clock = false;
   std::uint64_t cycles = 0;  // 0: until the recorded streams end
-  rt::RtRequest rt;
+  rt::RtRequest rt;          // the loop thread
+  rt::RtRequest capture_rt;  // each capture thread
   SessionRecorder* recorder = nullptr;
   std::function<void(const CycleRecord&)> on_record;  // off the RT thread (or after the cycle)
 };

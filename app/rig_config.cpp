@@ -95,6 +95,15 @@ std::vector<Field> line_fields(Reader& r, drivers::GpioLineConfig& l) {
           {"active_low", r.value(l.active_low)}};
 }
 
+std::function<void(const YAML::Node&)> rt_section(Reader& r, std::string path, rt::RtRequest& rt) {
+  return [&r, path, &rt](const YAML::Node& n) {
+    r.section(n, path,
+              {{"fifo_priority", r.value(rt.fifo_priority)},
+               {"lock_memory", r.value(rt.lock_memory)},
+               {"cpu", r.value(rt.cpu)}});
+  };
+}
+
 void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
   std::vector<Field> gpio = {{"consumer", r.value(c.gpio.consumer)}};
   for (const drivers::GpioLine line : drivers::all_gpio_lines) {
@@ -137,12 +146,9 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                            {"camera_stall_ms", r.value(stall_ms)},
                            {"degrade_after_misses", r.value(c.loop.degrade_after)},
                            {"stop_after_misses", r.value(c.loop.stop_after)},
-                           {"rt", [&](const YAML::Node& rt) {
-                              r.section(rt, "loop.rt",
-                                        {{"fifo_priority", r.value(c.rt.fifo_priority)},
-                                         {"lock_memory", r.value(c.rt.lock_memory)},
-                                         {"cpu", r.value(c.rt.cpu)}});
-                            }}});
+                           {"rt", rt_section(r, "loop.rt", c.rt)},
+                           {"capture_rt", rt_section(r, "loop.capture_rt", c.capture_rt)},
+                           {"step_rt", rt_section(r, "loop.step_rt", c.step_rt)}});
                 if (period_ms <= 0) r.fail(n, "loop.period_ms: must be positive");
                 c.loop.period_ns = static_cast<std::int64_t>(period_ms * 1e6);
                 c.loop.skew_ns = static_cast<std::int64_t>(skew_ms * 1e6);

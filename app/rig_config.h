@@ -32,7 +32,9 @@ struct SimSettings {
 struct RigConfig {
   bool simulated = true;  // `rig: sim` (the default) or `rig: hardware`
   RigLoopConfig loop;
-  rt::RtRequest rt;
+  rt::RtRequest rt;          // the loop thread
+  rt::RtRequest capture_rt;  // the two capture threads
+  rt::RtRequest step_rt;     // the turntable's step thread
   std::string tracker = "sgt";
   Box start_box;  // hardware: where to start tracking (x, y, w, h); zero: the frame's centre
   drivers::CameraConfig visible;

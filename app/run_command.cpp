@@ -76,6 +76,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
                      : static_cast<std::uint64_t>(options.seconds * 1e9 /
                                                   static_cast<double>(config.loop.period_ns));
   drive.rt = config.rt;
+  drive.capture_rt = config.capture_rt;
   drive.recorder = recorder.get();
   const LoopReport report = drive_loop(loop, visible, thermal, table, loop_clock, drive);
   if (recorder) {
@@ -128,7 +129,8 @@ void add_loop_options(CLI::App* command, RunOptions& options) {
   command->add_option("--config", options.config_file,
                       "Rig configuration (YAML; config/sim.yaml, config/rig.yaml); none: the "
                       "simulated rig");
-  command->add_option("--seconds", options.seconds, "How long to run")->capture_default_str();
+  command->add_option("--seconds", options.seconds, "How long to run (0: until stopped)")
+      ->capture_default_str();
   command->add_option("--cycles", options.cycles, "Run this many cycles instead");
   command->add_option("--stats", options.stats, "Write the summary as JSON to this file");
   command->add_flag("--virtual-clock", options.virtual_clock,

@@ -71,7 +71,7 @@ SimulatedRig::SimulatedRig(rt::Clock& clock, const RigConfig& config)
   ccd_.configure(frame_size(config.sim.width, config.sim.height));
   thermal_.configure(frame_size(config.sim.width, config.sim.height));
   rig_.attach(&table_);  // on the real clock for its rate only: its own thread steps it
-  if (!virtual_time_) table_.start_thread(clock);
+  if (!virtual_time_) table_.start_thread(clock, config.step_rt);
 }
 
 SimulatedRig::~SimulatedRig() {

@@ -12,6 +12,8 @@ loop:
     fifo_priority: 80   # needs LimitRTPRIO (config/rgbt-rig.service) or CAP_SYS_NICE
     lock_memory: true   # needs LimitMEMLOCK=infinity or CAP_IPC_LOCK
     cpu: 1              # keep the loop off the CPU that takes the USB interrupts
+  capture_rt: {fifo_priority: 70, cpu: 0}
+  step_rt: {fifo_priority: 85, cpu: 0}  # steps are short and must not wait for the loop
 
 cameras:
   hfov_deg: 40          # the CCD's horizontal field of view: the servo's focal length

@@ -9,7 +9,9 @@ loop:
   camera_stall_ms: 1000  # no frame this long: the turntable is disabled
   degrade_after_misses: 3   # overruns within the last second: track every other cycle
   stop_after_misses: 10     # … and from this many, the turntable is stopped
-  rt: {fifo_priority: 0, lock_memory: false, cpu: -1}
+  rt: {fifo_priority: 0, lock_memory: false, cpu: -1}  # the loop thread
+  capture_rt: {fifo_priority: 0, cpu: -1}               # each capture thread
+  step_rt: {fifo_priority: 0, cpu: -1}                  # the turntable's step thread
 turntable:
   full_steps_per_turn: 200
   microsteps: 16

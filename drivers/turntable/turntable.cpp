@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace rgbt::drivers {
@@ -321,9 +322,11 @@ std::int64_t Turntable::service(std::int64_t now_ns) {
   return step_fall_ns_;
 }
 
-void Turntable::start_thread(rt::Clock& clock) {
+void Turntable::start_thread(rt::Clock& clock, const rt::RtRequest& rt) {
   thread_running_.store(true, std::memory_order_release);
-  thread_ = std::thread([this, &clock] {
+  thread_ = std::thread([this, &clock, rt] {
+    for (const std::string& warning : rt::apply_rt(rt))
+      std::fprintf(stderr, "warning: step thread: %s\n", warning.c_str());
     while (thread_running_.load(std::memory_order_acquire))
       clock.sleep_until_ns(service(clock.now_ns()));
   });

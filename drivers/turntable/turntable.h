@@ -11,6 +11,7 @@
 
 #include "drivers/gpio/gpio_lines.h"
 #include "rt/clock.h"
+#include "rt/rt_setup.h"
 
 namespace rgbt::drivers {
 
@@ -76,7 +77,8 @@ class Turntable {
   // Emits the edges due at `now_ns` and returns when it next needs to run. Call it from one
   // thread: the step thread (start_thread) or, in simulation, the rig's event loop.
   std::int64_t service(std::int64_t now_ns);
-  void start_thread(rt::Clock& clock);
+  // The step thread, with its own RT set-up (a refused part is said on stderr).
+  void start_thread(rt::Clock& clock, const rt::RtRequest& rt = {});
   void stop_thread();
 
   double angle_deg() const;

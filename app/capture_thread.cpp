@@ -54,6 +54,7 @@ void CaptureThread::pump(std::int64_t deadline_ns) {
   drivers::CameraFrame frame;
   while (true) {
     const drivers::NextStatus status = camera_.next(deadline_ns, frame);
+    camera_dropped_.store(camera_.counters().dropped, std::memory_order_release);
     if (status == drivers::NextStatus::lost) {
       ended_.store(true, std::memory_order_release);
       return;

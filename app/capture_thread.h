@@ -51,6 +51,10 @@ class CaptureThread {
   bool ended() const { return ended_.load(std::memory_order_acquire); }
   std::int64_t last_frame_ns() const { return last_frame_ns_.load(std::memory_order_acquire); }
   std::uint64_t dropped_no_slot() const { return dropped_no_slot_.load(std::memory_order_acquire); }
+  // Frames lost before the loop saw them: the camera's drops and those with no free slot.
+  std::uint64_t dropped() const {
+    return camera_dropped_.load(std::memory_order_acquire) + dropped_no_slot();
+  }
   const drivers::Camera& camera() const { return camera_; }
 
  private:
@@ -68,6 +72,7 @@ class CaptureThread {
   std::atomic<bool> ended_{false};
   std::atomic<std::int64_t> last_frame_ns_{0};
   std::atomic<std::uint64_t> dropped_no_slot_{0};
+  std::atomic<std::uint64_t> camera_dropped_{0};  // the camera's count, readable by any thread
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

@@ -45,16 +45,18 @@ std::string LoopReport::status_line(const RigLoop& loop) {
   cycles_at_line_ = cycles_;
   const rt::PeriodicLoop& t = loop.timing();
   return format(
-      "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  unpaired %llu"
+      "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  drops %llu"
+      "  unpaired %llu"
       "  conf %.2f  w %.2f/%.2f  table %7.2f deg%s%s",
       static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, t.lateness().percentile_us(0.99),
       t.compute().percentile_us(0.99) / 1000.0, static_cast<unsigned long long>(t.misses()),
+      static_cast<unsigned long long>(loop.camera_drops()),
       static_cast<unsigned long long>(loop.unpaired()), latest_.confidence, latest_.visible_weight,
       latest_.infrared_weight, latest_.table_deg, *latest_.safety ? "  HELD: " : "",
       latest_.safety);
 }
 
-LoopFigures LoopReport::figures(const RigLoop& loop, std::uint64_t camera_drops) const {
+LoopFigures LoopReport::figures(const RigLoop& loop) const {
   const rt::PeriodicLoop& t = loop.timing();
   LoopFigures f;
   f.cycles = t.cycles();
@@ -65,7 +67,7 @@ LoopFigures LoopReport::figures(const RigLoop& loop, std::uint64_t camera_drops)
   f.compute_us[0] = t.compute().percentile_us(0.5);
   f.compute_us[1] = t.compute().percentile_us(0.99);
   f.compute_us[2] = static_cast<double>(t.compute().max_ns()) / 1000.0;
-  f.drops = camera_drops + loop.records_dropped();
+  f.drops = loop.camera_drops() + loop.records_dropped();
   f.unpaired = loop.unpaired();
   f.tracked = centre_errors_.size();
   f.centre_error_px[0] = quantile(centre_errors_, 0.5);

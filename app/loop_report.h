@@ -29,7 +29,7 @@ class LoopReport {
   void add(const CycleRecord& record);
   // One status line when a second of loop time has passed since the last; empty otherwise.
   std::string status_line(const RigLoop& loop);
-  LoopFigures figures(const RigLoop& loop, std::uint64_t camera_drops) const;
+  LoopFigures figures(const RigLoop& loop) const;
 
  private:
   std::vector<double> centre_errors_;

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "rt/systemd_notify.h"
@@ -62,7 +63,10 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
   }
   LoopReport report;
   {
-    const Watchdog watchdog(loop, table, loop.timing().period_ns());
+    // On a virtual clock nothing is live to protect, and a replay must not depend on real time.
+    std::unique_ptr<Watchdog> watchdog;
+    if (!run.virtual_clock)
+      watchdog = std::make_unique<Watchdog>(loop, table, loop.timing().period_ns());
     std::atomic<bool> loop_done{false};
     // Real time: the records go to this thread; on a virtual clock, to the loop's after each cycle.
     const auto drain = [&] {

@@ -118,7 +118,7 @@ void replay(const ReplayOptions& options) {
   const LoopReport report = drive_loop(loop, visible, thermal, table, rig, drive);
   const double wall_s = static_cast<double>(rt::monotonic_ns() - started) / 1e9;
   table.stop_thread();
-  const LoopFigures figures = report.figures(loop, ccd.counters().dropped + ir.counters().dropped);
+  const LoopFigures figures = report.figures(loop);
   std::cout << "replayed " << folder.string() << " (" << ccd.frames() << " frames, "
             << (virtual_time ? "virtual clock" : "real time") << "), " << options.tracker << "\n"
             << summary_text(figures);

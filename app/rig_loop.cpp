@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "rt/monotonic_clock.h"
 #include "tracker/eval/metrics.h"
 #include "tracker/sgt/sgt_tracker.h"
 
@@ -87,7 +88,8 @@ std::uint64_t RigLoop::recent_misses() const {
 
 bool RigLoop::cycle() {
   const rt::CycleStart start = loop_.wait();
-  heartbeat_ns_.store(start.deadline_ns, std::memory_order_release);
+  heartbeat_ns_.store(rt::monotonic_ns(),
+                      std::memory_order_release);  // real time, for the watchdog
   missed_[loop_.cycles() % miss_window] = start.skipped > 0 ? 1 : 0;
   CycleRecord record;
   record.cycle = start.cycle;

@@ -84,6 +84,8 @@ class RigLoop {
   rt::SpscRing<CycleRecord, 512>& records() { return records_; }
   std::uint64_t records_dropped() const { return records_dropped_; }
   std::uint64_t unpaired() const { return unpaired_; }
+  std::uint64_t camera_drops() const { return visible_.dropped() + infrared_.dropped(); }
+  // When the last cycle began, on CLOCK_MONOTONIC whatever clock the loop runs on.
   std::int64_t heartbeat_ns() const { return heartbeat_ns_.load(std::memory_order_acquire); }
 
  private:

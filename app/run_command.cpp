@@ -87,9 +87,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
     if (!recorder->failure().empty())
       std::cout << "recording stopped: " << recorder->failure() << "\n";
   }
-  const std::uint64_t camera_drops = ccd.counters().dropped + ir.counters().dropped +
-                                     visible.dropped_no_slot() + thermal.dropped_no_slot();
-  const LoopFigures figures = report.figures(loop, camera_drops);
+  const LoopFigures figures = report.figures(loop);
   std::cout << (config.simulated ? "simulated rig, " : "rig, ") << config.tracker << ", "
             << ccd.granted().width << "x" << ccd.granted().height
             << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")

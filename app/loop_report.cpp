@@ -31,6 +31,7 @@ void LoopReport::add(const CycleRecord& r) {
   latest_ = r;
   if (!r.tracked) return;
   centre_errors_.push_back(r.centre_error_px);
+  tracker_us_.push_back(static_cast<double>(r.tracker_ns) / 1000.0);
   if (r.truth_visible) {
     ++truth_frames_;
     successes_ += r.overlap > 0.5 ? 1 : 0;
@@ -67,6 +68,8 @@ LoopFigures LoopReport::figures(const RigLoop& loop) const {
   f.compute_us[0] = t.compute().percentile_us(0.5);
   f.compute_us[1] = t.compute().percentile_us(0.99);
   f.compute_us[2] = static_cast<double>(t.compute().max_ns()) / 1000.0;
+  f.tracker_us[0] = quantile(tracker_us_, 0.5);
+  f.tracker_us[1] = quantile(tracker_us_, 0.99);
   f.drops = loop.camera_drops() + loop.records_dropped();
   f.unpaired = loop.unpaired();
   f.tracked = centre_errors_.size();
@@ -82,14 +85,15 @@ std::string summary_text(const LoopFigures& f) {
   std::string text = format(
       "cycles %llu in %.1f s, tracked %llu frames, unpaired %llu, drops %llu, misses %llu\n"
       "loop lateness p50 %.0f us, p99 %.0f us, max %.0f us\n"
-      "loop compute  p50 %.2f ms, p99 %.2f ms, max %.2f ms\n"
+      "loop compute  p50 %.2f ms, p99 %.2f ms, max %.2f ms (the tracker: p50 %.2f ms, p99 %.2f "
+      "ms)\n"
       "centring error p50 %.1f px, p95 %.1f px\n",
       static_cast<unsigned long long>(f.cycles), f.seconds,
       static_cast<unsigned long long>(f.tracked), static_cast<unsigned long long>(f.unpaired),
       static_cast<unsigned long long>(f.drops), static_cast<unsigned long long>(f.misses),
       f.lateness_us[0], f.lateness_us[1], f.lateness_us[2], f.compute_us[0] / 1000.0,
-      f.compute_us[1] / 1000.0, f.compute_us[2] / 1000.0, f.centre_error_px[0],
-      f.centre_error_px[1]);
+      f.compute_us[1] / 1000.0, f.compute_us[2] / 1000.0, f.tracker_us[0] / 1000.0,
+      f.tracker_us[1] / 1000.0, f.centre_error_px[0], f.centre_error_px[1]);
   if (f.tracking_success >= 0.0)
     text += format("tracking success %.1f%% of frames (overlap > 0.5 with the simulator's box)\n",
                    100.0 * f.tracking_success);
@@ -105,7 +109,9 @@ void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
   };
   std::string json = "{\"cycles\":" + count(f.cycles) + ",\"misses\":" + count(f.misses) +
                      ",\"lateness_us\":" + three(f.lateness_us) +
-                     ",\"compute_us\":" + three(f.compute_us) + ",\"drops\":" + count(f.drops) +
+                     ",\"compute_us\":" + three(f.compute_us) +
+                     ",\"tracker_us\":{\"p50\":" + json_number(f.tracker_us[0]) +
+                     ",\"p99\":" + json_number(f.tracker_us[1]) + "},\"drops\":" + count(f.drops) +
                      ",\"unpaired\":" + count(f.unpaired) + ",\"tracked\":" + count(f.tracked) +
                      ",\"centre_error_px\":{\"p50\":" + json_number(f.centre_error_px[0]) +
                      ",\"p95\":" + json_number(f.centre_error_px[1]) + "}";

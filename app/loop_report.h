@@ -16,8 +16,9 @@ struct LoopFigures {
   std::uint64_t misses = 0;
   double lateness_us[3] = {0, 0, 0};  // p50, p99, max
   double compute_us[3] = {0, 0, 0};
-  std::uint64_t drops = 0;     // camera drops, frames without a free slot, records not published
-  std::uint64_t unpaired = 0;  // CCD frames with no thermal frame within the skew
+  double tracker_us[2] = {0, 0};  // p50, p99 of the tracker's share
+  std::uint64_t drops = 0;        // camera drops, frames without a free slot, records not published
+  std::uint64_t unpaired = 0;     // CCD frames with no thermal frame within the skew
   std::uint64_t tracked = 0;
   double centre_error_px[2] = {0, 0};  // p50, p95
   double tracking_success = -1.0;      // frames with overlap > 0.5 against the truth; sim only
@@ -33,6 +34,7 @@ class LoopReport {
 
  private:
   std::vector<double> centre_errors_;
+  std::vector<double> tracker_us_;
   std::uint64_t truth_frames_ = 0;
   std::uint64_t successes_ = 0;
   std::int64_t first_ns_ = 0;

@@ -45,6 +45,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   record.infrared_sequence = ir->sequence;
   const FrameSet pair{v.image, ir->image};
   TrackResult result;
+  const std::int64_t tracking_from = rt::monotonic_ns();
   if (!started_) {
     const Box truth{v.truth.x, v.truth.y, v.truth.w, v.truth.h};
     if (!has_start_box_ && !v.truth.visible) return;  // nothing to start from yet
@@ -55,6 +56,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   } else {
     result = tracker_.update(pair);
   }
+  record.tracker_ns = rt::monotonic_ns() - tracking_from;
   record.tracked = true;
   record.box = result.box;
   record.confidence = result.confidence;

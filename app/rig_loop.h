@@ -35,6 +35,7 @@ struct CycleRecord {
   std::int64_t deadline_ns = 0;
   std::int64_t lateness_ns = 0;
   std::int64_t compute_ns = 0;  // of the previous cycle
+  std::int64_t tracker_ns = 0;  // the tracker's share of this cycle, on the real clock
   std::uint64_t skipped = 0;
   bool paired = false;
   bool tracked = false;

@@ -19,17 +19,8 @@
 namespace rgbt::app {
 namespace {
 
-// `--device fake` streams from the in-memory device, paced like a sensor.
-constexpr const char* fake_device = "fake";
 constexpr int histogram_bucket_ms = 2;
 constexpr int histogram_buckets = 50;
-
-std::unique_ptr<drivers::V4l2Io> io_for(const std::string& device) {
-  if (device != fake_device) return std::make_unique<drivers::LinuxV4l2Io>();
-  drivers::FakeV4l2Faults paced;
-  paced.paced = true;
-  return std::make_unique<drivers::FakeV4l2Io>(fake_device, paced);
-}
 
 void list_cameras() {
   drivers::LinuxV4l2Io io;
@@ -142,7 +133,7 @@ void test_camera(CameraTestOptions options) {
   }
   if (!options.faults.empty())
     throw std::invalid_argument("--faults applies to file-backed cameras (a folder or container)");
-  const std::unique_ptr<drivers::V4l2Io> io = io_for(options.config.device);
+  const std::unique_ptr<drivers::V4l2Io> io = drivers::v4l2_io_for(options.config.device);
   drivers::V4l2Camera camera(*io);
   stream(camera, options);
 }

@@ -3,10 +3,32 @@
 
 #include <stdexcept>
 
+#include "drivers/camera/fake_v4l2_io.h"
+
 namespace rgbt::app {
 
+namespace {
+
+std::unique_ptr<drivers::GpioLines> lines_for(const RigConfig& config) {
+  if (!config.gpio_fake) return std::make_unique<drivers::LibgpiodLines>(config.gpio);
+  return std::make_unique<drivers::FakeGpioLines>(rt::monotonic_clock());
+}
+
+}  // namespace
+
 HardwareRig::HardwareRig(const RigConfig& config)
-    : ccd_(io_), thermal_(io_), gpio_(config.gpio), table_(config.turntable, gpio_) {
+    : ccd_io_(drivers::v4l2_io_for(config.visible.device)),
+      thermal_io_(drivers::v4l2_io_for(config.infrared.device)),
+      ccd_(*ccd_io_),
+      thermal_(*thermal_io_),
+      gpio_(lines_for(config)),
+      plant_(config.gpio_fake ? std::make_unique<drivers::sim::TurntablePlant>(
+                                    static_cast<drivers::FakeGpioLines&>(*gpio_),
+                                    drivers::sim::PlantConfig{
+                                        config.turntable.steps_per_degree(), 7.0, -175.0, 175.0,
+                                        config.turntable.home_angle_deg, 1'000, 200})
+                              : nullptr),
+      table_(config.turntable, *gpio_) {
   ccd_.configure(config.visible);
   thermal_.configure(config.infrared);
   table_.start_thread(rt::monotonic_clock(), config.step_rt);

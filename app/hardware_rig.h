@@ -1,10 +1,16 @@
 // The rig's hardware (`rig: hardware`): the CCD and thermal cameras through V4L2 and the
-// turntable on libgpiod lines, stepping on its own thread, opened from the configuration.
+// turntable on libgpiod lines, stepping on its own thread, opened from the configuration. For a
+// dry run of the same code, a camera's device may be "fake" (the in-memory V4L2 device, paced
+// like a sensor) and `gpio.backend: fake` puts the simulated stepper behind fake lines.
 #pragma once
+
+#include <memory>
 
 #include "app/rig_config.h"
 #include "drivers/camera/v4l2_camera.h"
+#include "drivers/gpio/fake_gpio.h"
 #include "drivers/gpio/libgpiod_lines.h"
+#include "drivers/sim/turntable_plant.h"
 
 namespace rgbt::app {
 
@@ -22,10 +28,12 @@ class HardwareRig {
   drivers::Turntable& table() { return table_; }
 
  private:
-  drivers::LinuxV4l2Io io_;
+  std::unique_ptr<drivers::V4l2Io> ccd_io_;
+  std::unique_ptr<drivers::V4l2Io> thermal_io_;
   drivers::V4l2Camera ccd_;
   drivers::V4l2Camera thermal_;
-  drivers::LibgpiodLines gpio_;
+  std::unique_ptr<drivers::GpioLines> gpio_;
+  std::unique_ptr<drivers::sim::TurntablePlant> plant_;  // behind fake lines only
   drivers::Turntable table_;
 };
 

@@ -105,7 +105,14 @@ std::function<void(const YAML::Node&)> rt_section(Reader& r, std::string path, r
 }
 
 void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
-  std::vector<Field> gpio = {{"consumer", r.value(c.gpio.consumer)}};
+  std::vector<Field> gpio = {
+      {"consumer", r.value(c.gpio.consumer)},
+      {"backend", [&r, &c](const YAML::Node& n) {
+         const std::string backend = n.as<std::string>();
+         if (backend != "libgpiod" && backend != "fake")
+           r.fail(n, "gpio.backend: \"" + backend + "\" is not libgpiod or fake");
+         c.gpio_fake = backend == "fake";
+       }}};
   for (const drivers::GpioLine line : drivers::all_gpio_lines) {
     std::string name(drivers::to_string(line));
     for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));

@@ -42,6 +42,7 @@ struct RigConfig {
   drivers::ThermalMapping thermal_mapping;
   double hfov_deg = 40.0;
   drivers::GpioConfig gpio;
+  bool gpio_fake = false;  // `gpio.backend: fake`: fake lines and the simulated stepper
   drivers::TurntableMechanics turntable;
   drivers::ServoConfig servo;
   SimSettings sim;

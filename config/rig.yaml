@@ -1,6 +1,8 @@
 # The rig's hardware: a CCD camera and a thermal camera on V4L2, a stepper turntable on GPIO
 # lines through libgpiod. Check it with `rgbt-rig config --check config/rig.yaml`, then
 # `rgbt-rig run --config config/rig.yaml`. Keys left out keep the defaults of config/sim.yaml.
+# A dry run of this same code without hardware: `device: fake` for a camera (the in-memory V4L2
+# device) and `gpio: {backend: fake}` (fake lines over the simulated stepper).
 rig: hardware
 tracker: sgt
 start_box: {x: 281, y: 181, w: 80, h: 120}  # where the target is when tracking starts (1-based)
@@ -37,6 +39,7 @@ cameras:
     smoothing: 0.1
 
 gpio:
+  backend: libgpiod     # or fake
   consumer: rgbt-rig
   step:      {chip: gpiochip0, offset: 17}
   dir:       {chip: gpiochip0, offset: 27}

@@ -299,4 +299,11 @@ int FakeV4l2Io::poll(int fd, int timeout_ms) {
   return 1;
 }
 
+std::unique_ptr<V4l2Io> v4l2_io_for(const std::string& device) {
+  if (device != "fake") return std::make_unique<LinuxV4l2Io>();
+  FakeV4l2Faults paced;
+  paced.paced = true;
+  return std::make_unique<FakeV4l2Io>(device, paced);
+}
+
 }  // namespace rgbt::drivers

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -84,5 +85,9 @@ class FakeV4l2Io final : public V4l2Io {
   std::uint32_t fps_ = 30;
   std::int64_t stream_start_ns_ = 0;
 };
+
+// The system calls for a device path: the kernel's, or for "fake" the in-memory device paced
+// like a sensor (dry runs of the real backend without a camera).
+std::unique_ptr<V4l2Io> v4l2_io_for(const std::string& device);
 
 }  // namespace rgbt::drivers

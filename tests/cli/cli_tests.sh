@@ -281,6 +281,16 @@ PY
       fail "ran without hardware"
     expect_in "GPIO STEP (gpiochip0 line 17): cannot open the chip" "$work/err.txt"
     ;;
+  run-hardware-dry)
+    # The hardware path end to end: the V4L2 backend on the paced in-memory devices, the real
+    # capture threads and step thread, fake GPIO lines over the simulated stepper.
+    printf 'rig: hardware\ncameras:\n  visible: {device: fake, format: YUYV}\n  infrared: {device: fake, format: Y16}\ngpio:\n  backend: fake\n' >"$work/dry.yaml"
+    "$rig" run --config "$work/dry.yaml" --seconds 3 --stats "$work/st.json" >"$work/out.txt" \
+      2>/dev/null || fail "the dry run exited $?"
+    expect_in "rig, sgt, 640x480, real time" "$work/out.txt"
+    expect_in "cycles 90 in 3.0 s, tracked" "$work/out.txt"
+    expect_in '"cycles":90' "$work/st.json"
+    ;;
   run-sigint)
     "$rig" run --seconds 60 --width 320 --height 240 >"$work/out.txt" 2>/dev/null &
     pid=$!

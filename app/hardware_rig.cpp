@@ -1,8 +1,6 @@
 // Opening the rig's cameras and turntable.
 #include "app/hardware_rig.h"
 
-#include <stdexcept>
-
 #include "drivers/camera/fake_v4l2_io.h"
 
 namespace rgbt::app {
@@ -39,16 +37,6 @@ HardwareRig::~HardwareRig() {
   table_.stop_thread();
 }
 
-void HardwareRig::home() {
-  table_.enable();
-  table_.home();
-  const std::int64_t give_up = rt::monotonic_ns() + 60'000'000'000;
-  while (!table_.homed() && rt::monotonic_ns() < give_up) {
-    if (table_.state() == drivers::TurntableState::fault)
-      throw std::runtime_error("turntable: " + table_.stop_reason() + " while homing");
-    rt::sleep_until_ns(rt::monotonic_ns() + 10'000'000);
-  }
-  if (!table_.homed()) throw std::runtime_error("turntable: homing did not finish in 60 s");
-}
+void HardwareRig::home() { drivers::home_and_wait(table_, rt::monotonic_clock(), 60'000'000'000); }
 
 }  // namespace rgbt::app

@@ -1,12 +1,10 @@
 // `rgbt-rig replay`: hardware-in-the-loop replay of a capture session or a benchmark sequence
 // through the same loop, with file-backed cameras and the simulated turntable behind the fake
 // GPIO. On the virtual clock two runs write byte-identical outputs.
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <numbers>
 
 #include "app/commands.h"
 #include "app/loop_runner.h"
@@ -73,9 +71,7 @@ void replay(const ReplayOptions& options) {
   drivers::Turntable table(mechanics, rig.gpio());
   rig.attach(&table);
   if (!virtual_time) table.start_thread(base);
-  table.enable();
-  table.home();
-  while (!table.homed()) rig.advance_to(rig.now_ns() + 10'000'000);
+  drivers::home_and_wait(table, rig, 30'000'000'000);
   drivers::FileCameraOptions paced;
   paced.fps = options.fps;
   drivers::FileCamera ccd(paced, rig);
@@ -89,8 +85,7 @@ void replay(const ReplayOptions& options) {
   CaptureThread thermal(ir, CaptureBand::thermal);
   const std::unique_ptr<Tracker> tracker = make_tracker(options.tracker);
   drivers::ServoConfig servo_config;
-  servo_config.focal_px =
-      ccd.granted().width / 2.0 / std::tan(options.hfov_deg / 2.0 * std::numbers::pi / 180.0);
+  servo_config.focal_px = drivers::focal_length_px(ccd.granted().width, options.hfov_deg);
   drivers::AxisServo servo(servo_config);
   drivers::convert_on_calling_thread();
   RigLoopConfig config;
@@ -130,6 +125,9 @@ void replay(const ReplayOptions& options) {
     eval::write_file_atomically(fs::path(options.out) / "boxes.txt", out.boxes);
     eval::write_file_atomically(fs::path(options.out) / "turntable.txt", out.angles);
     drivers::write_gpio_edges(fs::path(options.out) / "gpio-trace.txt", rig.gpio().edges());
+    if (rig.gpio().edges_not_kept() > 0)
+      std::cout << "note: gpio-trace.txt stops short: " << rig.gpio().edges_not_kept()
+                << " later edges were not kept\n";
   }
   if (!options.stats.empty()) write_stats_json(options.stats, figures);
 }

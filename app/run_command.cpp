@@ -2,10 +2,8 @@
 // default) or the hardware a configuration names, in real time or (simulated) on a virtual
 // clock, with a status line each second, a summary on exit and --stats JSON; `capture` also
 // records the session.
-#include <cmath>
 #include <iostream>
 #include <memory>
-#include <numbers>
 
 #include "app/commands.h"
 #include "app/hardware_rig.h"
@@ -110,10 +108,8 @@ void run(const RunOptions& options, bool recording) {
     throw std::invalid_argument("--virtual-clock runs the simulated rig or a replay, not hardware");
   HardwareRig rig(config);
   rig.home();
-  const double focal_px =
-      rig.ccd().granted().width / 2.0 / std::tan(config.hfov_deg / 2.0 * std::numbers::pi / 180.0);
-  run_loop(options, config, rt::monotonic_clock(), rig.ccd(), rig.thermal(), rig.table(), focal_px,
-           recording);
+  run_loop(options, config, rt::monotonic_clock(), rig.ccd(), rig.thermal(), rig.table(),
+           drivers::focal_length_px(rig.ccd().granted().width, config.hfov_deg), recording);
 }
 
 void check_config(const std::string& file) {

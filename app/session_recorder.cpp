@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "drivers/camera/recorded_frames.h"
 #include "rt/monotonic_clock.h"
 #include "tracker/eval/atomic_file.h"
 
@@ -20,12 +21,6 @@ namespace {
 
 constexpr const char* text_files[] = {"visible/timestamps.txt", "infrared/timestamps.txt",
                                       "turntable.txt", "visible.txt", "infrared.txt"};
-
-std::string image_name(std::uint64_t number, char band) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%05llu%c.png", static_cast<unsigned long long>(number), band);
-  return name;
-}
 
 std::size_t lines_in(const fs::path& file) {
   std::ifstream in(file);
@@ -64,8 +59,8 @@ std::size_t complete_frames(const fs::path& session) {
   std::size_t frames = lines_in(session / text_files[0]);
   for (const char* name : text_files) frames = std::min(frames, lines_in(session / name));
   for (std::size_t k = 1; k <= frames; ++k) {
-    for (const auto& [folder, band] : {std::pair{"visible", 'v'}, std::pair{"infrared", 'i'}}) {
-      const fs::path image = session / folder / image_name(k, band);
+    for (const auto& [folder, band] : {std::pair{"visible", "v"}, std::pair{"infrared", "i"}}) {
+      const fs::path image = session / folder / drivers::rgbt234_image_name(k, band);
       if (!fs::exists(image))
         throw std::runtime_error(image.string() + ": missing, though frame " + std::to_string(k) +
                                  " has its lines");
@@ -140,9 +135,10 @@ void SessionRecorder::write(const Slot& slot) {
   if (n > 1 && written() == 0 && slot.visible_ns <= last_stamp_ns_)
     stamp_shift_ns_ = last_stamp_ns_ - std::min(slot.visible_ns, slot.infrared_ns) + 33'333'333;
   for (const auto& [folder, band, image] :
-       {std::tuple{"visible", 'v', &slot.visible}, std::tuple{"infrared", 'i', &slot.infrared}}) {
-    const fs::path final_name = options_.folder / folder / image_name(n, band);
-    const fs::path temporary = options_.folder / folder / (".partial-" + image_name(n, band));
+       {std::tuple{"visible", "v", &slot.visible}, std::tuple{"infrared", "i", &slot.infrared}}) {
+    const fs::path final_name = options_.folder / folder / drivers::rgbt234_image_name(n, band);
+    const fs::path temporary =
+        options_.folder / folder / (".partial-" + drivers::rgbt234_image_name(n, band));
     errno = 0;
     if (!cv::imwrite(temporary.string(), *image)) {
       const int error = errno;

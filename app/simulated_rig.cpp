@@ -1,8 +1,6 @@
 // The embedded simulated rig and its scenario.
 #include "app/simulated_rig.h"
 
-#include <stdexcept>
-
 namespace rgbt::app {
 namespace {
 
@@ -62,16 +60,14 @@ drivers::sim::SceneConfig default_scene() {
 }
 
 SimulatedRig::SimulatedRig(rt::Clock& clock, const RigConfig& config)
-    : clock_(clock),
-      virtual_time_(dynamic_cast<rt::VirtualClock*>(&clock) != nullptr),
-      rig_(clock, scene_for(config), plant_for(config)),
+    : rig_(clock, scene_for(config), plant_for(config)),
       table_(config.turntable, rig_.gpio()),
       ccd_(rig_, camera_for(config, drivers::sim::Band::visible)),
       thermal_(rig_, camera_for(config, drivers::sim::Band::thermal)) {
   ccd_.configure(frame_size(config.sim.width, config.sim.height));
   thermal_.configure(frame_size(config.sim.width, config.sim.height));
   rig_.attach(&table_);  // on the real clock for its rate only: its own thread steps it
-  if (!virtual_time_) table_.start_thread(clock, config.step_rt);
+  if (!rig_.virtual_time()) table_.start_thread(clock, config.step_rt);
 }
 
 SimulatedRig::~SimulatedRig() {
@@ -79,14 +75,6 @@ SimulatedRig::~SimulatedRig() {
   table_.stop_thread();
 }
 
-void SimulatedRig::home() {
-  table_.enable();
-  table_.home();
-  const std::int64_t give_up = clock_.now_ns() + 30'000'000'000;
-  while (!table_.homed() && clock_.now_ns() < give_up)
-    rig_.advance_to(clock_.now_ns() + 10'000'000);
-  if (!table_.homed())
-    throw std::runtime_error("simulated turntable: homing did not finish in 30 s");
-}
+void SimulatedRig::home() { drivers::home_and_wait(table_, rig_, 30'000'000'000); }
 
 }  // namespace rgbt::app

@@ -26,8 +26,6 @@ class SimulatedRig {
   drivers::sim::SimCamera& thermal() { return thermal_; }
 
  private:
-  rt::Clock& clock_;
-  bool virtual_time_;
   drivers::sim::SimRig rig_;
   drivers::Turntable table_;
   drivers::sim::SimCamera ccd_;

@@ -1,7 +1,9 @@
 // The camera seam: one interface for the V4L2 cameras and their file-backed stand-ins.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 
 #include "drivers/camera/pixel_format.h"
@@ -16,6 +18,12 @@ struct CameraConfig {
   int fps = 30;
   int buffers = 4;  // asked for; the driver may grant another count
 };
+
+// The focal length in pixels of a pinhole camera `width_px` wide with this horizontal field of
+// view: what turns a pixel offset into a bearing.
+inline double focal_length_px(int width_px, double hfov_deg) {
+  return width_px / 2.0 / std::tan(hfov_deg / 2.0 * std::numbers::pi / 180.0);
+}
 
 // CameraFrame::flags.
 namespace frame_flags {

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "drivers/camera/camera.h"
@@ -39,7 +41,6 @@ class ImageFolderFrames final : public RecordedFrames {
   bool has_timestamps() const override { return !timestamps_.empty(); }
   std::int64_t timestamp_ns(std::size_t k) const override { return timestamps_[k]; }
   double nominal_fps() const override { return 0.0; }
-  const std::vector<std::filesystem::path>& images() const { return images_; }
 
  private:
   std::vector<std::filesystem::path> images_;
@@ -67,6 +68,9 @@ CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k);
 
 // A folder opens as images, anything else as a raw container.
 std::unique_ptr<RecordedFrames> open_recording(const std::filesystem::path& path);
+
+// A frame's image name in the RGBT234 layout: 00001v.png for frame 1 with suffix "v".
+std::string rgbt234_image_name(std::uint64_t number, std::string_view suffix);
 
 // The name of the timestamps file inside an image folder.
 inline constexpr const char* timestamps_file_name = "timestamps.txt";

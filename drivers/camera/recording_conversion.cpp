@@ -1,7 +1,6 @@
 // Converting between image folders and raw containers, written aside and renamed into place.
 #include "drivers/camera/recording_conversion.h"
 
-#include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -30,10 +29,7 @@ ConversionSummary folder_to_container(const fs::path& from, const fs::path& to, 
 
 std::string image_name(const fs::path& folder, std::size_t k) {
   const std::string name = folder.filename().string();
-  const char* suffix = name == "visible" ? "v" : name == "infrared" ? "i" : "";
-  char text[32];
-  std::snprintf(text, sizeof text, "%05zu%s.png", k + 1, suffix);
-  return text;
+  return rgbt234_image_name(k + 1, name == "visible" ? "v" : name == "infrared" ? "i" : "");
 }
 
 // The frame as an image PNG can hold: BGR, 8-bit grey or 16-bit grey.

@@ -34,4 +34,11 @@ std::optional<GpioLine> gpio_line_named(std::string_view name) {
   return std::nullopt;
 }
 
+std::string describe_wiring(GpioLine line, const GpioLineConfig& wiring) {
+  return "GPIO " + std::string(to_string(line)) + " (" +
+         (wiring.name.empty() ? wiring.chip + " line " + std::to_string(wiring.offset)
+                              : "\"" + wiring.name + "\"") +
+         ")";
+}
+
 }  // namespace rgbt::drivers

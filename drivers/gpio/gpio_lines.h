@@ -30,6 +30,9 @@ struct GpioLineConfig {
   bool used() const { return offset >= 0 || !name.empty(); }
 };
 
+// "GPIO STEP (gpiochip0 line 17)" or "GPIO ESTOP ("ESTOP")": how errors name a line.
+std::string describe_wiring(GpioLine line, const GpioLineConfig& wiring);
+
 struct GpioConfig {
   std::array<GpioLineConfig, gpio_line_count> lines;
   std::string consumer = "rgbt-rig";  // how the kernel names the lines' holder

@@ -17,26 +17,22 @@ struct LibgpiodLines::Handle {
 
 namespace {
 
-std::string where(GpioLine line, const GpioLineConfig& c) {
-  return "GPIO " + std::string(to_string(line)) + " (" +
-         (c.name.empty() ? c.chip + " line " + std::to_string(c.offset) : "\"" + c.name + "\"") +
-         ")";
-}
-
 void find(GpioLine which, const GpioLineConfig& c, gpiod_chip*& chip, gpiod_line*& line) {
   if (!c.name.empty()) {
     line = gpiod_line_find(c.name.c_str());
-    if (line == nullptr) throw std::runtime_error(where(which, c) + ": no line of that name");
+    if (line == nullptr)
+      throw std::runtime_error(describe_wiring(which, c) + ": no line of that name");
     chip = gpiod_line_get_chip(line);
     return;
   }
   chip = gpiod_chip_open_lookup(c.chip.c_str());
   if (chip == nullptr)
-    throw std::runtime_error(where(which, c) + ": cannot open the chip: " + std::strerror(errno));
+    throw std::runtime_error(describe_wiring(which, c) +
+                             ": cannot open the chip: " + std::strerror(errno));
   line = gpiod_chip_get_line(chip, static_cast<unsigned>(c.offset));
   if (line == nullptr) {
     gpiod_chip_close(chip);
-    throw std::runtime_error(where(which, c) + ": the chip has no such line");
+    throw std::runtime_error(describe_wiring(which, c) + ": the chip has no such line");
   }
 }
 
@@ -59,7 +55,7 @@ LibgpiodLines::LibgpiodLines(const GpioConfig& config) {
         const char* holder = gpiod_line_consumer(handle->line);
         handle->line = nullptr;  // not ours to release
         throw std::runtime_error(
-            where(which, c) + ": cannot request it: " + std::strerror(errno) +
+            describe_wiring(which, c) + ": cannot request it: " + std::strerror(errno) +
             (holder != nullptr ? std::string(" (held by \"") + holder + "\")" : std::string()));
       }
     }

@@ -20,12 +20,6 @@ struct LibgpiodLines::Handle {
 
 namespace {
 
-std::string where(GpioLine line, const GpioLineConfig& c) {
-  return "GPIO " + std::string(to_string(line)) + " (" +
-         (c.name.empty() ? c.chip + " line " + std::to_string(c.offset) : "\"" + c.name + "\"") +
-         ")";
-}
-
 // "gpiochip0", "0" and "/dev/gpiochip0" all name the same chip.
 std::string chip_path(const std::string& chip) {
   if (chip.rfind("/dev/", 0) == 0) return chip;
@@ -47,7 +41,7 @@ void find_by_name(GpioLine which, const GpioLineConfig& c, gpiod_chip*& chip, un
     }
     gpiod_chip_close(candidate);
   }
-  throw std::runtime_error(where(which, c) + ": no line of that name");
+  throw std::runtime_error(describe_wiring(which, c) + ": no line of that name");
 }
 
 }  // namespace
@@ -64,7 +58,7 @@ LibgpiodLines::LibgpiodLines(const GpioConfig& config) {
       } else {
         handle->chip = gpiod_chip_open(chip_path(c.chip).c_str());
         if (handle->chip == nullptr)
-          throw std::runtime_error(where(which, c) +
+          throw std::runtime_error(describe_wiring(which, c) +
                                    ": cannot open the chip: " + std::strerror(errno));
         handle->offset = static_cast<unsigned>(c.offset);
       }
@@ -84,7 +78,8 @@ LibgpiodLines::LibgpiodLines(const GpioConfig& config) {
       gpiod_line_config_free(lines);
       gpiod_line_settings_free(settings);
       if (handle->request == nullptr)
-        throw std::runtime_error(where(which, c) + ": cannot request it: " + std::strerror(error));
+        throw std::runtime_error(describe_wiring(which, c) +
+                                 ": cannot request it: " + std::strerror(error));
     }
   } catch (...) {
     release_all();

@@ -28,7 +28,7 @@ void SimCamera::configure(const CameraConfig& config) {
   granted_.format = c_.band == Band::visible ? PixelFormat::bgr24 : PixelFormat::y16;
   granted_.buffers = slots;
   const int w = granted_.width;
-  focal_px_ = (w / 2.0) / std::tan(c_.hfov_deg / 2.0 / degrees);
+  focal_px_ = focal_length_px(w, c_.hfov_deg);
   frame_bytes_ = static_cast<std::size_t>(w) * height * bytes_per_pixel(granted_.format);
   pixels_.assign(frame_bytes_ * slots, 0);
   columns_.assign(static_cast<std::size_t>(w), 0);

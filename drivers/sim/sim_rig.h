@@ -25,6 +25,7 @@ class SimRig final : public rt::Clock {
   const Scene& scene() const { return scene_; }
   const TurntablePlant& plant() const { return plant_; }
   rt::Clock& clock() { return clock_; }
+  bool virtual_time() const { return virtual_time_; }
   // The turntable driving the plant. On a virtual clock the rig runs its step events; on the
   // real clock its own thread does, and the rig only reads its rate (for motion blur).
   void attach(Turntable* table) { table_ = table; }

@@ -337,4 +337,18 @@ void Turntable::stop_thread() {
   if (thread_.joinable()) thread_.join();
 }
 
+void home_and_wait(Turntable& table, rt::Clock& clock, std::int64_t timeout_ns) {
+  table.enable();
+  table.home();
+  const std::int64_t give_up = clock.now_ns() + timeout_ns;
+  while (!table.homed() && clock.now_ns() < give_up) {
+    if (table.state() == TurntableState::fault)
+      throw std::runtime_error("turntable: " + table.stop_reason() + " while homing");
+    clock.sleep_until_ns(clock.now_ns() + 10'000'000);
+  }
+  if (!table.homed())
+    throw std::runtime_error("turntable: homing did not finish in " +
+                             std::to_string(timeout_ns / 1'000'000'000) + " s");
+}
+
 }  // namespace rgbt::drivers

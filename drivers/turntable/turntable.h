@@ -146,4 +146,8 @@ class Turntable {
   std::thread thread_;
 };
 
+// Enables the table, homes it and waits on `clock` until it has homed. Throws std::runtime_error
+// naming the fault, or the timeout. On the simulated rig's clock the wait runs the step events.
+void home_and_wait(Turntable& table, rt::Clock& clock, std::int64_t timeout_ns);
+
 }  // namespace rgbt::drivers

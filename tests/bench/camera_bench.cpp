@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "drivers/camera/fake_v4l2_io.h"
@@ -24,14 +25,9 @@ CameraConfig camera_config(const char* device, PixelFormat format) {
   return config;
 }
 
-void BM_CapturePairConvert(benchmark::State& state) {
-  convert_on_calling_thread();
-  FakeV4l2Io visible_io("/dev/video-ccd");
-  FakeV4l2Io thermal_io("/dev/video-ir");
-  V4l2Camera visible(visible_io);
-  V4l2Camera thermal(thermal_io);
-  visible.configure(camera_config("/dev/video-ccd", PixelFormat::yuyv));
-  thermal.configure(camera_config("/dev/video-ir", PixelFormat::y16));
+// Per iteration: one frame from each camera, paired and converted. `deadline` bounds each wait.
+void pair_and_convert(benchmark::State& state, Camera& visible, Camera& thermal,
+                      std::int64_t (*deadline)()) {
   cv::Mat bgr(480, 640, CV_8UC3);
   cv::Mat grey(480, 640, CV_8UC1);
   ThermalConverter converter;
@@ -41,8 +37,8 @@ void BM_CapturePairConvert(benchmark::State& state) {
   CameraFrame v;
   CameraFrame i;
   for (auto _ : state) {
-    if (visible.next(soon(), v) != NextStatus::frame ||
-        thermal.next(soon(), i) != NextStatus::frame) {
+    if (visible.next(deadline(), v) != NextStatus::frame ||
+        thermal.next(deadline(), i) != NextStatus::frame) {
       state.SkipWithError("a stream stopped");
       break;
     }
@@ -56,6 +52,17 @@ void BM_CapturePairConvert(benchmark::State& state) {
   }
   state.counters["pairs_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_CapturePairConvert(benchmark::State& state) {
+  convert_on_calling_thread();
+  FakeV4l2Io visible_io("/dev/video-ccd");
+  FakeV4l2Io thermal_io("/dev/video-ir");
+  V4l2Camera visible(visible_io);
+  V4l2Camera thermal(thermal_io);
+  visible.configure(camera_config("/dev/video-ccd", PixelFormat::yuyv));
+  thermal.configure(camera_config("/dev/video-ir", PixelFormat::y16));
+  pair_and_convert(state, visible, thermal, soon);
 }
 BENCHMARK(BM_CapturePairConvert)->Unit(benchmark::kMicrosecond);
 
@@ -74,6 +81,8 @@ std::filesystem::path write_container(const char* name, PixelFormat format) {
   return file;
 }
 
+std::int64_t never() { return std::numeric_limits<std::int64_t>::max(); }
+
 void BM_ReplayPairConvert(benchmark::State& state) {
   convert_on_calling_thread();
   rt::VirtualClock clock;
@@ -85,29 +94,7 @@ void BM_ReplayPairConvert(benchmark::State& state) {
       write_container("rgbt-bench-ccd.rgbtraw", PixelFormat::yuyv).c_str(), PixelFormat::yuyv));
   thermal.configure(camera_config(
       write_container("rgbt-bench-ir.rgbtraw", PixelFormat::y16).c_str(), PixelFormat::y16));
-  cv::Mat bgr(480, 640, CV_8UC3);
-  cv::Mat grey(480, 640, CV_8UC1);
-  ThermalConverter converter;
-  FramePairer pairer(20'000'000);
-  visible.start();
-  thermal.start();
-  CameraFrame v;
-  CameraFrame i;
-  constexpr std::int64_t never = INT64_MAX;
-  for (auto _ : state) {
-    if (visible.next(never, v) != NextStatus::frame ||
-        thermal.next(never, i) != NextStatus::frame) {
-      state.SkipWithError("a stream stopped");
-      break;
-    }
-    pairer.push_visible({v.timestamp_ns, v.sequence, v.slot});
-    pairer.push_infrared({i.timestamp_ns, i.sequence, i.slot});
-    to_bgr(v, bgr);
-    converter.convert(i, grey);
-    benchmark::DoNotOptimize(pairer.next(true));
-  }
-  state.counters["pairs_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  pair_and_convert(state, visible, thermal, never);
 }
 BENCHMARK(BM_ReplayPairConvert)->Unit(benchmark::kMicrosecond);
 

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "tests/unit/test_data.h"
 
@@ -81,6 +83,19 @@ TEST(SimCamera, TheTrueBoxIsWhereTheTargetIsDrawn) {
   EXPECT_NEAR(drawn.y + 1, truth.y, 1.0);
   EXPECT_NEAR(drawn.height, truth.h, 1.0);
   EXPECT_FALSE(without.camera.last_truth().visible);
+  // Written as RGBT234 stores it: 1-based x,y,w,h, and 0,0,0,0 when out of view.
+  const std::filesystem::path file = test::scratch_folder() / "visible.txt";
+  with.camera.write_truth(file);
+  std::ifstream in(file);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  std::ostringstream expected;
+  expected << truth.x << "," << truth.y << "," << truth.w << "," << truth.h;
+  EXPECT_EQ(line, expected.str());
+  without.camera.write_truth(file);
+  std::ifstream absent(file);
+  ASSERT_TRUE(std::getline(absent, line));
+  EXPECT_EQ(line, "0,0,0,0");
 }
 
 double inside_minus_outside(const cv::Mat& counts, const TruthBox& b) {

@@ -1,5 +1,7 @@
 # The rgbt-rig executable: the composition root; its subcommands form a library the tests share.
 add_library(rgbt_app STATIC
+  calibrate_command.cpp
+  calibration_file.cpp
   camera_commands.cpp
   capture_thread.cpp
   convert_command.cpp
@@ -10,6 +12,7 @@ add_library(rgbt_app STATIC
   loop_runner.cpp
   make_sequence_command.cpp
   replay_command.cpp
+  rig_alignment.cpp
   rig_config.cpp
   rig_loop.cpp
   run_command.cpp
@@ -17,6 +20,7 @@ add_library(rgbt_app STATIC
   simulated_rig.cpp
   track_command.cpp
   tracking_job.cpp
+  yaml_reader.cpp
 )
 target_include_directories(rgbt_app PUBLIC ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
 target_link_libraries(rgbt_app PUBLIC rgbt_tracker rgbt_eval rgbt_rt rgbt_drivers rgbt_calibration

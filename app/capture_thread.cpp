@@ -24,6 +24,26 @@ CaptureThread::CaptureThread(drivers::Camera& camera, CaptureBand band,
 
 CaptureThread::~CaptureThread() { stop_thread(); }
 
+void CaptureThread::register_onto_ccd(const calibration::AlignmentModel& model) {
+  const drivers::CameraConfig& g = camera_.granted();
+  registration_.emplace(model);
+  unregistered_.create(g.height, g.width, CV_8UC1);
+  if (g.format == drivers::PixelFormat::y16) unregistered16_.create(g.height, g.width, CV_16UC1);
+}
+
+// Converted (and registered) into the slot; what the thermal camera did not see is zero.
+void CaptureThread::take_thermal(const drivers::CameraFrame& frame, CapturedFrame& f) {
+  cv::Mat& grey = registration_ ? unregistered_ : f.image;
+  thermal_.convert(frame, grey);
+  if (registration_) registration_->apply(grey, f.image);
+  if (f.raw16.empty()) return;
+  cv::Mat& raw = registration_ ? unregistered16_ : f.raw16;
+  for (int row = 0; row < frame.height; ++row)
+    std::memcpy(raw.ptr(row), frame.data + static_cast<std::size_t>(row) * frame.stride,
+                static_cast<std::size_t>(frame.width) * 2);
+  if (registration_) registration_->apply(raw, f.raw16);
+}
+
 void CaptureThread::take(const drivers::CameraFrame& frame) {
   int slot = -1;
   if (!free_.pop(slot)) {  // the loop holds every slot: this frame is lost, loudly counted
@@ -34,12 +54,7 @@ void CaptureThread::take(const drivers::CameraFrame& frame) {
   if (band_ == CaptureBand::visible) {
     drivers::to_bgr(frame, f.image);
   } else {
-    thermal_.convert(frame, f.image);
-    if (!f.raw16.empty()) {
-      for (int row = 0; row < frame.height; ++row)
-        std::memcpy(f.raw16.ptr(row), frame.data + static_cast<std::size_t>(row) * frame.stride,
-                    static_cast<std::size_t>(frame.width) * 2);
-    }
+    take_thermal(frame, f);
   }
   f.timestamp_ns = frame.timestamp_ns;
   f.sequence = frame.sequence;

@@ -1,13 +1,15 @@
 // A camera's capture side of the rig loop: grabs frames (on its own thread, or pumped by the
 // loop on a virtual clock), converts each into a preallocated slot (BGR for the CCD, 8-bit for
-// the thermal camera, its raw 16-bit kept beside) and hands slots to the loop through lock-free
-// rings, so neither side waits for the other.
+// the thermal camera, its raw 16-bit kept beside, both registered onto the CCD when calibrated)
+// and hands slots to the loop through lock-free rings, so neither side waits for the other.
 #pragma once
 
 #include <atomic>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <thread>
 
+#include "calibration/thermal_registration.h"
 #include "drivers/camera/camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/sim/sim_camera.h"
@@ -37,6 +39,11 @@ class CaptureThread {
   CaptureThread(const CaptureThread&) = delete;
   CaptureThread& operator=(const CaptureThread&) = delete;
 
+  // Thermal: from now on each frame is warped into the CCD's coordinates with `model` (IR → RGB),
+  // so the tracker and the recorder see registered pairs. Sizes the buffers it needs; call
+  // before streaming.
+  void register_onto_ccd(const calibration::AlignmentModel& model);
+
   // Grabs and converts every frame the camera delivers until `deadline_ns`.
   void pump(std::int64_t deadline_ns);
   // The capture thread, with its own RT set-up (a refused part is said on stderr).
@@ -59,11 +66,15 @@ class CaptureThread {
 
  private:
   void take(const drivers::CameraFrame& frame);
+  void take_thermal(const drivers::CameraFrame& frame, CapturedFrame& f);
 
   drivers::Camera& camera_;
   CaptureBand band_;
   drivers::ThermalConverter thermal_;
   const drivers::sim::SimCamera* simulated_;
+  std::optional<calibration::ThermalRegistration> registration_;
+  cv::Mat unregistered_;  // the converted frame before the warp
+  cv::Mat unregistered16_;
   std::array<CapturedFrame, slots> frames_;
   rt::SpscRing<int, 16> ready_;  // capture → loop
   rt::SpscRing<int, 16> free_;   // loop → capture

@@ -5,6 +5,7 @@
 
 namespace rgbt::app {
 
+void add_calibration_commands(CLI::App& app);
 void add_camera_commands(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_eval_command(CLI::App& app);

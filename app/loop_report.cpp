@@ -22,6 +22,12 @@ std::string format(const char* pattern, auto... values) {
   return text;
 }
 
+// The watched alignment for the status line, loud when past tolerance.
+std::string drift_text(const calibration::DriftState& d) {
+  if (!d.known) return "";
+  return format("  align %+.2f,%+.2f px%s", d.dx, d.dy, d.exceeded ? " DRIFTED: recalibrate" : "");
+}
+
 }  // namespace
 
 void LoopReport::add(const CycleRecord& r) {
@@ -29,6 +35,7 @@ void LoopReport::add(const CycleRecord& r) {
   ++cycles_;
   last_ns_ = r.deadline_ns;
   latest_ = r;
+  if (r.drift_ns > 0) drift_us_.push_back(static_cast<double>(r.drift_ns) / 1000.0);
   if (!r.tracked) return;
   centre_errors_.push_back(r.centre_error_px);
   tracker_us_.push_back(static_cast<double>(r.tracker_ns) / 1000.0);
@@ -48,13 +55,13 @@ std::string LoopReport::status_line(const RigLoop& loop) {
   return format(
       "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  drops %llu"
       "  unpaired %llu"
-      "  conf %.2f  w %.2f/%.2f  table %7.2f deg%s%s",
+      "  conf %.2f  w %.2f/%.2f  table %7.2f deg%s%s%s",
       static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, t.lateness().percentile_us(0.99),
       t.compute().percentile_us(0.99) / 1000.0, static_cast<unsigned long long>(t.misses()),
       static_cast<unsigned long long>(loop.camera_drops()),
       static_cast<unsigned long long>(loop.unpaired()), latest_.confidence, latest_.visible_weight,
-      latest_.infrared_weight, latest_.table_deg, *latest_.safety ? "  HELD: " : "",
-      latest_.safety);
+      latest_.infrared_weight, latest_.table_deg, *latest_.safety ? "  HELD: " : "", latest_.safety,
+      drift_text(latest_.drift).c_str());
 }
 
 LoopFigures LoopReport::figures(const RigLoop& loop) const {
@@ -78,6 +85,9 @@ LoopFigures LoopReport::figures(const RigLoop& loop) const {
   if (truth_frames_ > 0)
     f.tracking_success = static_cast<double>(successes_) / static_cast<double>(truth_frames_);
   f.seconds = static_cast<double>(last_ns_ - first_ns_) / 1e9;
+  f.drift = latest_.drift;
+  f.drift_us[0] = quantile(drift_us_, 0.5);
+  f.drift_us[1] = quantile(drift_us_, 1.0);
   return f;
 }
 
@@ -97,6 +107,14 @@ std::string summary_text(const LoopFigures& f) {
   if (f.tracking_success >= 0.0)
     text += format("tracking success %.1f%% of frames (overlap > 0.5 with the simulator's box)\n",
                    100.0 * f.tracking_success);
+  if (f.drift.estimates > 0)
+    text += format(
+        "alignment residual dx %+.2f px, dy %+.2f px (%llu estimates, %llu not confident; one "
+        "costs p50 %.2f ms, max %.2f ms)%s\n",
+        f.drift.dx, f.drift.dy, static_cast<unsigned long long>(f.drift.estimates),
+        static_cast<unsigned long long>(f.drift.refused), f.drift_us[0] / 1000.0,
+        f.drift_us[1] / 1000.0,
+        f.drift.exceeded ? ": past tolerance, the alignment has drifted; recalibrate" : "");
   return text;
 }
 
@@ -116,6 +134,10 @@ void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
                      ",\"centre_error_px\":{\"p50\":" + json_number(f.centre_error_px[0]) +
                      ",\"p95\":" + json_number(f.centre_error_px[1]) + "}";
   if (f.tracking_success >= 0.0) json += ",\"tracking_success\":" + json_number(f.tracking_success);
+  if (f.drift.estimates > 0)
+    json += ",\"alignment_residual_px\":{\"dx\":" + json_number(f.drift.dx) +
+            ",\"dy\":" + json_number(f.drift.dy) + ",\"estimates\":" + count(f.drift.estimates) +
+            ",\"exceeded\":" + (f.drift.exceeded ? "true" : "false") + "}";
   eval::write_file_atomically(file, json + "}\n");
 }
 

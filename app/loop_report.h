@@ -23,6 +23,8 @@ struct LoopFigures {
   double centre_error_px[2] = {0, 0};  // p50, p95
   double tracking_success = -1.0;      // frames with overlap > 0.5 against the truth; sim only
   double seconds = 0.0;
+  calibration::DriftState drift;  // the alignment as last watched
+  double drift_us[2] = {0, 0};    // p50, max of one drift estimate's cost
 };
 
 class LoopReport {
@@ -35,6 +37,7 @@ class LoopReport {
  private:
   std::vector<double> centre_errors_;
   std::vector<double> tracker_us_;
+  std::vector<double> drift_us_;
   std::uint64_t truth_frames_ = 0;
   std::uint64_t successes_ = 0;
   std::int64_t first_ns_ = 0;

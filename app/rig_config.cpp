@@ -1,77 +1,13 @@
 // Reading the rig's YAML configuration, key by key, with its line in every error.
 #include "app/rig_config.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <fstream>
-#include <functional>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "app/yaml_reader.h"
+
 namespace rgbt::app {
 namespace {
-
-// One key of a section and how to read its value.
-struct Field {
-  std::string key;
-  std::function<void(const YAML::Node&)> read;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
-    throw std::runtime_error(file_ + ":" + std::to_string(node.Mark().line + 1) + ": " + what);
-  }
-
-  // Reads every key of a map against its fields; a key with no field is an error.
-  void section(const YAML::Node& node, const std::string& path, const std::vector<Field>& fields) {
-    if (!node.IsMap()) fail(node, path + ": expected a map of keys");
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      const Field* field = nullptr;
-      for (const Field& f : fields) field = key == f.key ? &f : field;
-      if (field == nullptr) {
-        std::string known;
-        for (const Field& f : fields) known += (known.empty() ? "" : ", ") + f.key;
-        fail(item.first, "unknown key \"" + join(path, key) + "\" (known: " + known + ")");
-      }
-      where_ = join(path, key);
-      field->read(item.second);
-    }
-  }
-
-  template <typename T>
-  std::function<void(const YAML::Node&)> value(T& out) {
-    return [this, &out](const YAML::Node& node) {
-      try {
-        out = node.as<T>();
-      } catch (const YAML::Exception&) {
-        fail(node, where_ + ": \"" + (node.IsScalar() ? node.Scalar() : std::string("…")) +
-                       "\" is not " + kind<T>());
-      }
-    };
-  }
-
-  const std::string& where() const { return where_; }
-
- private:
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-  template <typename T>
-  static const char* kind() {
-    if constexpr (std::is_same_v<T, bool>) return "true or false";
-    if constexpr (std::is_integral_v<T>) return "an integer";
-    if constexpr (std::is_floating_point_v<T>) return "a number";
-    return "text";
-  }
-
-  std::string file_;
-  std::string where_;
-};
 
 std::vector<Field> camera_fields(Reader& r, drivers::CameraConfig& c) {
   return {{"device", r.value(c.device)},
@@ -102,6 +38,65 @@ std::function<void(const YAML::Node&)> rt_section(Reader& r, std::string path, r
                {"lock_memory", r.value(rt.lock_memory)},
                {"cpu", r.value(rt.cpu)}});
   };
+}
+
+// `text` is one of `names`; its index, or the failure naming the choices.
+template <typename Choice>
+std::function<void(const YAML::Node&)> choice(Reader& r, Choice& out,
+                                              std::vector<std::pair<std::string, Choice>> names) {
+  return [&r, &out, names](const YAML::Node& n) {
+    std::string known;
+    for (const auto& [name, value] : names) {
+      if (n.as<std::string>() == name) {
+        out = value;
+        return;
+      }
+      known += (known.empty() ? "" : " or ") + name;
+    }
+    r.fail(n, r.where() + ": \"" + n.as<std::string>() + "\" is not " + known);
+  };
+}
+
+void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettings& c) {
+  calibration::TargetSpec& t = c.target;
+  r.section(n, "calibration",
+            {{"file", r.value(c.file)},
+             {"tolerance_px", r.value(c.policy.tolerance_px)},
+             {"max_age_days", r.value(c.policy.max_age_days)},
+             {"model",
+              [&r, &c](const YAML::Node& m) {
+                c.model = m.as<std::string>();
+                if (c.model == "auto") return;
+                try {
+                  calibration::alignment_kind_named(c.model);
+                } catch (const std::invalid_argument& e) {
+                  r.fail(m, "calibration.model: " + std::string(e.what()) + " (or auto)");
+                }
+              }},
+             {"frames", r.value(c.frames)},
+             {"sweep_deg", r.value(c.sweep_deg)},
+             {"settle_s", r.value(c.settle_s)},
+             {"target",
+              [&](const YAML::Node& v) {
+                r.section(v, "calibration.target",
+                          {{"shape", choice<calibration::TargetShape>(
+                                         r, t.shape,
+                                         {{"spot", calibration::TargetShape::spot},
+                                          {"cross", calibration::TargetShape::cross}})},
+                           {"polarity", choice<calibration::TargetPolarity>(
+                                            r, t.polarity,
+                                            {{"bright", calibration::TargetPolarity::bright},
+                                             {"dark", calibration::TargetPolarity::dark}})},
+                           {"min_contrast_sigma", r.value(t.min_contrast_sigma)},
+                           {"full_scale", r.value(t.full_scale)},
+                           {"max_saturated_fraction", r.value(t.max_saturated_fraction)}});
+              }},
+             {"drift_every", r.value(c.drift_every)},
+             {"drift_smoothing", r.value(c.drift_smoothing)},
+             {"drift_search_px", r.value(c.drift_search_px)},
+             {"drift_decimation", r.value(c.drift_decimation)}});
+  if (c.frames < 1) r.fail(n, "calibration.frames: must be at least 1");
+  if (c.policy.tolerance_px <= 0) r.fail(n, "calibration.tolerance_px: must be positive");
 }
 
 void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
@@ -175,23 +170,18 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                             }},
                            {"hfov_deg", r.value(c.hfov_deg)},
                            {"thermal_mapping", [&](const YAML::Node& v) {
-                              r.section(v, "cameras.thermal_mapping",
-                                        {{"mode",
-                                          [&r, &m](const YAML::Node& mode) {
-                                            const std::string text = mode.as<std::string>();
-                                            if (text != "fixed" && text != "automatic")
-                                              r.fail(mode, "cameras.thermal_mapping.mode: \"" +
-                                                               text +
-                                                               "\" is not fixed or automatic");
-                                            m.mode = text == "fixed"
-                                                         ? drivers::ThermalMapping::Mode::fixed
-                                                         : drivers::ThermalMapping::Mode::automatic;
-                                          }},
-                                         {"low", r.value(m.low)},
-                                         {"high", r.value(m.high)},
-                                         {"low_percentile", r.value(m.low_percentile)},
-                                         {"high_percentile", r.value(m.high_percentile)},
-                                         {"smoothing", r.value(m.smoothing)}});
+                              r.section(
+                                  v, "cameras.thermal_mapping",
+                                  {{"mode",
+                                    choice<drivers::ThermalMapping::Mode>(
+                                        r, m.mode,
+                                        {{"fixed", drivers::ThermalMapping::Mode::fixed},
+                                         {"automatic", drivers::ThermalMapping::Mode::automatic}})},
+                                   {"low", r.value(m.low)},
+                                   {"high", r.value(m.high)},
+                                   {"low_percentile", r.value(m.low_percentile)},
+                                   {"high_percentile", r.value(m.high_percentile)},
+                                   {"smoothing", r.value(m.smoothing)}});
                             }}});
               }},
              {"gpio", [&](const YAML::Node& n) { r.section(n, "gpio", gpio); }},
@@ -230,7 +220,8 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                            {"min_confidence", r.value(s.min_confidence)},
                            {"hold_s", r.value(s.hold_s)}});
               }},
-             {"sim", [&](const YAML::Node& n) {
+             {"sim",
+              [&](const YAML::Node& n) {
                 r.section(n, "sim",
                           {{"width", r.value(c.sim.width)},
                            {"height", r.value(c.sim.height)},
@@ -240,8 +231,12 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                            {"hfov_deg", r.value(c.sim.hfov_deg)},
                            {"misalign_x_px", r.value(c.sim.misalign_x_px)},
                            {"misalign_y_px", r.value(c.sim.misalign_y_px)},
-                           {"dropout_probability", r.value(c.sim.dropout_probability)}});
-              }}});
+                           {"dropout_probability", r.value(c.sim.dropout_probability)},
+                           {"collimator_bearing_deg", r.value(c.sim.collimator_bearing_deg)},
+                           {"collimator_row", r.value(c.sim.collimator_row)}});
+              }},
+             {"calibration",
+              [&](const YAML::Node& n) { read_calibration_settings(r, n, c.calibration); }}});
 }
 
 }  // namespace
@@ -256,18 +251,8 @@ RigConfig default_rig_config() {
 }
 
 RigConfig load_rig_config(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot read the configuration");
-  std::stringstream text;
-  text << in.rdbuf();
   RigConfig config = default_rig_config();
-  config.text = text.str();
-  YAML::Node root;
-  try {
-    root = YAML::Load(config.text);
-  } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = load_yaml_file(file, "the configuration", &config.text);
   if (root.IsNull()) return config;  // an empty file: every default
   Reader reader(file.string());
   read_root(reader, root, config);

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "app/rig_loop.h"
+#include "calibration/alignment_check.h"
+#include "calibration/collimator_target.h"
 #include "drivers/camera/camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/gpio/gpio_lines.h"
@@ -27,6 +29,23 @@ struct SimSettings {
   double misalign_x_px = 0.0;
   double misalign_y_px = 0.0;
   double dropout_probability = 0.0;
+  double collimator_bearing_deg = 0.0;  // where `calibrate` finds the simulated collimator
+  double collimator_row = 0.45;
+};
+
+// How the rig is calibrated, checked at start-up and watched for drift (docs/calibration.md).
+struct CalibrationSettings {
+  std::string file;  // the stored calibration; empty: none
+  calibration::CalibrationPolicy policy;
+  std::string model = "auto";  // auto: a translation from fewer than 3 positions, else a similarity
+  int frames = 10;             // frames averaged per target position
+  std::vector<double> sweep_deg;  // turntable angles to measure the target at; empty: where it is
+  double settle_s = 0.5;          // wait after each move before measuring
+  calibration::TargetSpec target;
+  int drift_every = 150;         // cycles between drift estimates in the loop (5 s); 0: never
+  double drift_smoothing = 0.2;  // weight of each new estimate
+  int drift_search_px = 8;       // the largest residual looked for
+  int drift_decimation = 1;      // 2: at half the size, cheaper but biased by what differs
 };
 
 struct RigConfig {
@@ -46,6 +65,7 @@ struct RigConfig {
   drivers::TurntableMechanics turntable;
   drivers::ServoConfig servo;
   SimSettings sim;
+  CalibrationSettings calibration;
   std::string text;  // the file as read, kept with a capture session
 };
 

@@ -57,6 +57,12 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     result = tracker_.update(pair);
   }
   record.tracker_ns = rt::monotonic_ns() - tracking_from;
+  if (drift_ != nullptr && drift_->due(record.cycle)) {
+    const std::int64_t drift_from = rt::monotonic_ns();
+    drift_->observe(v.image, ir->image);
+    record.drift_ns = rt::monotonic_ns() - drift_from;
+  }
+  if (drift_ != nullptr) record.drift = drift_->state();
   record.tracked = true;
   record.box = result.box;
   record.confidence = result.confidence;

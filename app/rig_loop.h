@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "app/capture_thread.h"
+#include "calibration/drift_monitor.h"
 #include "drivers/turntable/turntable.h"
 #include "drivers/turntable/visual_servo.h"
 #include "rt/periodic_loop.h"
@@ -50,7 +51,9 @@ struct CycleRecord {
   double overlap = 0.0;
   std::uint64_t visible_sequence = 0;
   std::uint64_t infrared_sequence = 0;
-  const char* safety = "";  // why the turntable is held, if it is
+  const char* safety = "";        // why the turntable is held, if it is
+  calibration::DriftState drift;  // the alignment as watched so far
+  std::int64_t drift_ns = 0;      // the drift estimate's share of this cycle, when one ran
 };
 
 // Takes each tracked pair as the loop finishes with it, without blocking (the recorder).
@@ -76,6 +79,8 @@ class RigLoop {
   }
 
   void tap(PairTap* tap) { tap_ = tap; }
+  // Estimates the pairs' residual misalignment every so many cycles, inside the cycle.
+  void watch_alignment(calibration::DriftMonitor* monitor) { drift_ = monitor; }
   // Runs one cycle; false once a recorded stream has ended.
   bool cycle();
   void request_stop() { stop_.store(true, std::memory_order_release); }
@@ -103,6 +108,7 @@ class RigLoop {
   rt::PeriodicLoop loop_;
   bool pump_ = false;
   PairTap* tap_ = nullptr;
+  calibration::DriftMonitor* drift_ = nullptr;
   bool started_ = false;
   bool has_start_box_ = false;
   Box start_box_;

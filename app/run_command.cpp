@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "app/hardware_rig.h"
 #include "app/loop_runner.h"
+#include "app/rig_alignment.h"
 #include "app/session_recorder.h"
 #include "app/simulated_rig.h"
 #include "tracker/registry.h"
@@ -26,6 +27,7 @@ struct RunOptions {
   int height = 0;
   rt::RtRequest rt;
   SessionOptions session;  // capture only
+  StartupCheck check;
 };
 
 // The configuration in force: the file's (or the defaults), then what the command line says.
@@ -44,7 +46,7 @@ RigConfig configuration(const RunOptions& o) {
 // The loop, the recorder and the report around the rig's two cameras and turntable.
 void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loop_clock,
               drivers::Camera& ccd, drivers::Camera& ir, drivers::Turntable& table, double focal_px,
-              bool recording) {
+              bool recording, const ShowCollimator& show) {
   CaptureThread visible(ccd, CaptureBand::visible, config.thermal_mapping);
   CaptureThread thermal(ir, CaptureBand::thermal, config.thermal_mapping);
   const std::unique_ptr<Tracker> tracker = make_tracker(config.tracker);
@@ -54,7 +56,22 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drivers::convert_on_calling_thread();
   ccd.start();
   ir.start();
+  StartupCheck check = options.check;
+  check.config_file = options.config_file;
+  const AlignmentInForce alignment =
+      check_alignment_at_start(config, ccd, ir, loop_clock, check, show);
+  if (!alignment.model.matrix.isIdentity()) thermal.register_onto_ccd(alignment.model);
   RigLoop loop(loop_clock, visible, thermal, *tracker, table, servo, config.loop);
+  calibration::DriftMonitorConfig drift;
+  drift.estimator.width = ccd.granted().width;
+  drift.estimator.height = ccd.granted().height;
+  drift.estimator.search_px = config.calibration.drift_search_px;
+  drift.estimator.decimation = config.calibration.drift_decimation;
+  drift.every = config.calibration.drift_every;
+  drift.smoothing = config.calibration.drift_smoothing;
+  drift.tolerance_px = config.calibration.policy.tolerance_px;
+  calibration::DriftMonitor monitor(drift);
+  if (drift.every > 0) loop.watch_alignment(&monitor);
   if (!config.simulated) {
     const int w = ccd.granted().width;
     const int h = ccd.granted().height;
@@ -65,6 +82,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   if (recording) {
     SessionOptions session = options.session;
     session.configuration = config.text;
+    session.calibration = alignment.session_yaml;
     recorder = std::make_unique<SessionRecorder>(session, visible, thermal);
   }
   LoopRun drive;
@@ -102,14 +120,15 @@ void run(const RunOptions& options, bool recording) {
     SimulatedRig sim(clock, config);
     sim.home();
     return run_loop(options, config, sim.rig(), sim.ccd(), sim.thermal(), sim.table(),
-                    sim.ccd().focal_px(), recording);
+                    sim.ccd().focal_px(), recording,
+                    [&sim](bool shown) { sim.rig().show_collimator(shown); });
   }
   if (options.virtual_clock)
     throw std::invalid_argument("--virtual-clock runs the simulated rig or a replay, not hardware");
   HardwareRig rig(config);
   rig.home();
   run_loop(options, config, rt::monotonic_clock(), rig.ccd(), rig.thermal(), rig.table(),
-           drivers::focal_length_px(rig.ccd().granted().width, config.hfov_deg), recording);
+           drivers::focal_length_px(rig.ccd().granted().width, config.hfov_deg), recording, {});
 }
 
 void check_config(const std::string& file) {
@@ -136,6 +155,10 @@ void add_loop_options(CLI::App* command, RunOptions& options) {
                       "SCHED_FIFO priority for the loop thread (0: none)");
   command->add_flag("--lock-memory", options.rt.lock_memory, "mlockall the process");
   command->add_option("--cpu", options.rt.cpu, "Pin the loop thread to this CPU");
+  command->add_flag("--check-calibration", options.check.measure,
+                    "Measure the alignment with the collimator before starting, and compare");
+  command->add_flag("--force", options.check.force,
+                    "Track even when the alignment check fails (recorded in the session)");
 }
 
 }  // namespace

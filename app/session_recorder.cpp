@@ -200,6 +200,7 @@ void SessionRecorder::write_metadata() {
   yaml += "dropped_by_recorder: " + std::to_string(dropped()) + "\n";
   yaml += "annotations: tracker output, first stage, not reviewed (visible.txt, infrared.txt)\n";
   if (failed_.load()) yaml += "recording_stopped: \"" + failure_ + "\"\n";
+  yaml += options_.calibration;
   yaml += "configuration: |\n";
   std::string line;
   for (std::size_t start = 0; start < options_.configuration.size();) {

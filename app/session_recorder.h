@@ -33,6 +33,7 @@ struct SessionOptions {
   bool append = false;  // continue a session already there, numbering on
   int fsync_every = 30;
   std::string configuration;  // the configuration in force, as text, kept in session.yaml
+  std::string calibration;    // the `calibration:` block in force, as YAML
 };
 
 class SessionRecorder final : public PairTap {

@@ -17,6 +17,8 @@ drivers::sim::SceneConfig scene_for(const RigConfig& config) {
   scene.height = config.sim.height;
   scene.seed = config.sim.seed;
   scene.pairs_folder = config.sim.pairs_folder;
+  scene.collimator.bearing_deg = config.sim.collimator_bearing_deg;
+  scene.collimator.row = config.sim.collimator_row;
   return scene;
 }
 

@@ -13,7 +13,9 @@ function(rgbt_test_program name main_library)
 endfunction()
 
 rgbt_test_program(rgbt_unit_tests GTest::gtest_main
+  unit/alignment_estimator_test.cpp
   unit/box_file_test.cpp
+  unit/calibration_test.cpp
   unit/closed_loop_test.cpp
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp
@@ -43,7 +45,7 @@ if(RGBT_COUNT_ALLOCATIONS)
 endif()
 
 rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main
-  bench/camera_bench.cpp bench/eval_bench.cpp bench/tracker_bench.cpp)
+  bench/calibration_bench.cpp bench/camera_bench.cpp bench/eval_bench.cpp bench/tracker_bench.cpp)
 
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
                  track-sequence track-unknown-tracker track-dataset-shards-and-resume
@@ -62,8 +64,9 @@ find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.h
+       ${PROJECT_SOURCE_DIR}/calibration/*.cpp ${PROJECT_SOURCE_DIR}/calibration/*.h
        ${PROJECT_SOURCE_DIR}/drivers/*.cpp ${PROJECT_SOURCE_DIR}/drivers/*.h
-       ${PROJECT_SOURCE_DIR}/rt/*.h
+       ${PROJECT_SOURCE_DIR}/rt/*.cpp ${PROJECT_SOURCE_DIR}/rt/*.h
        ${PROJECT_SOURCE_DIR}/tracker/*.cpp ${PROJECT_SOURCE_DIR}/tracker/*.h
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})

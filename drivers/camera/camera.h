@@ -76,6 +76,9 @@ class Camera {
   virtual void release(const CameraFrame& frame) = 0;
   virtual void stop() = 0;
   virtual const CameraCounters& counters() const = 0;
+  // Which camera this is, as a calibration records it: a V4L2 device's card and bus, a
+  // recording's path, a simulated band. Valid after configure().
+  virtual std::string identity() const = 0;
 };
 
 }  // namespace rgbt::drivers

@@ -58,6 +58,7 @@ class FileCamera final : public Camera {
   void release(const CameraFrame&) override {}
   void stop() override { streaming_ = false; }
   const CameraCounters& counters() const override { return counters_; }
+  std::string identity() const override { return "recording " + granted_.device; }
 
   std::size_t frames() const { return recording_ ? recording_->frames() : 0; }
 

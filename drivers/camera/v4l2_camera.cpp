@@ -59,6 +59,8 @@ void V4l2Camera::open_and_negotiate() {
   const std::uint32_t caps = (capability.capabilities & V4L2_CAP_DEVICE_CAPS)
                                  ? capability.device_caps
                                  : capability.capabilities;
+  identity_ = std::string(reinterpret_cast<const char*>(capability.card)) + " @ " +
+              reinterpret_cast<const char*>(capability.bus_info);
   if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING)) {
     errno = ENOTSUP;
     fail("no video capture with streaming I/O");

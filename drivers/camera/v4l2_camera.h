@@ -26,6 +26,7 @@ class V4l2Camera final : public Camera {
   void release(const CameraFrame& frame) override;
   void stop() override;
   const CameraCounters& counters() const override { return counters_; }
+  std::string identity() const override { return identity_; }
 
   std::uint32_t bytes_per_line() const { return bytes_per_line_; }
   std::uint32_t image_size() const { return image_size_; }
@@ -59,6 +60,7 @@ class V4l2Camera final : public Camera {
   std::uint32_t bytes_per_line_ = 0;
   std::uint32_t image_size_ = 0;
   CameraCounters counters_;
+  std::string identity_;
   std::uint64_t dropped_at_delivery_ = 0;
   bool first_frame_ = true;
   std::uint32_t first_sequence_ = 0;

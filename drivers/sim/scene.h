@@ -33,6 +33,18 @@ struct SimOccluder {
   double width_deg = 1.5;
 };
 
+// A collimator set before the rig to calibrate it: a uniform field with one target at infinity,
+// so where the target lands in an image depends on the table's angle alone, in both bands.
+struct SimCollimator {
+  double bearing_deg = 0.0;
+  double row = 0.45;  // as a fraction of the height
+  double spot_sigma_px = 2.0;
+  double field_grey = 30.0;  // the field behind the target, and the target above it
+  double contrast_grey = 150.0;
+  double field_k = 293.0;
+  double warmth_k = 25.0;
+};
+
 struct SceneConfig {
   std::uint64_t seed = 1;
   int height = 240;                // rows; the cameras render at this height
@@ -40,6 +52,7 @@ struct SceneConfig {
   std::string pairs_folder;        // visible/ and infrared/ aligned pairs, instead of procedural
   std::vector<SimTarget> targets;
   std::vector<SimOccluder> occluders;
+  SimCollimator collimator;  // in view only while the rig shows it (SimRig::show_collimator)
 };
 
 class Scene {

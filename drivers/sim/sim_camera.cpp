@@ -131,6 +131,29 @@ void SimCamera::draw_targets(double t_s) {
   }
 }
 
+// The collimator's uniform field and its target, a Gaussian spot where the target's bearing falls
+// in this camera (the thermal camera's misalignment included).
+void SimCamera::draw_collimator() {
+  const SimCollimator& c = rig_.scene().config().collimator;
+  const int w = granted_.width;
+  const int h = granted_.height;
+  const double shift = c_.band == Band::thermal ? c_.misalign_x_px : 0.0;
+  const double d = bearing_difference(c.bearing_deg, rig_.table_angle_deg());
+  const double x0 = w / 2.0 + shift - 0.5 + focal_px_ * std::tan(d / degrees);
+  const double y0 = c.row * h + row_shift();
+  const bool thermal = c_.band == Band::thermal;
+  const double field = thermal ? c.field_k : c.field_grey;
+  const double peak = thermal ? c.warmth_k : c.contrast_grey;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double r2 = (x - x0) * (x - x0) + (y - y0) * (y - y0);
+      const auto v = static_cast<float>(
+          field + peak * std::exp(-0.5 * r2 / (c.spot_sigma_px * c.spot_sigma_px)));
+      float* p = canvas_.data() + (static_cast<std::size_t>(y) * w + x) * channels();
+      for (std::size_t ch = 0; ch < channels(); ++ch) p[ch] = v;
+    }
+}
+
 // The table's travel during the exposure smears each row: a box filter that wide.
 void SimCamera::blur(double rate_deg_s) {
   const int width_px =
@@ -155,8 +178,12 @@ void SimCamera::blur(double rate_deg_s) {
 
 void SimCamera::render(std::int64_t exposure_ns, std::uint8_t* out) {
   aim(rig_.table_angle_deg());
-  draw_background();
-  draw_targets(rig_.seconds_at(exposure_ns));
+  if (rig_.collimator_shown()) {
+    draw_collimator();
+  } else {
+    draw_background();
+    draw_targets(rig_.seconds_at(exposure_ns));
+  }
   blur(rig_.table_rate_deg_s());
   const std::size_t offset = static_cast<std::size_t>(random_.uniform() * noise_texture);
   const auto sigma = static_cast<float>(c_.noise);

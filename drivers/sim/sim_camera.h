@@ -51,6 +51,9 @@ class SimCamera final : public Camera {
   void release(const CameraFrame&) override {}
   void stop() override { streaming_ = false; }
   const CameraCounters& counters() const override { return counters_; }
+  std::string identity() const override {
+    return c_.band == Band::visible ? "simulated CCD" : "simulated thermal camera";
+  }
 
   double focal_px() const { return focal_px_; }
   // The first target's box in the frame delivered last.
@@ -68,6 +71,7 @@ class SimCamera final : public Camera {
   void aim(double angle_deg);
   void draw_background();
   void draw_targets(double t_s);
+  void draw_collimator();
   void blur(double rate_deg_s);
   void render(std::int64_t exposure_ns, std::uint8_t* out);
   TruthBox truth_at(double t_s) const;

@@ -3,6 +3,7 @@
 // closed-loop run is deterministic; on the real clock the turntable steps on its own thread.
 #pragma once
 
+#include <atomic>
 #include <memory>
 
 #include "drivers/gpio/fake_gpio.h"
@@ -23,6 +24,9 @@ class SimRig final : public rt::Clock {
 
   FakeGpioLines& gpio() { return gpio_; }
   const Scene& scene() const { return scene_; }
+  // While shown, both cameras see the collimator's field and target instead of the scene.
+  void show_collimator(bool shown) { collimator_shown_.store(shown, std::memory_order_release); }
+  bool collimator_shown() const { return collimator_shown_.load(std::memory_order_acquire); }
   const TurntablePlant& plant() const { return plant_; }
   rt::Clock& clock() { return clock_; }
   bool virtual_time() const { return virtual_time_; }
@@ -44,6 +48,7 @@ class SimRig final : public rt::Clock {
   FakeGpioLines gpio_;
   TurntablePlant plant_;
   Turntable* table_ = nullptr;
+  std::atomic<bool> collimator_shown_{false};
 };
 
 }  // namespace rgbt::drivers::sim

@@ -337,18 +337,39 @@ void Turntable::stop_thread() {
   if (thread_.joinable()) thread_.join();
 }
 
+namespace {
+
+// Sleeps on `clock` until `done` holds; throws naming `what` on a fault or at the timeout.
+template <typename Done>
+void wait_for(const Turntable& table, rt::Clock& clock, std::int64_t timeout_ns,
+              const std::string& what, Done done) {
+  const std::int64_t give_up = clock.now_ns() + timeout_ns;
+  while (!done() && clock.now_ns() < give_up) {
+    if (table.state() == TurntableState::fault)
+      throw std::runtime_error("turntable: " + table.stop_reason() + " while " + what);
+    clock.sleep_until_ns(clock.now_ns() + 10'000'000);
+  }
+  if (!done())
+    throw std::runtime_error("turntable: " + what + " did not finish in " +
+                             std::to_string(timeout_ns / 1'000'000'000) + " s");
+}
+
+}  // namespace
+
 void home_and_wait(Turntable& table, rt::Clock& clock, std::int64_t timeout_ns) {
   table.enable();
   table.home();
-  const std::int64_t give_up = clock.now_ns() + timeout_ns;
-  while (!table.homed() && clock.now_ns() < give_up) {
-    if (table.state() == TurntableState::fault)
-      throw std::runtime_error("turntable: " + table.stop_reason() + " while homing");
-    clock.sleep_until_ns(clock.now_ns() + 10'000'000);
-  }
-  if (!table.homed())
-    throw std::runtime_error("turntable: homing did not finish in " +
-                             std::to_string(timeout_ns / 1'000'000'000) + " s");
+  wait_for(table, clock, timeout_ns, "homing", [&table] { return table.homed(); });
+}
+
+void move_and_wait(Turntable& table, rt::Clock& clock, double angle_deg, std::int64_t timeout_ns) {
+  table.enable();
+  table.move_to(angle_deg);
+  const double step_deg = 1.0 / table.mechanics().steps_per_degree();
+  wait_for(table, clock, timeout_ns, "moving to " + std::to_string(angle_deg) + "°", [&] {
+    return table.state() == TurntableState::idle &&
+           std::abs(table.angle_deg() - angle_deg) <= step_deg;
+  });
 }
 
 }  // namespace rgbt::drivers

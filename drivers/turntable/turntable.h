@@ -81,6 +81,7 @@ class Turntable {
   void start_thread(rt::Clock& clock, const rt::RtRequest& rt = {});
   void stop_thread();
 
+  const TurntableMechanics& mechanics() const { return m_; }
   double angle_deg() const;
   double angle_at(std::int64_t t_ns) const;
   double rate_deg_s() const;
@@ -149,5 +150,7 @@ class Turntable {
 // Enables the table, homes it and waits on `clock` until it has homed. Throws std::runtime_error
 // naming the fault, or the timeout. On the simulated rig's clock the wait runs the step events.
 void home_and_wait(Turntable& table, rt::Clock& clock, std::int64_t timeout_ns);
+// Moves to `angle_deg` and waits, on `clock`, until the table rests there (within a step).
+void move_and_wait(Turntable& table, rt::Clock& clock, double angle_deg, std::int64_t timeout_ns);
 
 }  // namespace rgbt::drivers

@@ -253,16 +253,27 @@ namespace rgbt::app {
 namespace {
 
 // The whole rig loop on the simulated rig, on a virtual clock so the cameras render and the
-// turntable steps on this thread too: 1,000 cycles of pairing, SGT, servo and stepping.
+// turntable steps on this thread too: 1,000 cycles of pairing, registering the misaligned thermal
+// camera, SGT, servo, stepping and watching the alignment.
 TEST(RigLoopAllocations, NoneOverAThousandCycles) {
   rt::VirtualClock clock(1'000'000'000);
   RigConfig config = default_rig_config();
   config.sim.width = 320;
   config.sim.height = 240;
+  config.sim.misalign_x_px = 1.5;
   SimulatedRig sim(clock, config);
   sim.home();
   CaptureThread visible(sim.ccd(), CaptureBand::visible);
   CaptureThread thermal(sim.thermal(), CaptureBand::thermal);
+  calibration::AlignmentModel registration;
+  registration.matrix(0, 2) = -1.5;
+  thermal.register_onto_ccd(registration);
+  calibration::DriftMonitorConfig drift;
+  drift.estimator.width = 320;
+  drift.estimator.height = 240;
+  drift.estimator.search_px = 8;
+  drift.every = 10;
+  calibration::DriftMonitor monitor(drift);
   sgt::SgtTracker tracker;
   drivers::ServoConfig servo_config;
   servo_config.focal_px = sim.ccd().focal_px();
@@ -272,6 +283,7 @@ TEST(RigLoopAllocations, NoneOverAThousandCycles) {
   sim.thermal().start();
   RigLoop loop(sim.rig(), visible, thermal, tracker, sim.table(), servo, {});
   loop.pump_cameras_in_loop(true);
+  loop.watch_alignment(&monitor);
   CycleRecord record;
   for (int k = 0; k < 30; ++k) {  // start-up: the tracker's first frame, the first records
     loop.cycle();
@@ -290,6 +302,8 @@ TEST(RigLoopAllocations, NoneOverAThousandCycles) {
   counting = false;
   EXPECT_EQ(allocations.load(), 0);
   EXPECT_EQ(tracked, 1000);
+  EXPECT_GE(monitor.state().estimates, 100u);
+  EXPECT_TRUE(monitor.state().known);
 }
 
 }  // namespace

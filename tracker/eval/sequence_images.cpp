@@ -26,16 +26,7 @@ std::vector<fs::path> images_in(const fs::path& directory,
                                 std::initializer_list<const char*> names) {
   for (const char* name : names) {
     const fs::path folder = directory / name;
-    if (!fs::is_directory(folder)) continue;
-    std::vector<fs::path> images;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-      // Hidden names are a writer's temporary files (an interrupted capture), never frames.
-      if (entry.is_regular_file() && is_image(entry.path()) &&
-          entry.path().filename().string()[0] != '.')
-        images.push_back(entry.path());
-    }
-    std::sort(images.begin(), images.end());
-    return images;
+    if (fs::is_directory(folder)) return image_files_in(folder);
   }
   return {};
 }
@@ -56,6 +47,18 @@ cv::Mat infrared_8bit(const fs::path& file) {
 }
 
 }  // namespace
+
+std::vector<fs::path> image_files_in(const fs::path& folder) {
+  std::vector<fs::path> images;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    // Hidden names are a writer's temporary files (an interrupted capture), never frames.
+    if (entry.is_regular_file() && is_image(entry.path()) &&
+        entry.path().filename().string()[0] != '.')
+      images.push_back(entry.path());
+  }
+  std::sort(images.begin(), images.end());
+  return images;
+}
 
 std::size_t SequenceFiles::frames() const {
   if (visible.empty()) return infrared.size();

@@ -1,0 +1,178 @@
+// Writing and reading calibration files; the reader refuses what the writer would never write.
+#include "app/calibration_file.h"
+
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/yaml_reader.h"
+#include "tracker/eval/atomic_file.h"
+#include "tracker/eval/json.h"
+
+namespace rgbt::app {
+namespace {
+
+std::string utc_text(std::int64_t unix_s) {
+  const auto t = static_cast<std::time_t>(unix_s);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+std::int64_t unix_from_utc(const std::string& text) {
+  std::tm utc{};
+  std::istringstream in(text);
+  in >> std::get_time(&utc, "%Y-%m-%dT%H:%M:%SZ");
+  if (in.fail())
+    throw std::invalid_argument("\"" + text + "\" is not a UTC time like 2026-12-14T21:30:00Z");
+  return static_cast<std::int64_t>(timegm(&utc));
+}
+
+std::string pair_text(const Eigen::Vector2d& p) {
+  char text[64];
+  std::snprintf(text, sizeof text, "[%.4f, %.4f]", p.x(), p.y());
+  return text;
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+std::string quoted(const std::string& text) { return eval::json_string(text); }
+
+// A point as [x, y].
+std::function<void(const YAML::Node&)> point_value(Reader& r, Eigen::Vector2d& out) {
+  return [&r, &out](const YAML::Node& n) {
+    std::vector<double> xy;
+    r.value(xy)(n);
+    if (xy.size() != 2) r.fail(n, r.where() + ": expected [x, y]");
+    out = {xy[0], xy[1]};
+  };
+}
+
+void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibration& c) {
+  std::string created;
+  std::vector<std::vector<double>> matrix;
+  std::vector<int> size;
+  const auto points = [&r, &c](const YAML::Node& n) {
+    if (!n.IsSequence()) r.fail(n, "points: expected a list");
+    for (const YAML::Node& item : n) {
+      calibration::CalibrationPoint p;
+      r.section(item, "points[]",
+                {{"infrared", point_value(r, p.pair.infrared)},
+                 {"visible", point_value(r, p.pair.visible)},
+                 {"residual_px", r.value(p.residual_px)},
+                 {"frames", r.value(p.frames)},
+                 {"spread_px", r.value(p.spread_px)},
+                 {"table_deg", r.value(p.table_deg)}});
+      c.points.push_back(p);
+    }
+  };
+  const auto model = [&r, &c](const YAML::Node& n) {
+    try {
+      c.model.kind = calibration::alignment_kind_named(n.as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      r.fail(n, std::string("model: ") + e.what());
+    }
+  };
+  double dx = 0.0;
+  double dy = 0.0;
+  r.section(root, "",
+            {{"model", model},
+             {"matrix", r.value(matrix)},
+             {"dx", r.value(dx)},
+             {"dy", r.value(dy)},
+             {"rms_px", r.value(c.rms_px)},
+             {"points", points},
+             {"created", r.value(created)},
+             {"visible_camera", r.value(c.visible_camera)},
+             {"infrared_camera", r.value(c.infrared_camera)},
+             {"software_version", r.value(c.software_version)},
+             {"size", r.value(size)}});
+  for (const char* key :
+       {"model", "matrix", "created", "visible_camera", "infrared_camera", "size"})
+    if (!root[key]) r.fail(root, std::string("missing key \"") + key + "\"");
+  if (matrix.size() != 2 || matrix[0].size() != 3 || matrix[1].size() != 3)
+    r.fail(root["matrix"], "matrix: expected [[a, b, tx], [c, d, ty]]");
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 3; ++j)
+      c.model.matrix(i, j) = matrix[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+  if (c.model.kind == calibration::AlignmentKind::translation &&
+      !c.model.matrix.leftCols<2>().isIdentity(1e-12))
+    r.fail(root["matrix"], "matrix: a translation's left 2×2 must be the identity");
+  if (std::abs(dx - c.model.dx()) > 1e-3 || std::abs(dy - c.model.dy()) > 1e-3)
+    r.fail(root["dx"], "dx, dy: disagree with the matrix's last column");
+  if (size.size() != 2 || size[0] <= 0 || size[1] <= 0)
+    r.fail(root["size"], "size: expected [width, height]");
+  c.width = size[0];
+  c.height = size[1];
+  try {
+    c.created_s = unix_from_utc(created);
+  } catch (const std::invalid_argument& e) {
+    r.fail(root["created"], std::string("created: ") + e.what());
+  }
+}
+
+}  // namespace
+
+void save_calibration(const std::filesystem::path& file, const calibration::Calibration& c) {
+  std::ostringstream y;
+  const auto& m = c.model.matrix;
+  y << "# rgbt-rig alignment calibration: maps thermal (infrared) pixels onto CCD (visible) "
+       "pixels,\n# visible = matrix · [x_ir, y_ir, 1]. Made by `rgbt-rig calibrate`.\n";
+  y << "model: " << calibration::to_string(c.model.kind) << "\n";
+  y << "matrix: [[" << number(m(0, 0)) << ", " << number(m(0, 1)) << ", " << number(m(0, 2))
+    << "], [" << number(m(1, 0)) << ", " << number(m(1, 1)) << ", " << number(m(1, 2)) << "]]\n";
+  y << "dx: " << number(c.model.dx()) << "\ndy: " << number(c.model.dy()) << "\n";
+  y << "rms_px: " << number(c.rms_px) << "\n";
+  y << "size: [" << c.width << ", " << c.height << "]\n";
+  y << "created: " << utc_text(c.created_s) << "\n";
+  y << "visible_camera: " << quoted(c.visible_camera) << "\n";
+  y << "infrared_camera: " << quoted(c.infrared_camera) << "\n";
+  y << "software_version: " << quoted(c.software_version) << "\n";
+  y << "points:\n";
+  for (const calibration::CalibrationPoint& p : c.points)
+    y << "  - {infrared: " << pair_text(p.pair.infrared)
+      << ", visible: " << pair_text(p.pair.visible) << ", residual_px: " << number(p.residual_px)
+      << ", frames: " << p.frames << ", spread_px: " << number(p.spread_px)
+      << ", table_deg: " << number(p.table_deg) << "}\n";
+  eval::write_file_atomically(file, y.str());
+}
+
+calibration::Calibration load_calibration(const std::filesystem::path& file) {
+  const YAML::Node root = load_yaml_file(file, "the calibration");
+  Reader reader(file.string());
+  if (!root.IsMap()) reader.fail(root, "expected a calibration (a map of keys)");
+  calibration::Calibration c;
+  read_calibration(reader, root, c);
+  return c;
+}
+
+std::string calibration_json(const calibration::Calibration& c) {
+  const auto& m = c.model.matrix;
+  std::ostringstream j;
+  j << "{\"model\":" << quoted(std::string(calibration::to_string(c.model.kind)))
+    << ",\"dx\":" << eval::json_number(c.model.dx())
+    << ",\"dy\":" << eval::json_number(c.model.dy()) << ",\"matrix\":[["
+    << eval::json_number(m(0, 0)) << "," << eval::json_number(m(0, 1)) << ","
+    << eval::json_number(m(0, 2)) << "],[" << eval::json_number(m(1, 0)) << ","
+    << eval::json_number(m(1, 1)) << "," << eval::json_number(m(1, 2))
+    << "]],\"rms_px\":" << eval::json_number(c.rms_px) << ",\"points\":[";
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    const calibration::CalibrationPoint& p = c.points[i];
+    j << (i ? "," : "") << "{\"infrared\":[" << eval::json_number(p.pair.infrared.x()) << ","
+      << eval::json_number(p.pair.infrared.y()) << "],\"visible\":["
+      << eval::json_number(p.pair.visible.x()) << "," << eval::json_number(p.pair.visible.y())
+      << "],\"residual_px\":" << eval::json_number(p.residual_px) << ",\"frames\":" << p.frames
+      << ",\"spread_px\":" << eval::json_number(p.spread_px) << "}";
+  }
+  j << "]}\n";
+  return j.str();
+}
+
+}  // namespace rgbt::app

@@ -1,0 +1,57 @@
+// The start-up checks on a stored calibration, each problem said with the values behind it.
+#include "calibration/alignment_check.h"
+
+#include <cstdio>
+
+namespace rgbt::calibration {
+namespace {
+
+std::string offset_text(const Eigen::Vector2d& offset) {
+  char text[64];
+  std::snprintf(text, sizeof text, "(%+.2f, %+.2f) px", offset.x(), offset.y());
+  return text;
+}
+
+}  // namespace
+
+CheckOutcome check_calibration(const Calibration& stored, const std::string& visible_camera,
+                               const std::string& infrared_camera, int width, int height,
+                               std::int64_t now_s, const CalibrationPolicy& policy) {
+  CheckOutcome outcome;
+  if (stored.visible_camera != visible_camera)
+    outcome.problems.push_back("made for CCD camera \"" + stored.visible_camera +
+                               "\", but this one is \"" + visible_camera + "\"");
+  if (stored.infrared_camera != infrared_camera)
+    outcome.problems.push_back("made for thermal camera \"" + stored.infrared_camera +
+                               "\", but this one is \"" + infrared_camera + "\"");
+  if (stored.width != width || stored.height != height)
+    outcome.problems.push_back("measured at " + std::to_string(stored.width) + "x" +
+                               std::to_string(stored.height) + ", but the cameras give " +
+                               std::to_string(width) + "x" + std::to_string(height));
+  const double age_days = static_cast<double>(now_s - stored.created_s) / 86400.0;
+  if (age_days > policy.max_age_days) {
+    char text[96];
+    std::snprintf(text, sizeof text, "%.0f days old, older than the %.0f days allowed", age_days,
+                  policy.max_age_days);
+    outcome.problems.emplace_back(text);
+  }
+  return outcome;
+}
+
+CheckOutcome compare_measurement(const Calibration& stored, const TargetPair& seen,
+                                 const CalibrationPolicy& policy) {
+  CheckOutcome outcome;
+  const Eigen::Vector2d predicted = stored.model.map(seen.infrared);
+  const double apart = (predicted - seen.visible).norm();
+  if (apart > policy.tolerance_px) {
+    char text[96];
+    std::snprintf(text, sizeof text, "; %.2f px apart, more than the %.2f px allowed", apart,
+                  policy.tolerance_px);
+    outcome.problems.push_back("alignment moved: stored offset " +
+                               offset_text(predicted - seen.infrared) + ", measured now " +
+                               offset_text(seen.visible - seen.infrared) + text);
+  }
+  return outcome;
+}
+
+}  // namespace rgbt::calibration

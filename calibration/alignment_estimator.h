@@ -1,0 +1,96 @@
+// The drift estimator: measures, on a live CCD frame and thermal frame of the same scene, the
+// residual translation between the two bands from the edges both of them see.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace rgbt::calibration {
+
+struct AlignmentEstimatorConfig {
+  int width = 0;  // of the frames estimate() is given
+  int height = 0;
+  int search_px = 12;           // largest |dx|, |dy| looked for, in frame pixels
+  int decimation = 1;           // work at 1/decimation of the frame size (2 in the rig loop)
+  double min_confidence = 0.2;  // below it an estimate is not valid
+};
+
+// The translation that carries the thermal frame onto the CCD frame: what the thermal camera
+// sees at pixel p, the CCD sees at p + (dx, dy).
+struct AlignmentShift {
+  double dx = 0.0;
+  double dy = 0.0;
+  double confidence = 0.0;  // in [0, 1]
+  bool valid = false;
+  const char* reason = "";  // why the estimate is not valid; empty when it is
+};
+
+// Every buffer is sized by the constructor, so estimate() allocates nothing and can run inside
+// the real-time loop.
+class AlignmentEstimator {
+ public:
+  // Throws std::invalid_argument naming the field when the configuration cannot work.
+  explicit AlignmentEstimator(const AlignmentEstimatorConfig& config);
+
+  // visible: CV_8UC3 (BGR) or CV_8UC1; infrared: CV_8UC1 or CV_16UC1, both of the configured
+  // size, else std::invalid_argument.
+  AlignmentShift estimate(const cv::Mat& visible, const cv::Mat& infrared);
+
+  const AlignmentEstimatorConfig& config() const { return c_; }
+
+ private:
+  // How a refinement step came out: the shift's change, in level pixels, and the correlation
+  // coefficient where it started.
+  struct Step {
+    double dx = 0.0;
+    double dy = 0.0;
+    double correlation = -1.0;
+    bool ok = false;
+  };
+  // One pyramid level of both bands' edge-strength maps.
+  struct Level {
+    int width = 0;
+    int height = 0;
+    double scale = 1.0;  // frame pixels per level pixel
+    double reach = 0.0;  // the largest |shift| tried, in level pixels: the search range and a bit
+    int margin = 0;      // pixels left out at each side, so a shift within reach stays on the map
+    std::vector<float> visible;
+    std::vector<float> infrared;
+    std::vector<float> warped;  // the thermal map at the shift being tried
+    double n = 0.0;             // the CCD map's pixel count, mean and variance over the region
+    double mean_r = 0.0;
+    double rr = 0.0;
+
+    void measure_visible();
+    void warp_infrared(double sx, double sy);
+    Step step(double sx, double sy);
+  };
+  // A shift in level pixels and how well the bands correlate there.
+  struct Candidate {
+    double x = 0.0;
+    double y = 0.0;
+    double correlation = -1.0;
+  };
+
+  void check_frames(const cv::Mat& visible, const cv::Mat& infrared) const;
+  void load_grey(const cv::Mat& visible, const cv::Mat& infrared);
+  double edge_strength(std::vector<float>& grey, std::vector<float>& out);
+  void build_pyramids();
+  void coarse_search();
+  static bool refine(Level& level, Candidate& candidate);
+  AlignmentShift judge(const Candidate& best) const;
+
+  AlignmentEstimatorConfig c_;
+  int coarse_ = 0;  // the level searched exhaustively
+  int coarse_radius_ = 0;
+  std::vector<Level> levels_;
+  std::vector<float> grey_visible_;
+  std::vector<float> grey_infrared_;
+  std::vector<float> scratch_;
+  std::vector<float> row_;      // one frame row's grey levels while decimating
+  std::vector<float> columns_;  // running column sums of the local-contrast box
+  std::vector<float> scores_;   // the coarse search's correlation at each integer shift
+  std::vector<Candidate> candidates_;
+};
+
+}  // namespace rgbt::calibration

@@ -1,0 +1,52 @@
+// The alignment of the thermal camera to the CCD: a map from infrared pixels to visible pixels
+// (a translation, a similarity or an affine transform), fitted by robust least squares to the
+// collimator target's positions in both bands.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rgbt::calibration {
+
+enum class AlignmentKind { translation, similarity, affine };
+
+std::string_view to_string(AlignmentKind kind);
+// Throws std::invalid_argument for a name that is none of the three.
+AlignmentKind alignment_kind_named(std::string_view name);
+
+struct AlignmentModel {
+  AlignmentKind kind = AlignmentKind::translation;
+  Eigen::Matrix<double, 2, 3> matrix = Eigen::Matrix<double, 2, 3>::Identity();  // IR → RGB
+
+  Eigen::Vector2d map(const Eigen::Vector2d& infrared) const {
+    return matrix.leftCols<2>() * infrared + matrix.col(2);
+  }
+  double dx() const { return matrix(0, 2); }
+  double dy() const { return matrix(1, 2); }
+};
+
+// The collimator target seen by both cameras at one turntable angle.
+struct TargetPair {
+  Eigen::Vector2d infrared;
+  Eigen::Vector2d visible;
+};
+
+struct AlignmentFit {
+  AlignmentModel model;
+  std::vector<double> residuals_px;  // per point: |map(infrared) − visible|
+  std::vector<double> weights;       // the robust weight each point ended with (1: full)
+  double rms_px = 0.0;               // over every point
+};
+
+// The fewest target positions each kind needs.
+std::size_t points_needed(AlignmentKind kind);
+
+// Huber-weighted least squares, reweighted until the weights settle, so one bad position cannot
+// pull the model. Throws std::invalid_argument with the reason for too few points or positions
+// that cannot fix the model (an affine fit from collinear points).
+AlignmentFit fit_alignment(std::span<const TargetPair> points, AlignmentKind kind);
+
+}  // namespace rgbt::calibration

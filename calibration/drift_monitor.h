@@ -1,0 +1,44 @@
+// Watching the alignment on live, registered pairs: the drift estimator every Nth cycle, its
+// confident estimates smoothed over time, and whether the smoothed residual is past tolerance.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+
+#include "calibration/alignment_estimator.h"
+
+namespace rgbt::calibration {
+
+struct DriftMonitorConfig {
+  AlignmentEstimatorConfig estimator;
+  int every = 30;          // cycles between estimates; 0: never
+  double smoothing = 0.2;  // weight of each new estimate in the smoothed residual
+  double tolerance_px = 1.0;
+};
+
+struct DriftState {
+  double dx = 0.0;  // the smoothed residual shift, IR → RGB, in frame pixels
+  double dy = 0.0;
+  double confidence = 0.0;  // of the last valid estimate
+  bool known = false;       // at least one valid estimate so far
+  bool exceeded = false;    // |(dx, dy)| > tolerance
+  std::uint64_t estimates = 0;
+  std::uint64_t refused = 0;  // estimates not confident enough to count
+};
+
+// Fixed memory: the estimator's buffers are sized here; observe() allocates nothing.
+class DriftMonitor {
+ public:
+  explicit DriftMonitor(const DriftMonitorConfig& config);
+
+  bool due(std::uint64_t cycle) const { return c_.every > 0 && cycle % c_.every == 0; }
+  void observe(const cv::Mat& visible, const cv::Mat& infrared);
+  const DriftState& state() const { return state_; }
+
+ private:
+  DriftMonitorConfig c_;
+  AlignmentEstimator estimator_;
+  DriftState state_;
+};
+
+}  // namespace rgbt::calibration

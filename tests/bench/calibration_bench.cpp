@@ -1,0 +1,68 @@
+// Cost of one drift estimate on a 640×480 CCD and Y16 thermal pair: at the rig loop's
+// decimation 2, and at full resolution.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "calibration/alignment_estimator.h"
+#include "rt/seeded_random.h"
+
+namespace rgbt::calibration {
+namespace {
+
+constexpr int width = 640;
+constexpr int height = 480;
+
+// Random rectangles on a shaded background, the thermal frame inverted and moved by a few
+// pixels: a scene with the edge density of a street.
+struct Pair {
+  cv::Mat visible;
+  cv::Mat infrared;
+};
+
+Pair make_pair() {
+  rt::SeededRandom random(5);
+  cv::Mat scene(height, width, CV_8UC1, cv::Scalar(80));
+  for (int i = 0; i < 120; ++i) {
+    const cv::Point corner(static_cast<int>(random.uniform() * width),
+                           static_cast<int>(random.uniform() * height));
+    const cv::Point size(static_cast<int>(8 + random.uniform() * 60),
+                         static_cast<int>(8 + random.uniform() * 60));
+    cv::rectangle(scene, corner, corner + size, cv::Scalar(random.uniform() * 255), cv::FILLED);
+  }
+  cv::GaussianBlur(scene, scene, cv::Size(), 1.0);
+  Pair pair;
+  cv::cvtColor(scene, pair.visible, cv::COLOR_GRAY2BGR);
+  const cv::Mat move = (cv::Mat_<double>(2, 3) << 1, 0, 3.4, 0, 1, -2.6);
+  cv::Mat moved;
+  cv::warpAffine(scene, moved, move, scene.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  moved.convertTo(pair.infrared, CV_16UC1, -20.0, 8000.0);
+  return pair;
+}
+
+void estimate_at(benchmark::State& state, int decimation) {
+  const Pair pair = make_pair();
+  AlignmentEstimatorConfig config;
+  config.width = width;
+  config.height = height;
+  config.decimation = decimation;
+  AlignmentEstimator estimator(config);
+  AlignmentShift shift;
+  for (auto _ : state) {
+    shift = estimator.estimate(pair.visible, pair.infrared);
+    benchmark::DoNotOptimize(shift);
+  }
+  if (!shift.valid) state.SkipWithError(shift.reason);
+  state.counters["dx"] = shift.dx;
+  state.counters["dy"] = shift.dy;
+}
+
+// What the rig loop runs every Nth cycle.
+void BM_AlignmentEstimate(benchmark::State& state) { estimate_at(state, 2); }
+BENCHMARK(BM_AlignmentEstimate)->Unit(benchmark::kMicrosecond);
+
+void BM_AlignmentEstimateFullResolution(benchmark::State& state) { estimate_at(state, 1); }
+BENCHMARK(BM_AlignmentEstimateFullResolution)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace rgbt::calibration

@@ -1,0 +1,251 @@
+// The drift estimator: sub-pixel shifts between a rendered CCD scene and its inverted, noisy
+// thermal rendering; frames without structure; bad sizes and settings; and known shifts added
+// to the real, registered RoadScene pairs.
+#include "calibration/alignment_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rt/seeded_random.h"
+#include "tests/unit/test_data.h"
+
+namespace rgbt::calibration {
+namespace {
+
+// A grey scene of rectangles and discs of random brightness on a shaded background, softened
+// like a lens would.
+cv::Mat render_scene(int width, int height, std::uint64_t seed) {
+  rt::SeededRandom random(seed);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * random.uniform(); };
+  cv::Mat scene(height, width, CV_32FC1);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      scene.at<float>(y, x) = static_cast<float>(60.0 + 40.0 * x / width + 30.0 * y / height);
+  const int shapes = width * height / 3000;
+  for (int i = 0; i < shapes; ++i) {
+    const cv::Point centre(static_cast<int>(uniform(0, width)),
+                           static_cast<int>(uniform(0, height)));
+    const double size = uniform(4, width / 12.0);
+    const cv::Scalar brightness(uniform(20, 235));
+    if (i % 2 == 0) {
+      const cv::Point corner(centre.x + static_cast<int>(size),
+                             centre.y + static_cast<int>(uniform(4, size)));
+      cv::rectangle(scene, centre, corner, brightness, cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::circle(scene, centre, static_cast<int>(size / 2), brightness, cv::FILLED, cv::LINE_AA);
+    }
+  }
+  cv::GaussianBlur(scene, scene, cv::Size(), 1.2);
+  return scene;
+}
+
+// `scene` moved by (tx, ty) pixels: cubic interpolation, the edge pixels repeated.
+cv::Mat translated(const cv::Mat& scene, double tx, double ty) {
+  const cv::Mat move = (cv::Mat_<double>(2, 3) << 1, 0, tx, 0, 1, ty);
+  cv::Mat out;
+  cv::warpAffine(scene, out, move, scene.size(), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  return out;
+}
+
+cv::Mat visible_frame(const cv::Mat& scene) {
+  cv::Mat grey;
+  scene.convertTo(grey, CV_8UC1);
+  cv::Mat bgr;
+  cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+  return bgr;
+}
+
+// The thermal view of the scene: dark where the CCD sees bright, another gain, sensor noise;
+// its content sits at p − (dx, dy) for a CCD feature at p.
+cv::Mat infrared_frame(const cv::Mat& scene, double dx, double dy, int type, std::uint64_t seed) {
+  cv::Mat thermal = translated(scene, -dx, -dy);
+  const bool y16 = type == CV_16UC1;
+  thermal = (y16 ? 9000.0 : 230.0) - (y16 ? 25.0 : 0.7) * thermal;
+  cv::Mat noise(thermal.size(), CV_32FC1);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, y16 ? 40.0 : 2.0);
+  thermal += noise;
+  cv::Mat out;
+  thermal.convertTo(out, type);
+  return out;
+}
+
+AlignmentEstimatorConfig config_for(int width, int height, int decimation = 1) {
+  AlignmentEstimatorConfig c;
+  c.width = width;
+  c.height = height;
+  c.decimation = decimation;
+  return c;
+}
+
+TEST(AlignmentEstimator, RecoversSubPixelShiftAcrossPolarityAndGain) {
+  const cv::Mat scene = render_scene(400, 300, 7);
+  AlignmentEstimator estimator(config_for(400, 300));
+  const double shifts[][2] = {{0.0, 0.0}, {2.3, -1.7}, {-7.6, 5.25}, {11.4, -10.8}, {-0.4, 0.6}};
+  std::uint64_t seed = 1;
+  for (const auto& [dx, dy] : shifts) {
+    for (const int type : {CV_8UC1, CV_16UC1}) {
+      const AlignmentShift shift =
+          estimator.estimate(visible_frame(scene), infrared_frame(scene, dx, dy, type, seed++));
+      ASSERT_TRUE(shift.valid) << shift.reason;
+      EXPECT_NEAR(shift.dx, dx, 0.1) << "shift (" << dx << ", " << dy << ")";
+      EXPECT_NEAR(shift.dy, dy, 0.1) << "shift (" << dx << ", " << dy << ")";
+      EXPECT_GT(shift.confidence, 0.5);
+      EXPECT_LE(shift.confidence, 1.0);
+    }
+  }
+}
+
+TEST(AlignmentEstimator, RigConfigurationRecoversShiftAt640x480) {
+  const cv::Mat scene = render_scene(640, 480, 11);
+  AlignmentEstimator estimator(config_for(640, 480, 2));
+  const double shifts[][2] = {{3.6, -2.2}, {-9.3, 7.7}, {0.5, 11.0}};
+  std::uint64_t seed = 1;
+  for (const auto& [dx, dy] : shifts) {
+    const AlignmentShift shift =
+        estimator.estimate(visible_frame(scene), infrared_frame(scene, dx, dy, CV_16UC1, seed++));
+    ASSERT_TRUE(shift.valid) << shift.reason;
+    EXPECT_NEAR(shift.dx, dx, 0.5);
+    EXPECT_NEAR(shift.dy, dy, 0.5);
+  }
+}
+
+TEST(AlignmentEstimator, StructurelessFramesAreNotValid) {
+  AlignmentEstimator estimator(config_for(320, 240));
+  const cv::Mat flat_visible(240, 320, CV_8UC3, cv::Scalar(90, 100, 110));
+  const cv::Mat flat_infrared(240, 320, CV_16UC1, cv::Scalar(3000));
+  const AlignmentShift flat = estimator.estimate(flat_visible, flat_infrared);
+  EXPECT_FALSE(flat.valid);
+  EXPECT_STRNE(flat.reason, "");
+  EXPECT_EQ(flat.confidence, 0.0);
+
+  // Sensor noise alone has edges, but none the two bands share.
+  cv::Mat noisy_visible(240, 320, CV_8UC3);
+  cv::Mat noisy_infrared(240, 320, CV_8UC1);
+  cv::RNG rng(3);
+  rng.fill(noisy_visible, cv::RNG::NORMAL, 128.0, 3.0);
+  rng.fill(noisy_infrared, cv::RNG::NORMAL, 100.0, 3.0);
+  const AlignmentShift noisy = estimator.estimate(noisy_visible, noisy_infrared);
+  EXPECT_FALSE(noisy.valid);
+  EXPECT_STRNE(noisy.reason, "");
+}
+
+TEST(AlignmentEstimator, UnrelatedScenesAreNotValid) {
+  AlignmentEstimator estimator(config_for(400, 300));
+  const AlignmentShift shift =
+      estimator.estimate(visible_frame(render_scene(400, 300, 1)),
+                         infrared_frame(render_scene(400, 300, 2), 0.0, 0.0, CV_8UC1, 1));
+  EXPECT_FALSE(shift.valid);
+  EXPECT_STRNE(shift.reason, "");
+}
+
+TEST(AlignmentEstimator, FrameOfAnotherSizeThrowsSayingBothSizes) {
+  AlignmentEstimator estimator(config_for(320, 240));
+  const cv::Mat visible(240, 320, CV_8UC3, cv::Scalar::all(0));
+  const cv::Mat infrared(256, 320, CV_16UC1, cv::Scalar(0));
+  try {
+    estimator.estimate(visible, infrared);
+    FAIL() << "a 320x256 thermal frame was accepted for 320x240";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("320x256"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("320x240"), std::string::npos) << e.what();
+  }
+  const cv::Mat float_frame(240, 320, CV_32FC1, cv::Scalar(0));
+  EXPECT_THROW(estimator.estimate(visible, float_frame), std::invalid_argument);
+}
+
+TEST(AlignmentEstimator, BadConfigurationThrowsNamingTheField) {
+  const auto message = [](const AlignmentEstimatorConfig& c) -> std::string {
+    try {
+      AlignmentEstimator estimator(c);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  AlignmentEstimatorConfig c = config_for(640, 480);
+  c.width = 0;
+  EXPECT_NE(message(c).find("width"), std::string::npos);
+  c = config_for(640, 480);
+  c.search_px = 0;
+  EXPECT_NE(message(c).find("search_px"), std::string::npos);
+  c = config_for(640, 480);
+  c.decimation = 0;
+  EXPECT_NE(message(c).find("decimation"), std::string::npos);
+  c = config_for(640, 480);
+  c.min_confidence = 1.5;
+  EXPECT_NE(message(c).find("min_confidence"), std::string::npos);
+  c = config_for(40, 30);
+  c.search_px = 12;
+  EXPECT_NE(message(c).find("search_px"), std::string::npos);
+}
+
+double percentile(std::vector<double> values, double p) {
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(p * static_cast<double>(values.size() - 1) + 0.5);
+  return values[rank];
+}
+
+// The pairs' own registration leaves sub-pixel residuals, so what is checked is the change: a
+// thermal frame moved by +s must move the estimate by −s. Moved with cubic interpolation, the
+// edge pixels repeated (the estimator leaves the search range out at each side).
+TEST(AlignmentEstimatorRoadscene, KnownShiftsOfRealPairs) {
+  RGBT_REQUIRE_SHARED_DATA(root, "roadscene");
+  std::vector<std::filesystem::path> names;
+  for (const auto& entry : std::filesystem::directory_iterator(root / "visible"))
+    names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  ASSERT_FALSE(names.empty());
+  std::vector<double> errors;
+  int invalid = 0;
+  double lowest_confidence = 1.0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const cv::Mat visible = cv::imread((root / "visible" / names[i]).string(), cv::IMREAD_COLOR);
+    cv::Mat infrared = cv::imread((root / "infrared" / names[i]).string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(visible.empty() || infrared.empty()) << names[i];
+    ASSERT_EQ(visible.size(), infrared.size()) << names[i];
+    AlignmentEstimator estimator(config_for(visible.cols, visible.rows));
+    const AlignmentShift base = estimator.estimate(visible, infrared);
+    std::vector<std::array<double, 2>> moves = {{8, 8}, {-8, 8}, {8, -8}, {-8, -8}};
+    rt::SeededRandom random(1000 + i);
+    for (int k = 0; k < 8; ++k)
+      moves.push_back({16 * random.uniform() - 8, 16 * random.uniform() - 8});
+    for (const auto& [sx, sy] : moves) {
+      const cv::Mat moved = translated(infrared, sx, sy);
+      const AlignmentShift shift = estimator.estimate(visible, moved);
+      if (!shift.valid) ++invalid;
+      lowest_confidence = std::min(lowest_confidence, shift.confidence);
+      const double error = std::hypot(shift.dx - base.dx + sx, shift.dy - base.dy + sy);
+      errors.push_back(error);
+      if (error > 0.5)
+        std::printf("%s moved (%.2f, %.2f): off by %.2f px (%s)\n", names[i].c_str(), sx, sy, error,
+                    shift.reason);
+    }
+  }
+  const auto within = [&](double limit) {
+    return static_cast<double>(
+               std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= limit; })) /
+           static_cast<double>(errors.size());
+  };
+  std::printf(
+      "roadscene, %zu pairs x 12 shifts: error p50 %.3f px, p95 %.3f px, max %.3f px; "
+      "%.1f%% within 0.5 px, %.1f%% beyond 2 px; %d not valid; lowest confidence %.2f\n",
+      names.size(), percentile(errors, 0.5), percentile(errors, 0.95),
+      *std::max_element(errors.begin(), errors.end()), 100.0 * within(0.5),
+      100.0 * (1.0 - within(2.0)), invalid, lowest_confidence);
+  EXPECT_GE(within(0.5), 0.95);
+  EXPECT_EQ(within(2.0), 1.0) << "gross failures";
+}
+
+}  // namespace
+}  // namespace rgbt::calibration

@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 namespace {
 
 bool is_image(const fs::path& file) {
-  static const std::set<std::string> extensions = {".jpg", ".jpeg", ".png",
-                                                   ".bmp", ".tif",  ".tiff"};
+  static const std::set<std::string> extensions = {".jpg", ".jpeg", ".png", ".bmp",
+                                                   ".tif", ".tiff", ".pgm", ".ppm"};
   std::string extension = file.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

@@ -26,7 +26,7 @@ CaptureThread::~CaptureThread() { stop_thread(); }
 
 void CaptureThread::register_onto_ccd(const calibration::AlignmentModel& model) {
   const drivers::CameraConfig& g = camera_.granted();
-  registration_.emplace(model);
+  registration_.emplace(model, g.width, g.height);
   unregistered_.create(g.height, g.width, CV_8UC1);
   if (g.format == drivers::PixelFormat::y16) unregistered16_.create(g.height, g.width, CV_16UC1);
 }

@@ -11,3 +11,6 @@ add_library(rgbt_calibration
 target_include_directories(rgbt_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_calibration PUBLIC opencv_core Eigen3::Eigen PRIVATE opencv_imgproc)
 rgbt_target_defaults(rgbt_calibration)
+# At -O3 GCC 12 unrolls and versions the estimator's vectorised loops into slower code than at
+# -O2: measured 10.3 ms against 5.9 ms a full-resolution estimate (BM_AlignmentEstimate*).
+set_source_files_properties(alignment_estimator.cpp PROPERTIES COMPILE_OPTIONS -O2)

@@ -6,50 +6,66 @@
 #include <stdexcept>
 
 namespace rgbt::calibration {
+namespace {
 
-ThermalRegistration::ThermalRegistration(const AlignmentModel& model) {
+constexpr int one = 256;  // the weights' fixed point
+
+}  // namespace
+
+ThermalRegistration::ThermalRegistration(const AlignmentModel& model, int width, int height)
+    : width_(width), height_(height), taps_(static_cast<std::size_t>(width) * height) {
+  if (width < 2 || height < 2) throw std::invalid_argument("thermal registration: frame too small");
   const Eigen::Matrix2d inverse = model.matrix.leftCols<2>().inverse();
-  rgb_to_ir_.leftCols<2>() = inverse;
-  rgb_to_ir_.col(2) = -inverse * model.matrix.col(2);
+  const Eigen::Vector2d origin = -inverse * model.matrix.col(2);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const Eigen::Vector2d s = inverse * Eigen::Vector2d(x, y) + origin;
+      auto x0 = static_cast<int>(std::floor(s.x()));
+      auto y0 = static_cast<int>(std::floor(s.y()));
+      Tap& tap = taps_[static_cast<std::size_t>(y) * width + x];
+      if (x0 < 0 || y0 < 0 || x0 >= width || y0 >= height) continue;
+      auto ax = static_cast<int>(std::lround((s.x() - x0) * one));
+      auto ay = static_cast<int>(std::lround((s.y() - y0) * one));
+      // On the last column or row, the same sample taken from the neighbour before it, so the
+      // 2 × 2 neighbourhood stays inside the frame.
+      if (x0 == width - 1) {
+        x0 -= 1;
+        ax = one;
+      }
+      if (y0 == height - 1) {
+        y0 -= 1;
+        ay = one;
+      }
+      tap.offset = y0 * width + x0;
+      tap.ax = static_cast<std::uint16_t>(ax);
+      tap.ay = static_cast<std::uint16_t>(ay);
+    }
 }
 
-template <typename Pixel>
+template <typename Pixel, typename Wide>
 void ThermalRegistration::resample(const cv::Mat& src, cv::Mat& dst) const {
-  const int w = src.cols;
-  const int h = src.rows;
-  const auto& m = rgb_to_ir_;
-  for (int y = 0; y < h; ++y) {
-    auto* out = dst.ptr<Pixel>(y);
-    // Along a row the source position moves by the matrix's first column per pixel.
-    double sx = m(0, 1) * y + m(0, 2);
-    double sy = m(1, 1) * y + m(1, 2);
-    for (int x = 0; x < w; ++x, sx += m(0, 0), sy += m(1, 0)) {
-      const double fx0 = std::floor(sx);
-      const double fy0 = std::floor(sy);
-      const auto x0 = static_cast<int>(fx0);
-      const auto y0 = static_cast<int>(fy0);
-      if (x0 < 0 || y0 < 0 || x0 >= w || y0 >= h) {
-        out[x] = 0;
-        continue;
-      }
-      const int x1 = std::min(x0 + 1, w - 1);
-      const int y1 = std::min(y0 + 1, h - 1);
-      const double ax = sx - fx0;
-      const double ay = sy - fy0;
-      const Pixel* r0 = src.ptr<Pixel>(y0);
-      const Pixel* r1 = src.ptr<Pixel>(y1);
-      const double top = r0[x0] + ax * (r0[x1] - r0[x0]);
-      const double bottom = r1[x0] + ax * (r1[x1] - r1[x0]);
-      out[x] = static_cast<Pixel>(top + ay * (bottom - top) + 0.5);
+  const auto* in = src.ptr<Pixel>();
+  auto* out = dst.ptr<Pixel>();
+  const std::size_t n = taps_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Tap t = taps_[i];
+    if (t.offset < 0) {
+      out[i] = 0;
+      continue;
     }
+    const Pixel* p = in + t.offset;
+    const Wide top = Wide{p[0]} * (one - t.ax) + Wide{p[1]} * t.ax;
+    const Wide bottom = Wide{p[width_]} * (one - t.ax) + Wide{p[width_ + 1]} * t.ax;
+    out[i] = static_cast<Pixel>((top * (one - t.ay) + bottom * t.ay + one * one / 2) / (one * one));
   }
 }
 
 void ThermalRegistration::apply(const cv::Mat& src, cv::Mat& dst) const {
-  if (src.size() != dst.size() || src.type() != dst.type())
-    throw std::invalid_argument("thermal registration: the source and destination differ");
-  if (src.type() == CV_8UC1) return resample<std::uint8_t>(src, dst);
-  if (src.type() == CV_16UC1) return resample<std::uint16_t>(src, dst);
+  if (src.size() != cv::Size(width_, height_) || dst.size() != src.size() ||
+      src.type() != dst.type() || !src.isContinuous() || !dst.isContinuous())
+    throw std::invalid_argument("thermal registration: frames of another size, type or layout");
+  if (src.type() == CV_8UC1) return resample<std::uint8_t, std::uint32_t>(src, dst);
+  if (src.type() == CV_16UC1) return resample<std::uint16_t, std::uint64_t>(src, dst);
   throw std::invalid_argument("thermal registration: expected 8- or 16-bit grey");
 }
 

@@ -1,9 +1,12 @@
 // Resampling the thermal frame into the CCD's pixel grid with the calibrated IR → RGB map, into
-// a buffer the caller allocated: bilinear, with nothing allocated per frame (OpenCV's warpAffine
+// a buffer the caller allocated: bilinear, from a per-pixel table built at start-up, so a frame
+// costs four reads and a fixed-point blend per pixel and allocates nothing (OpenCV's warpAffine
 // allocates its tiles each call).
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "calibration/alignment_model.h"
 
@@ -11,17 +14,26 @@ namespace rgbt::calibration {
 
 class ThermalRegistration {
  public:
-  explicit ThermalRegistration(const AlignmentModel& model);
+  ThermalRegistration(const AlignmentModel& model, int width, int height);
 
-  // `src` and `dst`: the same size, CV_8UC1 or CV_16UC1, `dst` allocated; pixels the thermal
-  // camera did not see are 0.
+  // `src` and `dst`: width × height, continuous, CV_8UC1 or CV_16UC1, `dst` allocated; pixels the
+  // thermal camera did not see are 0.
   void apply(const cv::Mat& src, cv::Mat& dst) const;
 
  private:
-  template <typename Pixel>
+  // Where one CCD pixel samples the thermal frame: the top-left of its 2 × 2 neighbourhood and
+  // the weights of the right and lower neighbours, in 1/256.
+  struct Tap {
+    std::int32_t offset = -1;  // -1: outside the thermal frame
+    std::uint16_t ax = 0;
+    std::uint16_t ay = 0;
+  };
+  template <typename Pixel, typename Wide>
   void resample(const cv::Mat& src, cv::Mat& dst) const;
 
-  Eigen::Matrix<double, 2, 3> rgb_to_ir_;  // where each CCD pixel looks in the thermal frame
+  int width_;
+  int height_;
+  std::vector<Tap> taps_;
 };
 
 }  // namespace rgbt::calibration

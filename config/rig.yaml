@@ -69,3 +69,21 @@ servo:
   deadband_deg: 0.1
   min_confidence: 0.3
   hold_s: 0.5
+
+calibration:            # docs/calibration.md
+  file: /etc/rgbt-rig/calibration.yaml  # written by: rgbt-rig calibrate --config rig.yaml --out …
+  tolerance_px: 1       # the start-up check refuses a rig whose alignment moved further
+  max_age_days: 180     # …or whose calibration is older
+  model: auto           # translation below 3 positions, else similarity; or affine
+  frames: 10            # frames averaged per target position
+  sweep_deg: [-8, 0, 8] # turntable angles to measure the collimator target at
+  settle_s: 0.5         # after each move, before measuring
+  target:
+    shape: spot         # a heated pinhole; or cross (a reticle)
+    polarity: bright    # or dark (a cold target, a black reticle)
+    min_contrast_sigma: 8
+    full_scale: 0       # the sensor's clipping level; 0: the pixel type's maximum
+  drift_every: 150      # cycles between drift estimates while tracking; 0: never
+  drift_smoothing: 0.2
+  drift_search_px: 8
+  drift_decimation: 1   # 2 costs a quarter but reads up to ~0.5 px of scene-dependent bias

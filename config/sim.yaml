@@ -34,6 +34,21 @@ sim:
   pairs_folder: ""       # e.g. ../shared/data/roadscene: a scene from real aligned pairs
   start_angle_deg: 7
   hfov_deg: 40
-  misalign_x_px: 0
+  misalign_x_px: 0       # the thermal camera's offset; not 0: calibrate first
   misalign_y_px: 0
   dropout_probability: 0
+  collimator_bearing_deg: 0  # where `rgbt-rig calibrate` finds the simulated collimator
+  collimator_row: 0.45
+calibration:            # docs/calibration.md
+  file: ""              # none: the simulated cameras are aligned by construction
+  tolerance_px: 1
+  max_age_days: 180
+  model: auto           # translation below 3 positions, else similarity; or affine
+  frames: 10
+  sweep_deg: []         # e.g. [-8, 0, 8]: three target positions
+  settle_s: 0.5
+  target: {shape: spot, polarity: bright, min_contrast_sigma: 8}
+  drift_every: 150
+  drift_smoothing: 0.2
+  drift_search_px: 8
+  drift_decimation: 1

@@ -1,10 +1,11 @@
-// Cost of one drift estimate on a 640×480 CCD and Y16 thermal pair: at the rig loop's
-// decimation 2, and at full resolution.
+// Cost of one drift estimate on a 640×480 CCD and Y16 thermal pair, at full resolution (the rig
+// loop's default) and at half; and of registering one thermal frame onto the CCD.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "calibration/alignment_estimator.h"
+#include "calibration/thermal_registration.h"
 #include "rt/seeded_random.h"
 
 namespace rgbt::calibration {
@@ -57,12 +58,31 @@ void estimate_at(benchmark::State& state, int decimation) {
   state.counters["dy"] = shift.dy;
 }
 
-// What the rig loop runs every Nth cycle.
+// At half the size: a quarter of the work, with a scene-dependent bias (docs/calibration.md).
 void BM_AlignmentEstimate(benchmark::State& state) { estimate_at(state, 2); }
 BENCHMARK(BM_AlignmentEstimate)->Unit(benchmark::kMicrosecond);
 
+// What the rig loop runs every Nth cycle by default.
 void BM_AlignmentEstimateFullResolution(benchmark::State& state) { estimate_at(state, 1); }
 BENCHMARK(BM_AlignmentEstimateFullResolution)->Unit(benchmark::kMicrosecond);
+
+// The capture thread's warp of one thermal frame, 8-bit and its raw 16-bit, by a similarity.
+void BM_ThermalRegistration(benchmark::State& state) {
+  const Pair pair = make_pair();
+  cv::Mat grey;
+  pair.infrared.convertTo(grey, CV_8UC1, 1.0 / 32.0);
+  AlignmentModel model;
+  model.matrix << 1.004, -0.006, -2.4, 0.006, 1.004, 1.1;
+  const ThermalRegistration registration(model, width, height);
+  cv::Mat registered(grey.size(), CV_8UC1);
+  cv::Mat registered16(grey.size(), CV_16UC1);
+  for (auto _ : state) {
+    registration.apply(grey, registered);
+    registration.apply(pair.infrared, registered16);
+    benchmark::DoNotOptimize(registered16.data);
+  }
+}
+BENCHMARK(BM_ThermalRegistration)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace rgbt::calibration

@@ -276,20 +276,21 @@ TEST(ThermalRegistration, MovesPixelsByAWholeShiftAndInterpolatesAFraction) {
   shift.matrix(0, 2) = -3.0;
   shift.matrix(1, 2) = 2.0;
   cv::Mat registered(thermal.size(), CV_16UC1);
-  ThermalRegistration(shift).apply(thermal, registered);
+  ThermalRegistration(shift, 60, 40).apply(thermal, registered);
   EXPECT_EQ(registered.at<std::uint16_t>(10, 20), thermal.at<std::uint16_t>(8, 23));
   EXPECT_EQ(registered.at<std::uint16_t>(0, 20), 0);   // above what the thermal camera saw
   EXPECT_EQ(registered.at<std::uint16_t>(10, 58), 0);  // right of it
   shift.matrix(0, 2) = -2.5;
-  ThermalRegistration(shift).apply(thermal, registered);
+  ThermalRegistration(shift, 60, 40).apply(thermal, registered);
   EXPECT_EQ(registered.at<std::uint16_t>(10, 20), thermal.at<std::uint16_t>(8, 22) + 5);
 
   cv::Mat grey(40, 60, CV_8UC1, cv::Scalar(7));
   cv::Mat same(grey.size(), CV_8UC1);
-  ThermalRegistration(AlignmentModel{}).apply(grey, same);
+  ThermalRegistration(AlignmentModel{}, 60, 40).apply(grey, same);
   EXPECT_EQ(cv::norm(grey, same, cv::NORM_INF), 0.0);
   cv::Mat wrong(grey.size(), CV_16UC1);
-  EXPECT_THROW(ThermalRegistration(AlignmentModel{}).apply(grey, wrong), std::invalid_argument);
+  EXPECT_THROW(ThermalRegistration(AlignmentModel{}, 60, 40).apply(grey, wrong),
+               std::invalid_argument);
 }
 
 Calibration stored_calibration() {

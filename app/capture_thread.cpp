@@ -69,7 +69,14 @@ void CaptureThread::pump(std::int64_t deadline_ns) {
   drivers::CameraFrame frame;
   while (true) {
     const drivers::NextStatus status = camera_.next(deadline_ns, frame);
-    camera_dropped_.store(camera_.counters().dropped, std::memory_order_release);
+    // What the camera lost before the first frame read here (while the table homed) is not a
+    // drop of the loop's.
+    if (status == drivers::NextStatus::frame && !reading_) {
+      reading_ = true;
+      dropped_before_reading_ = camera_.counters().dropped;
+    }
+    camera_dropped_.store(camera_.counters().dropped - dropped_before_reading_,
+                          std::memory_order_release);
     if (status == drivers::NextStatus::lost) {
       ended_.store(true, std::memory_order_release);
       return;

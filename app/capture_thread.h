@@ -83,7 +83,9 @@ class CaptureThread {
   std::atomic<bool> ended_{false};
   std::atomic<std::int64_t> last_frame_ns_{0};
   std::atomic<std::uint64_t> dropped_no_slot_{0};
-  std::atomic<std::uint64_t> camera_dropped_{0};  // the camera's count, readable by any thread
+  std::atomic<std::uint64_t> camera_dropped_{0};
+  bool reading_ = false;
+  std::uint64_t dropped_before_reading_ = 0;  // the camera's count, readable by any thread
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

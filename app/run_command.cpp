@@ -2,6 +2,7 @@
 // default) or the hardware a configuration names, in real time or (simulated) on a virtual
 // clock, with a status line each second, a summary on exit and --stats JSON; `capture` also
 // records the session.
+#include <functional>
 #include <iostream>
 #include <memory>
 
@@ -46,7 +47,7 @@ RigConfig configuration(const RunOptions& o) {
 // The loop, the recorder and the report around the rig's two cameras and turntable.
 void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loop_clock,
               drivers::Camera& ccd, drivers::Camera& ir, drivers::Turntable& table, double focal_px,
-              bool recording, const ShowCollimator& show) {
+              bool recording, const ShowCollimator& show, const std::function<void()>& home) {
   CaptureThread visible(ccd, CaptureBand::visible, config.thermal_mapping);
   CaptureThread thermal(ir, CaptureBand::thermal, config.thermal_mapping);
   const std::unique_ptr<Tracker> tracker = make_tracker(config.tracker);
@@ -61,6 +62,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   const AlignmentInForce alignment =
       check_alignment_at_start(config, ccd, ir, loop_clock, check, show);
   if (!alignment.model.matrix.isIdentity()) thermal.register_onto_ccd(alignment.model);
+  home();  // only once the alignment passed: a refused rig does not move
   RigLoop loop(loop_clock, visible, thermal, *tracker, table, servo, config.loop);
   calibration::DriftMonitorConfig drift;
   drift.estimator.width = ccd.granted().width;
@@ -118,17 +120,17 @@ void run(const RunOptions& options, bool recording) {
     rt::Clock& clock =
         options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
     SimulatedRig sim(clock, config);
-    sim.home();
-    return run_loop(options, config, sim.rig(), sim.ccd(), sim.thermal(), sim.table(),
-                    sim.ccd().focal_px(), recording,
-                    [&sim](bool shown) { sim.rig().show_collimator(shown); });
+    return run_loop(
+        options, config, sim.rig(), sim.ccd(), sim.thermal(), sim.table(), sim.ccd().focal_px(),
+        recording, [&sim](bool shown) { sim.rig().show_collimator(shown); },
+        [&sim] { sim.home(); });
   }
   if (options.virtual_clock)
     throw std::invalid_argument("--virtual-clock runs the simulated rig or a replay, not hardware");
   HardwareRig rig(config);
-  rig.home();
   run_loop(options, config, rt::monotonic_clock(), rig.ccd(), rig.thermal(), rig.table(),
-           drivers::focal_length_px(rig.ccd().granted().width, config.hfov_deg), recording, {});
+           drivers::focal_length_px(rig.ccd().granted().width, config.hfov_deg), recording, {},
+           [&rig] { rig.home(); });
 }
 
 void check_config(const std::string& file) {

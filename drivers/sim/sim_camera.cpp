@@ -226,7 +226,20 @@ TruthBox SimCamera::truth_at(double t_s) const {
   return {x0 + 1.0, top + 1.0, x1 - x0, bottom - top, true};
 }
 
+// A driver keeps only its queue: a reader that fell behind (while the table homed, say) finds the
+// newest few frames, the older ones overwritten and counted as dropped, not a backlog to render.
+void SimCamera::skip_overwritten_frames() {
+  const double since_s = static_cast<double>(rig_.now_ns() - start_ns_) / 1e9 - c_.phase_s;
+  if (since_s < 0.0) return;
+  const auto newest = static_cast<std::uint64_t>(since_s * granted_.fps);
+  if (newest < sequence_ + slots) return;
+  const std::uint64_t overwritten = newest - (slots - 1) - sequence_;
+  sequence_ += overwritten;
+  counters_.dropped += overwritten;
+}
+
 NextStatus SimCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
+  skip_overwritten_frames();
   while (true) {
     if (!streaming_) return NextStatus::lost;
     const std::int64_t due =

@@ -72,6 +72,7 @@ class SimCamera final : public Camera {
   void draw_background();
   void draw_targets(double t_s);
   void draw_collimator();
+  void skip_overwritten_frames();
   void blur(double rate_deg_s);
   void render(std::int64_t exposure_ns, std::uint8_t* out);
   TruthBox truth_at(double t_s) const;

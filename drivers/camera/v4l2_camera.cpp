@@ -59,8 +59,11 @@ void V4l2Camera::open_and_negotiate() {
   const std::uint32_t caps = (capability.capabilities & V4L2_CAP_DEVICE_CAPS)
                                  ? capability.device_caps
                                  : capability.capabilities;
-  identity_ = std::string(reinterpret_cast<const char*>(capability.card)) + " @ " +
-              reinterpret_cast<const char*>(capability.bus_info);
+  const std::string card(reinterpret_cast<const char*>(capability.card));
+  const std::string bus(reinterpret_cast<const char*>(capability.bus_info));
+  identity_ =
+      (card.empty() ? std::string(reinterpret_cast<const char*>(capability.driver)) : card) +
+      " @ " + (bus.empty() ? device : bus);
   if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING)) {
     errno = ENOTSUP;
     fail("no video capture with streaming I/O");

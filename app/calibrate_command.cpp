@@ -35,6 +35,10 @@ struct CalibrateOptions {
   double group_px = 2.0;
 };
 
+std::string size_text(const cv::Mat& image) {
+  return std::to_string(image.cols) + "x" + std::to_string(image.rows);
+}
+
 cv::Mat read_image(const fs::path& file) {
   cv::Mat image = cv::imread(file.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   if (image.empty()) throw std::runtime_error(file.string() + ": cannot decode the image");
@@ -79,9 +83,8 @@ calibration::Calibration calibrate_offline(const CalibrateOptions& o,
     const cv::Mat v = read_image(visible[i]);
     const cv::Mat ir = read_image(infrared[i]);
     if (v.size() != ir.size())
-      throw std::runtime_error(visible[i].string() + " is " + std::to_string(v.cols) + "x" +
-                               std::to_string(v.rows) + " but " + infrared[i].string() + " is " +
-                               std::to_string(ir.cols) + "x" + std::to_string(ir.rows) +
+      throw std::runtime_error(visible[i].string() + " is " + size_text(v) + " but " +
+                               infrared[i].string() + " is " + size_text(ir) +
                                ": the bands must share one frame size");
     if (i > 0 && v.size() != size)
       throw std::runtime_error(visible[i].string() + ": another size than the images before it");
@@ -159,10 +162,8 @@ void align(const AlignOptions& o) {
   const cv::Mat visible = read_image(o.visible);
   const cv::Mat infrared = read_image(o.infrared);
   if (visible.size() != infrared.size())
-    throw std::runtime_error(o.visible + " is " + std::to_string(visible.cols) + "x" +
-                             std::to_string(visible.rows) + " but " + o.infrared + " is " +
-                             std::to_string(infrared.cols) + "x" + std::to_string(infrared.rows) +
-                             ": align compares pairs of one size");
+    throw std::runtime_error(o.visible + " is " + size_text(visible) + " but " + o.infrared +
+                             " is " + size_text(infrared) + ": align compares pairs of one size");
   cv::Mat thermal = infrared;
   if (infrared.channels() == 3) cv::extractChannel(infrared, thermal, 0);
   calibration::AlignmentEstimatorConfig config;

@@ -120,14 +120,18 @@ void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibratio
 
 }  // namespace
 
+std::string matrix_text(const calibration::AlignmentModel& model) {
+  const auto& m = model.matrix;
+  return "[[" + number(m(0, 0)) + ", " + number(m(0, 1)) + ", " + number(m(0, 2)) + "], [" +
+         number(m(1, 0)) + ", " + number(m(1, 1)) + ", " + number(m(1, 2)) + "]]";
+}
+
 void save_calibration(const std::filesystem::path& file, const calibration::Calibration& c) {
   std::ostringstream y;
-  const auto& m = c.model.matrix;
   y << "# rgbt-rig alignment calibration: maps thermal (infrared) pixels onto CCD (visible) "
        "pixels,\n# visible = matrix · [x_ir, y_ir, 1]. Made by `rgbt-rig calibrate`.\n";
   y << "model: " << calibration::to_string(c.model.kind) << "\n";
-  y << "matrix: [[" << number(m(0, 0)) << ", " << number(m(0, 1)) << ", " << number(m(0, 2))
-    << "], [" << number(m(1, 0)) << ", " << number(m(1, 1)) << ", " << number(m(1, 2)) << "]]\n";
+  y << "matrix: " << matrix_text(c.model) << "\n";
   y << "dx: " << number(c.model.dx()) << "\ndy: " << number(c.model.dy()) << "\n";
   y << "rms_px: " << number(c.rms_px) << "\n";
   y << "size: [" << c.width << ", " << c.height << "]\n";

@@ -16,6 +16,9 @@ void save_calibration(const std::filesystem::path& file, const calibration::Cali
 // unknown key, or a matrix that does not fit its model.
 calibration::Calibration load_calibration(const std::filesystem::path& file);
 
+// The map's matrix as YAML: [[a, b, tx], [c, d, ty]].
+std::string matrix_text(const calibration::AlignmentModel& model);
+
 // {"model":…,"dx":…,"dy":…,"matrix":[[…],[…]],"rms_px":…,"points":[…]}
 std::string calibration_json(const calibration::Calibration& c);
 

@@ -10,6 +10,7 @@
 #include "app/calibration_file.h"
 #include "calibration/collimator_target.h"
 #include "drivers/camera/frame_conversion.h"
+#include "tracker/eval/json.h"
 
 namespace rgbt::app {
 namespace {
@@ -55,12 +56,6 @@ calibration::AveragedTarget averaged(const std::vector<calibration::TargetDetect
   return calibration::average_detections(seen);
 }
 
-std::string offset_text(const calibration::AlignmentModel& m) {
-  char text[64];
-  std::snprintf(text, sizeof text, "dx %+.3f px, dy %+.3f px", m.dx(), m.dy());
-  return text;
-}
-
 std::int64_t unix_now_s() {
   return std::chrono::duration_cast<std::chrono::seconds>(
              std::chrono::system_clock::now().time_since_epoch())
@@ -77,12 +72,6 @@ bool target_in_view(drivers::Camera& ccd, drivers::Camera& thermal, rt::Clock& c
          calibration::detect_target(grab(thermal, clock, now), clear).found;
 }
 
-std::string yaml_quoted(const std::string& text) {
-  std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\\\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 std::string session_block(const RigConfig& config, const calibration::AlignmentModel& model,
                           const std::vector<std::string>& problems, bool measured, bool forced) {
   const auto& m = model.matrix;
@@ -90,13 +79,14 @@ std::string session_block(const RigConfig& config, const calibration::AlignmentM
   std::snprintf(matrix, sizeof matrix, "[[%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g]]", m(0, 0), m(0, 1),
                 m(0, 2), m(1, 0), m(1, 1), m(1, 2));
   std::string y = "calibration:\n";
-  y += "  file: " + yaml_quoted(config.calibration.file) + "\n";
+  y += "  file: " + eval::json_string(config.calibration.file) + "\n";
   y += "  model: " + std::string(calibration::to_string(model.kind)) + "\n";
-  y += "  matrix: " + std::string(matrix) + "\n";
+  y += "  matrix: " + matrix_text(model) + "\n";
   y += "  measured_at_start: " + std::string(measured ? "true" : "false") + "\n";
   y += "  forced: " + std::string(forced ? "true" : "false") + "\n";
   y += "  problems: [";
-  for (std::size_t i = 0; i < problems.size(); ++i) y += (i ? ", " : "") + yaml_quoted(problems[i]);
+  for (std::size_t i = 0; i < problems.size(); ++i)
+    y += (i ? ", " : "") + eval::json_string(problems[i]);
   return y + "]\n";
 }
 
@@ -215,7 +205,10 @@ AlignmentInForce check_alignment_at_start(const RigConfig& config, drivers::Came
   if (!problems.empty()) {
     std::string text = "the alignment check failed:";
     for (const std::string& p : problems) text += "\n  - " + p;
-    if (have) text += "\n  stored calibration: " + offset_text(stored.model);
+    if (have)
+      text += "\n  stored calibration: offset " +
+              calibration::offset_text({stored.model.dx(), stored.model.dy()}) +
+              ", made by rgbt-rig " + stored.software_version;
     text += "\nrecalibrate with the collimator in view: rgbt-rig calibrate" +
             (check.config_file.empty() ? std::string() : " --config " + check.config_file) +
             " --out CALIB.yaml, and set calibration.file (or pass --force to track anyway)";

@@ -4,15 +4,11 @@
 #include <cstdio>
 
 namespace rgbt::calibration {
-namespace {
-
 std::string offset_text(const Eigen::Vector2d& offset) {
   char text[64];
   std::snprintf(text, sizeof text, "(%+.2f, %+.2f) px", offset.x(), offset.y());
   return text;
 }
-
-}  // namespace
 
 CheckOutcome check_calibration(const Calibration& stored, const std::string& visible_camera,
                                const std::string& infrared_camera, int width, int height,

@@ -42,6 +42,9 @@ struct CheckOutcome {
   bool passed() const { return problems.empty(); }
 };
 
+// "(+1.40, -0.60) px": how the checks' messages give an offset.
+std::string offset_text(const Eigen::Vector2d& offset);
+
 // Made for these cameras at this frame size and not older than the policy allows.
 CheckOutcome check_calibration(const Calibration& stored, const std::string& visible_camera,
                                const std::string& infrared_camera, int width, int height,

@@ -25,6 +25,7 @@ add_subdirectory(drivers)
 add_subdirectory(calibration)
 add_subdirectory(tracker)
 add_subdirectory(app)
+include(cmake/packaging.cmake)
 
 if(RGBT_BUILD_TESTS)
   enable_testing()

@@ -59,6 +59,11 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                    $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
   set_tests_properties(cli.${cli_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+# Builds a Release tree of its own for the package: minutes, not seconds.
+add_test(NAME cli.package-deb
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh package-deb
+                 $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
+set_tests_properties(cli.package-deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
 
 # One formatter configuration for the tree: a file that drifts from it fails the build's tests.
 find_program(CLANG_FORMAT clang-format)

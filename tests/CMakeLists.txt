@@ -3,19 +3,34 @@ set(RGBT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real dat
 
 include(GoogleTest)
 
-# A test or benchmark program that reads the shared data; `main_library` brings its main().
-function(rgbt_test_program name main_library)
+# A test or benchmark program that reads the shared data, linked with `libraries`;
+# `main_library` brings its main().
+function(rgbt_test_program name main_library libraries)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE rgbt_app ${main_library})
+  target_link_libraries(${name} PRIVATE ${libraries} ${main_library})
   target_compile_definitions(${name} PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
   rgbt_target_defaults(${name})
 endfunction()
 
-rgbt_test_program(rgbt_unit_tests GTest::gtest_main
-  unit/alignment_estimator_test.cpp
+# The libraries without devices (rt, calibration): built for every target, the boards included.
+# Reading real images needs OpenCV's codecs, which a board's core build may lack.
+set(core_test_sources unit/alignment_estimator_test.cpp unit/calibration_test.cpp unit/rt_test.cpp
+                      unit/test_data.cpp)
+set(core_test_libraries rgbt_rt rgbt_calibration opencv_imgproc)
+if(TARGET opencv_imgcodecs)
+  list(APPEND core_test_sources unit/alignment_roadscene_test.cpp)
+  list(APPEND core_test_libraries opencv_imgcodecs)
+endif()
+rgbt_test_program(rgbt_core_tests GTest::gtest_main "${core_test_libraries}" ${core_test_sources})
+gtest_discover_tests(rgbt_core_tests DISCOVERY_TIMEOUT 120)
+
+if(NOT RGBT_BUILD_RIG)
+  return()
+endif()
+
+rgbt_test_program(rgbt_unit_tests GTest::gtest_main rgbt_app
   unit/box_file_test.cpp
-  unit/calibration_test.cpp
   unit/closed_loop_test.cpp
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp
@@ -26,7 +41,6 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main
   unit/reference_scores_test.cpp
   unit/reset_metrics_test.cpp
   unit/rig_loop_test.cpp
-  unit/rt_test.cpp
   unit/servo_test.cpp
   unit/sgt_test.cpp
   unit/sim_camera_test.cpp
@@ -40,11 +54,12 @@ gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 # Its own process: it replaces the global allocator to count every allocation. Sanitizers
 # bring allocators of their own, so the asan preset leaves it out (RGBT_COUNT_ALLOCATIONS=OFF).
 if(RGBT_COUNT_ALLOCATIONS)
-  rgbt_test_program(rgbt_allocation_test GTest::gtest_main unit/allocation_test.cpp unit/test_data.cpp)
+  rgbt_test_program(rgbt_allocation_test GTest::gtest_main rgbt_app unit/allocation_test.cpp
+                    unit/test_data.cpp)
   gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
 endif()
 
-rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main
+rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main rgbt_app
   bench/calibration_bench.cpp bench/camera_bench.cpp bench/eval_bench.cpp bench/tracker_bench.cpp)
 
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Cross-builds the board core (rt, calibration and their tests; RGBT_BUILD_RIG=OFF) for a board
+# and runs the tests under qemu-user. Installs Debian's cross compiler, qemu-user-static and the
+# board's -dev packages through multiarch when missing.
+# Usage: scripts/cross-test.sh [aarch64|armhf]   (exit 77: the packages could not be installed)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+board=${1:-aarch64}
+case "$board" in
+  aarch64) arch=arm64 triplet=aarch64-linux-gnu ;;
+  armhf) arch=armhf triplet=arm-linux-gnueabihf ;;
+  *) echo "cross-test: unknown board $board (aarch64 or armhf)" >&2; exit 2 ;;
+esac
+packages=(g++-$triplet qemu-user-static libopencv-core-dev:$arch libopencv-imgproc-dev:$arch
+          libgtest-dev:$arch)
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+    missing+=("$package")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  echo "cross-test: installing ${missing[*]}" >&2
+  if ! { "${sudo_cmd[@]}" dpkg --add-architecture "$arch" &&
+         "${sudo_cmd[@]}" apt-get update -qq &&
+         DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq \
+           --no-install-recommends "${missing[@]}" >/dev/null; }; then
+    echo "SKIPPED: cross-test: the $arch packages could not be installed (no Debian archive?)"
+    exit 77
+  fi
+fi
+build=build/cross-$board
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRGBT_BUILD_RIG=OFF \
+  -DCMAKE_TOOLCHAIN_FILE="toolchains/$triplet.cmake" >/dev/null
+cmake --build "$build"
+ctest --test-dir "$build" --output-on-failure

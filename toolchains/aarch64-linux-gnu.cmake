@@ -1,0 +1,5 @@
+# Cross-building for the rig's 64-bit ARM boards (README: Building for the boards).
+set(CMAKE_SYSTEM_PROCESSOR aarch64)
+set(rgbt_triplet aarch64-linux-gnu)
+set(rgbt_qemu aarch64)
+include(${CMAKE_CURRENT_LIST_DIR}/debian-cross.cmake)

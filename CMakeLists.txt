@@ -10,7 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(RGBT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(RGBT_BUILD_TESTS "Build the unit tests and benchmarks" ON)
 option(RGBT_COUNT_ALLOCATIONS "Build the test that replaces the allocator to count allocations" ON)
-# OFF builds what has no device or application dependencies (rt, calibration) and their tests:
+# OFF builds what has no device or application dependencies (rt, calibration, SGT) and their tests:
 # what CI cross-builds for the boards and runs under qemu-user.
 option(RGBT_BUILD_RIG "Build the drivers, the tracker and rgbt-rig (V4L2, libgpiod, yaml-cpp, CLI11)" ON)
 
@@ -30,6 +30,9 @@ endif()
 
 add_subdirectory(rt)
 add_subdirectory(calibration)
+if(NOT RGBT_BUILD_RIG)
+  add_subdirectory(tracker/sgt)
+endif()
 if(RGBT_BUILD_RIG)
   add_subdirectory(drivers)
   add_subdirectory(tracker)

@@ -1,16 +1,13 @@
-# The tracker library (interface, OpenCV baselines) and the evaluation toolkit that scores trackers.
+# The trackers (SGT, the OpenCV baselines, the registry by name) and the evaluation toolkit that
+# scores trackers.
+add_subdirectory(sgt)
+
 add_library(rgbt_tracker
   baselines/opencv_trackers.cpp
   registry.cpp
-  sgt/graph_model.cpp
-  sgt/region_features.cpp
-  sgt/sgt_tracker.cpp
-  sgt/structured_svm.cpp
 )
 target_include_directories(rgbt_tracker PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_tracker PUBLIC opencv_core Eigen3::Eigen PRIVATE opencv_imgproc opencv_tracking)
-# Eigen's allocation guard: with it a test can forbid Eigen to allocate (asserts in Debug builds).
-target_compile_definitions(rgbt_tracker PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_link_libraries(rgbt_tracker PUBLIC rgbt_sgt opencv_core PRIVATE opencv_imgproc opencv_tracking)
 rgbt_target_defaults(rgbt_tracker)
 
 add_library(rgbt_eval

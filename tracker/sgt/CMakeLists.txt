@@ -1,0 +1,12 @@
+# SGT, the rig's tracker: OpenCV's core and Eigen only, so it builds for the boards' core too.
+add_library(rgbt_sgt
+  graph_model.cpp
+  region_features.cpp
+  sgt_tracker.cpp
+  structured_svm.cpp
+)
+target_include_directories(rgbt_sgt PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rgbt_sgt PUBLIC opencv_core Eigen3::Eigen)
+# Eigen's allocation guard: with it a test can forbid Eigen to allocate (asserts in Debug builds).
+target_compile_definitions(rgbt_sgt PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+rgbt_target_defaults(rgbt_sgt)

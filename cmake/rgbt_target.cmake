@@ -8,6 +8,12 @@ function(rgbt_target_defaults target)
                                            # …and, inlining Eigen's GEMM kernels for matrices
                                            # of fixed capacity, a loop it thinks may overflow.
                                            -Wno-aggressive-loop-optimizations)
+  if(CMAKE_SYSTEM_PROCESSOR STREQUAL "arm")
+    # 32-bit ARM: GCC notes that passing std::span changed ABI in GCC 7.1 (everything here is built
+    # by one compiler), and at -O3 takes the unused tail of Eigen's fixed-capacity matrices for
+    # uninitialized data (a false positive). The native builds keep both checks.
+    target_compile_options(${target} PRIVATE -Wno-psabi -Wno-maybe-uninitialized)
+  endif()
   if(RGBT_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -68,13 +68,8 @@ calibration::Calibration calibrate_offline(const CalibrateOptions& o,
   std::vector<calibration::TargetDetection> run_ir;
   const auto close_run = [&] {
     if (run_v.empty()) return;
-    const calibration::AveragedTarget v = calibration::average_detections(run_v);
-    const calibration::AveragedTarget ir = calibration::average_detections(run_ir);
-    calibration::CalibrationPoint p;
-    p.pair = {{ir.x, ir.y}, {v.x, v.y}};
-    p.frames = std::min(v.frames_used, ir.frames_used);
-    p.spread_px = std::max(v.spread_px, ir.spread_px);
-    points.push_back(p);
+    points.push_back(point_from(calibration::average_detections(run_v),
+                                calibration::average_detections(run_ir)));
     run_v.clear();
     run_ir.clear();
   };

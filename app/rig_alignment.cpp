@@ -92,6 +92,15 @@ std::string session_block(const RigConfig& config, const calibration::AlignmentM
 
 }  // namespace
 
+calibration::CalibrationPoint point_from(const calibration::AveragedTarget& visible,
+                                         const calibration::AveragedTarget& infrared) {
+  calibration::CalibrationPoint point;
+  point.pair = {{infrared.x, infrared.y}, {visible.x, visible.y}};
+  point.frames = std::min(visible.frames_used, infrared.frames_used);
+  point.spread_px = std::max(visible.spread_px, infrared.spread_px);
+  return point;
+}
+
 calibration::CalibrationPoint measure_target(drivers::Camera& ccd, drivers::Camera& thermal,
                                              rt::Clock& clock,
                                              const CalibrationSettings& settings) {
@@ -111,13 +120,7 @@ calibration::CalibrationPoint measure_target(drivers::Camera& ccd, drivers::Came
     if (!ir.found && infrared_reason.empty()) infrared_reason = ir.reason;
   }
   const calibration::AveragedTarget v = averaged(visible, visible_reason, settings.frames, ccd);
-  const calibration::AveragedTarget ir =
-      averaged(infrared, infrared_reason, settings.frames, thermal);
-  calibration::CalibrationPoint point;
-  point.pair = {{ir.x, ir.y}, {v.x, v.y}};
-  point.frames = std::min(v.frames_used, ir.frames_used);
-  point.spread_px = std::max(v.spread_px, ir.spread_px);
-  return point;
+  return point_from(v, averaged(infrared, infrared_reason, settings.frames, thermal));
 }
 
 calibration::Calibration fit_calibration(std::vector<calibration::CalibrationPoint> points,

@@ -10,6 +10,7 @@
 
 #include "app/rig_config.h"
 #include "calibration/alignment_check.h"
+#include "calibration/collimator_target.h"
 #include "drivers/camera/camera.h"
 #include "drivers/turntable/turntable.h"
 #include "rt/clock.h"
@@ -19,6 +20,11 @@ namespace rgbt::app {
 // The collimator in front of the cameras, or taken away; only the simulated rig can do this
 // itself (on hardware an operator does).
 using ShowCollimator = std::function<void(bool shown)>;
+
+// One target position from its averaged detections in both bands: as few frames as the band
+// with fewer, as much spread as the band with more.
+calibration::CalibrationPoint point_from(const calibration::AveragedTarget& visible,
+                                         const calibration::AveragedTarget& infrared);
 
 // The target averaged over `settings.frames` frames of both (started) cameras. Throws
 // std::runtime_error naming the camera and the detector's reason when most frames show none.

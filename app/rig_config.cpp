@@ -102,12 +102,7 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
 void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
   std::vector<Field> gpio = {
       {"consumer", r.value(c.gpio.consumer)},
-      {"backend", [&r, &c](const YAML::Node& n) {
-         const std::string backend = n.as<std::string>();
-         if (backend != "libgpiod" && backend != "fake")
-           r.fail(n, "gpio.backend: \"" + backend + "\" is not libgpiod or fake");
-         c.gpio_fake = backend == "fake";
-       }}};
+      {"backend", choice<bool>(r, c.gpio_fake, {{"libgpiod", false}, {"fake", true}})}};
   for (const drivers::GpioLine line : drivers::all_gpio_lines) {
     std::string name(drivers::to_string(line));
     for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
@@ -119,13 +114,7 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
   drivers::ServoConfig& s = c.servo;
   drivers::ThermalMapping& m = c.thermal_mapping;
   r.section(root, "",
-            {{"rig",
-              [&r, &c](const YAML::Node& n) {
-                const std::string rig = n.as<std::string>();
-                if (rig != "sim" && rig != "hardware")
-                  r.fail(n, "rig: \"" + rig + "\" is not sim or hardware");
-                c.simulated = rig == "sim";
-              }},
+            {{"rig", choice<bool>(r, c.simulated, {{"sim", true}, {"hardware", false}})},
              {"tracker", r.value(c.tracker)},
              {"start_box",
               [&r, &c](const YAML::Node& n) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "app/commands.h"
 #include "app/hardware_rig.h"
@@ -72,8 +73,8 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drift.every = config.calibration.drift_every;
   drift.smoothing = config.calibration.drift_smoothing;
   drift.tolerance_px = config.calibration.policy.tolerance_px;
-  calibration::DriftMonitor monitor(drift);
-  if (drift.every > 0) loop.watch_alignment(&monitor);
+  std::optional<calibration::DriftMonitor> monitor;  // its buffers only when it is used
+  if (drift.every > 0) loop.watch_alignment(&monitor.emplace(drift));
   if (!config.simulated) {
     const int w = ccd.granted().width;
     const int h = ccd.granted().height;

@@ -13,19 +13,11 @@ case "$board" in
 esac
 packages=(g++-$triplet qemu-user-static libopencv-core-dev:$arch libopencv-imgproc-dev:$arch
           libgtest-dev:$arch)
-missing=()
-for package in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
-    missing+=("$package")
-done
+source scripts/packages.sh
+mapfile -t missing < <(missing_packages "${packages[@]}")
 if [ ${#missing[@]} -gt 0 ]; then
-  sudo_cmd=()
-  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
   echo "cross-test: installing ${missing[*]}" >&2
-  if ! { "${sudo_cmd[@]}" dpkg --add-architecture "$arch" &&
-         "${sudo_cmd[@]}" apt-get update -qq &&
-         DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq \
-           --no-install-recommends "${missing[@]}" >/dev/null; }; then
+  if ! { as_root dpkg --add-architecture "$arch" && install_packages "${missing[@]}"; }; then
     echo "SKIPPED: cross-test: the $arch packages could not be installed (no Debian archive?)"
     exit 77
   fi

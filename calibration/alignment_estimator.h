@@ -36,8 +36,6 @@ class AlignmentEstimator {
   // size, else std::invalid_argument.
   AlignmentShift estimate(const cv::Mat& visible, const cv::Mat& infrared);
 
-  const AlignmentEstimatorConfig& config() const { return c_; }
-
  private:
   // How a refinement step came out: the shift's change, in level pixels, and the correlation
   // coefficient where it started.

@@ -18,7 +18,6 @@ void DriftMonitor::observe(const cv::Mat& visible, const cv::Mat& infrared) {
   const double a = state_.known ? c_.smoothing : 1.0;
   state_.dx += a * (shift.dx - state_.dx);
   state_.dy += a * (shift.dy - state_.dy);
-  state_.confidence = shift.confidence;
   state_.known = true;
   state_.exceeded = std::hypot(state_.dx, state_.dy) > c_.tolerance_px;
 }

@@ -19,9 +19,8 @@ struct DriftMonitorConfig {
 struct DriftState {
   double dx = 0.0;  // the smoothed residual shift, IR → RGB, in frame pixels
   double dy = 0.0;
-  double confidence = 0.0;  // of the last valid estimate
-  bool known = false;       // at least one valid estimate so far
-  bool exceeded = false;    // |(dx, dy)| > tolerance
+  bool known = false;     // at least one valid estimate so far
+  bool exceeded = false;  // |(dx, dy)| > tolerance
   std::uint64_t estimates = 0;
   std::uint64_t refused = 0;  // estimates not confident enough to count
 };

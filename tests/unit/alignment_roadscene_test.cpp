@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "rt/seeded_random.h"
@@ -23,6 +24,26 @@ double percentile(std::vector<double> values, double p) {
   return values[rank];
 }
 
+// The peer the issue names: phase correlation of the two bands' gradient magnitudes, Hann
+// windowed, as OpenCV gives it. The shift that carries the infrared map onto the visible one.
+cv::Mat gradient_magnitude(const cv::Mat& image) {
+  cv::Mat grey = image;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  cv::Mat gx;
+  cv::Mat gy;
+  cv::Sobel(grey, gx, CV_64F, 1, 0);
+  cv::Sobel(grey, gy, CV_64F, 0, 1);
+  cv::Mat magnitude;
+  cv::magnitude(gx, gy, magnitude);
+  return magnitude;
+}
+
+cv::Point2d phase_correlation_shift(const cv::Mat& visible, const cv::Mat& infrared) {
+  cv::Mat window;
+  cv::createHanningWindow(window, visible.size(), CV_64F);
+  return cv::phaseCorrelate(gradient_magnitude(infrared), gradient_magnitude(visible), window);
+}
+
 // The pairs' own registration leaves sub-pixel residuals, so what is checked is the change: a
 // thermal frame moved by +s must move the estimate by −s. Moved with cubic interpolation, the
 // edge pixels repeated (the estimator leaves the search range out at each side).
@@ -34,6 +55,7 @@ TEST(AlignmentEstimatorRoadscene, KnownShiftsOfRealPairs) {
   std::sort(names.begin(), names.end());
   ASSERT_FALSE(names.empty());
   std::vector<double> errors;
+  std::vector<double> peer_errors;
   int invalid = 0;
   double lowest_confidence = 1.0;
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -43,6 +65,7 @@ TEST(AlignmentEstimatorRoadscene, KnownShiftsOfRealPairs) {
     ASSERT_EQ(visible.size(), infrared.size()) << names[i];
     AlignmentEstimator estimator(config_for(visible.cols, visible.rows));
     const AlignmentShift base = estimator.estimate(visible, infrared);
+    const cv::Point2d peer_base = phase_correlation_shift(visible, infrared);
     std::vector<std::array<double, 2>> moves = {{8, 8}, {-8, 8}, {8, -8}, {-8, -8}};
     rt::SeededRandom random(1000 + i);
     for (int k = 0; k < 8; ++k)
@@ -54,24 +77,32 @@ TEST(AlignmentEstimatorRoadscene, KnownShiftsOfRealPairs) {
       lowest_confidence = std::min(lowest_confidence, shift.confidence);
       const double error = std::hypot(shift.dx - base.dx + sx, shift.dy - base.dy + sy);
       errors.push_back(error);
+      const cv::Point2d peer = phase_correlation_shift(visible, moved);
+      peer_errors.push_back(std::hypot(peer.x - peer_base.x + sx, peer.y - peer_base.y + sy));
       if (error > 0.5)
         std::printf("%s moved (%.2f, %.2f): off by %.2f px (%s)\n", names[i].c_str(), sx, sy, error,
                     shift.reason);
     }
   }
-  const auto within = [&](double limit) {
+  const auto within = [](const std::vector<double>& e, double limit) {
     return static_cast<double>(
-               std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= limit; })) /
-           static_cast<double>(errors.size());
+               std::count_if(e.begin(), e.end(), [&](double x) { return x <= limit; })) /
+           static_cast<double>(e.size());
   };
   std::printf(
       "roadscene, %zu pairs x 12 shifts: error p50 %.3f px, p95 %.3f px, max %.3f px; "
       "%.1f%% within 0.5 px, %.1f%% beyond 2 px; %d not valid; lowest confidence %.2f\n",
       names.size(), percentile(errors, 0.5), percentile(errors, 0.95),
-      *std::max_element(errors.begin(), errors.end()), 100.0 * within(0.5),
-      100.0 * (1.0 - within(2.0)), invalid, lowest_confidence);
-  EXPECT_GE(within(0.5), 0.95);
-  EXPECT_EQ(within(2.0), 1.0) << "gross failures";
+      *std::max_element(errors.begin(), errors.end()), 100.0 * within(errors, 0.5),
+      100.0 * (1.0 - within(errors, 2.0)), invalid, lowest_confidence);
+  std::printf(
+      "the same trials by phase correlation of gradient magnitudes: error p50 %.3f px, p95 %.3f "
+      "px; %.1f%% within 0.5 px, %.1f%% beyond 2 px\n",
+      percentile(peer_errors, 0.5), percentile(peer_errors, 0.95), 100.0 * within(peer_errors, 0.5),
+      100.0 * (1.0 - within(peer_errors, 2.0)));
+  EXPECT_GE(within(errors, 0.5), 0.95);
+  EXPECT_EQ(within(errors, 2.0), 1.0) << "gross failures";
+  EXPECT_GT(within(errors, 0.5), within(peer_errors, 0.5));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ packages=(
   libgpiod-dev linux-libc-dev
   libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  qemu-system-x86 busybox-static libelf1 xz-utils  # scripts/kernel-rig.sh: the kernel's drivers
 )
 
 source "$(dirname "$0")/packages.sh"

@@ -32,7 +32,7 @@ skip() { echo "SKIPPED: $*"; exit 77; }
 for tool in qemu-system-x86_64 busybox apt-get dpkg-deb make gcc-12 gzip; do
   command -v "$tool" >/dev/null || skip "$tool is not installed (scripts/install-deps.sh)"
 done
-busybox --list | grep -qx cpio || skip "this busybox has no cpio"
+busybox --list | grep -x cpio >/dev/null || skip "this busybox has no cpio"
 
 # The kernel, vivid and its dependencies, 9p over virtio, and gpio-sim, in one initramfs.
 fetch_kernel() {
@@ -90,8 +90,10 @@ build_initrd() {
 }
 
 mkdir -p "$cache"
+exec 9>"$cache/lock" && flock 9  # build trees that test at once share one cache
 [ -f "$cache/release" ] || fetch_kernel
 [ "$cache/initrd.gz" -nt "$repo/scripts/kernel-rig-init.sh" ] || build_initrd
+flock -u 9
 
 # The guest reads what to run from the state folder and writes its output and status back.
 state=$(mktemp -d)

@@ -79,6 +79,12 @@ add_test(NAME cli.package-deb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh package-deb
                  $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
 set_tests_properties(cli.package-deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
+# Boots Debian's kernel under qemu (TCG) with vivid and gpio-sim: about a minute, plus one fetch
+# and build of the kernel's packages into build/kernel-rig on the first run.
+add_test(NAME cli.run-kernel-devices
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh run-kernel-devices
+                 $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
+set_tests_properties(cli.run-kernel-devices PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # One formatter configuration for the tree: a file that drifts from it fails the build's tests.
 find_program(CLANG_FORMAT clang-format)

@@ -297,6 +297,66 @@ PY
     expect_in "cycles 90 in 3.0 s, tracked" "$work/out.txt"
     expect_in '"cycles":90' "$work/st.json"
     ;;
+  run-kernel-devices)
+    # The hardware path on real kernel drivers: Debian 12's kernel under qemu with vivid cameras
+    # and a gpio-sim chip (scripts/kernel-rig.sh, docs/kernel-devices.md); the checks run inside.
+    "$(dirname "$0")/../../scripts/kernel-rig.sh" bash "$0" kernel-devices-guest "$rig" "$data"
+    exit $?
+    ;;
+  kernel-devices-guest)
+    # Inside the guest only. Emulation (TCG) is some 20x slower than the rig: frames are cut to
+    # 320x180 at 25 fps and the checks are on what the kernel saw, not on deadlines kept.
+    [ -n "${KERNEL_RIG_SIM:-}" ] || { echo "SKIPPED: runs inside scripts/kernel-rig.sh"; exit 77; }
+    lines=$KERNEL_RIG_SIM
+    trace=/sys/kernel/tracing
+    "$rig" cameras >"$work/cameras.txt" || fail "cameras exited $?"
+    expect_in "/dev/video0: vivid (vivid, platform:vivid-000)" "$work/cameras.txt"
+    expect_in "/dev/video1: vivid (vivid, platform:vivid-001)" "$work/cameras.txt"
+    expect_in "  Y16   16-bit Greyscale" "$work/cameras.txt"
+    expect_in "    320x180 @ 1, 2, 4, 5, 10, 12.5, 15, 25, 30, 40, 50, 60 fps" "$work/cameras.txt"
+    "$rig" camera-test --device /dev/video1 --format Y16 --width 320 --height 180 --fps 25 \
+      --seconds 2 >"$work/ct.txt" || fail "camera-test exited $?"
+    expect_in "/dev/video1: 320x180 Y16  @ 25 fps" "$work/ct.txt"
+    expect_in "errors 0, reopened 0" "$work/ct.txt"
+    sed -e 's/width: 640/width: 320/; s/height: 480/height: 180/; s/fps: 30/fps: 25/' \
+      -e 's/period_ms: 33.333/period_ms: 40/; s/^start_box: .*/start_box: {x: 141, y: 61, w: 40, h: 60}/' \
+      "$(dirname "$0")/../../config/rig.yaml" >"$work/kernel.yaml"
+    # Every level the program writes to the chip, as the kernel saw it (raw: ENABLE is active-low).
+    echo 16384 >$trace/buffer_size_kb
+    echo 'get == 0' >$trace/events/gpio/gpio_value/filter
+    echo 1 >$trace/events/gpio/gpio_value/enable
+    base=$(sed -n 's/.*GPIOs \([0-9]*\)-.*gpio-sim.*/\1/p' /sys/kernel/debug/gpio)
+    # The home switch: it closes 0.5 s after ENABLE asserts, as on a table that starts near home.
+    (
+      until [ "$(cat "$lines/sim_gpio22/value")" = 0 ]; do sleep 0.02; done
+      sleep 0.5
+      echo pull-down >"$lines/sim_gpio13/pull"
+      sleep 0.3
+      echo pull-up >"$lines/sim_gpio13/pull"
+    ) &
+    "$rig" run --config "$work/kernel.yaml" --seconds 4 --force --stats "$work/st.json" \
+      >"$work/out.txt" 2>"$work/err.txt" || { cat "$work/err.txt" >&2; fail "run exited $?"; }
+    wait
+    echo 0 >$trace/events/gpio/gpio_value/enable
+    awk -v b="$base" '/gpio_value:/ {print $(NF-2) - b, $NF}' $trace/trace >"$work/writes.txt"
+    cat "$work/out.txt" "$work/err.txt"
+    expect_in "rig, sgt, 320x180, real time" "$work/out.txt"
+    expect_in "cycles 100 in" "$work/out.txt"
+    expect_in '"cycles":100' "$work/st.json"
+    steps=$(grep -c '^17 1$' "$work/writes.txt")
+    [ "$steps" -ge 50 ] || fail "$steps STEP pulses reached the chip while homing"
+    grep -q '^22 0$' "$work/writes.txt" || fail "ENABLE was never asserted"
+    [ "$(grep '^22 ' "$work/writes.txt" | tail -1)" = "22 1" ] || fail "ENABLE not left disabled"
+    [ "$(grep '^17 ' "$work/writes.txt" | tail -1)" = "17 0" ] || fail "STEP not left low"
+    [ "$(cat "$lines/sim_gpio22/value")" = 1 ] || fail "ENABLE not disabled after exit"
+    echo "kernel: $steps STEP pulses, $(grep -c '^22 ' "$work/writes.txt") ENABLE writes"
+    # An e-stop pressed before start: the table does not home and the program says why.
+    echo pull-down >"$lines/sim_gpio26/pull"
+    "$rig" run --config "$work/kernel.yaml" --seconds 2 --force >/dev/null 2>"$work/err.txt" &&
+      fail "ran with the e-stop pressed"
+    expect_in "turntable: e-stop input while homing" "$work/err.txt"
+    echo pull-up >"$lines/sim_gpio26/pull"
+    ;;
   run-sigint)
     "$rig" run --seconds 60 --width 320 --height 240 >"$work/out.txt" 2>/dev/null &
     pid=$!

@@ -42,6 +42,7 @@ double column_norms(const FeatureMatrix& m) {
 GraphModel::GraphModel(const SgtParams& params) : params_(params) {
   for (int m = 0; m < max_modalities; ++m) {
     e_[static_cast<std::size_t>(m)].resize(max_feature_rows, patch_count);
+    unexplained_[static_cast<std::size_t>(m)].resize(max_feature_rows, patch_count);
   }
 }
 
@@ -119,7 +120,8 @@ void GraphModel::update_representation(int m, const FeatureMatrix& x) {
 void GraphModel::update_noise(int m, const FeatureMatrix& x) {
   const auto i = static_cast<std::size_t>(m);
   const Real threshold = static_cast<Real>(params_.lambda) / std::max(tiny, r_[i] * r_[i]);
-  e_[i].noalias() = x - x * z_[i];
+  unexplained_[i].noalias() = x - x * z_[i];
+  e_[i] = unexplained_[i];
   for (int col = 0; col < patch_count; ++col) {
     const Real norm = e_[i].col(col).norm();
     e_[i].col(col) *= norm > threshold ? 1 - threshold / norm : 0;
@@ -151,19 +153,27 @@ void GraphModel::update_smooth_copy() {
   PatchMatrix system = static_cast<Real>(2 * params_.delta) * laplacian_;
   system.diagonal().array() += mu_;
   const Eigen::LLT<PatchMatrix> cholesky(system);
+  // The modalities' right-hand sides side by side: one solve with all of them costs less than one
+  // per modality.
+  Eigen::Matrix<Real, patch_count, max_modalities * patch_count> rhs;
   for (int m = 0; m < modalities_; ++m) {
     const auto i = static_cast<std::size_t>(m);
-    const PatchMatrix rhs = (mu_ * z_[i] + y_smooth_[i]).transpose();
-    k_[i].noalias() = cholesky.solve(rhs).transpose();
+    rhs.middleCols<patch_count>(m * patch_count) = (mu_ * z_[i] + y_smooth_[i]).transpose();
+  }
+  auto stacked = rhs.leftCols(modalities_ * patch_count);
+  cholesky.solveInPlace(stacked);
+  for (int m = 0; m < modalities_; ++m) {
+    k_[static_cast<std::size_t>(m)] = rhs.middleCols<patch_count>(m * patch_count).transpose();
   }
 }
 
 // Each column of A minimises Σ_i A_ij (δ‖Z_i − Z_j‖² + α(s_i − s_j)²) + ω/2 ‖A_j‖² on the simplex,
 // without self-loops.
 void GraphModel::update_affinity() {
+  // Σ_m Z_mᵀ Z_m is symmetric: only its lower triangle is computed, for half the products.
   PatchMatrix gram = PatchMatrix::Zero();
   for (int m = 0; m < modalities_; ++m) {
-    gram.noalias() += z_[static_cast<std::size_t>(m)].transpose() * z_[static_cast<std::size_t>(m)];
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(z_[static_cast<std::size_t>(m)].transpose());
   }
   const Real delta = static_cast<Real>(params_.delta);
   const Real alpha = static_cast<Real>(params_.alpha);
@@ -173,7 +183,8 @@ void GraphModel::update_affinity() {
     int k = 0;
     for (int row = 0; row < patch_count; ++row) {
       if (row == col) continue;
-      const Real distance = std::max<Real>(0, gram(row, row) + gram(col, col) - 2 * gram(row, col));
+      const Real cross = row > col ? gram(row, col) : gram(col, row);
+      const Real distance = std::max<Real>(0, gram(row, row) + gram(col, col) - 2 * cross);
       const Real ds = s_(row) - s_(col);
       v[static_cast<std::size_t>(k++)] = -(delta * distance + alpha * ds * ds) / omega;
     }
@@ -202,7 +213,7 @@ void GraphModel::update_modality_weights(const std::array<FeatureMatrix, max_mod
   std::array<Real, max_modalities> residual{};
   for (int m = 0; m < modalities_; ++m) {
     const auto i = static_cast<std::size_t>(m);
-    residual[i] = (features[i] - features[i] * z_[i] - e_[i]).squaredNorm();
+    residual[i] = (unexplained_[i] - e_[i]).squaredNorm();
   }
   if (first) {
     // Γ is half the energy a zero representation would leave unexplained: then r → 0 with Z = 0

@@ -60,6 +60,8 @@ class GraphModel {
   // and E (noise).
   std::array<PatchMatrix, max_modalities> z_, j_, k_, y_sparse_, y_smooth_;
   std::array<FeatureMatrix, max_modalities> e_;
+  // X − XZ before shrinkage: E's input, kept because the modality weights need it again.
+  std::array<FeatureMatrix, max_modalities> unexplained_;
   std::array<Real, max_modalities> r_{};
   PatchMatrix a_;
   PatchMatrix laplacian_;  // of A: Σ_ij A_ij ‖u_i − u_j‖² = tr(U L Uᵀ)

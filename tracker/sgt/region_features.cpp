@@ -1,6 +1,7 @@
 // Bilinear resampling, per-pixel colour and gradient-orientation bins, and integral histograms.
 #include "tracker/sgt/region_features.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,6 +13,11 @@ namespace {
 
 // A flat patch's few noisy gradients must not be stretched into a confident histogram.
 constexpr float gradient_floor_per_pixel = 4.0f;
+
+template <int size>
+using Bins = Eigen::Map<Eigen::Array<float, size, 1>>;
+template <int size>
+using ConstBins = Eigen::Map<const Eigen::Array<float, size, 1>>;
 
 int colour_bin(float value) {
   return std::min(bins - 1, static_cast<int>(value * (bins / 256.0f)));
@@ -30,10 +36,11 @@ struct OrientationBoundaries {
   }
 };
 
+const OrientationBoundaries boundary;
+
 // Unsigned orientation (a dark-to-bright edge is a bright-to-dark one): the angle θ ∈ [0, π)
 // passes boundary φ exactly when sin(θ − φ) ∝ gy cos φ − gx sin φ is not negative.
 int orientation_bin(float gx, float gy) {
-  static const OrientationBoundaries boundary;
   if (gy < 0.0f || (gy == 0.0f && gx < 0.0f)) {
     gx = -gx;
     gy = -gy;
@@ -50,6 +57,9 @@ RegionFeatures::RegionFeatures(int colour_channels, int region_side)
       side_(region_side),
       bins_per_patch_((colour_channels + 1) * bins),
       samples_(static_cast<std::size_t>(region_side * region_side * colour_channels)),
+      column_x0_(static_cast<std::size_t>(region_side)),
+      column_x1_(static_cast<std::size_t>(region_side)),
+      column_wx_(static_cast<std::size_t>(region_side)),
       grey_(static_cast<std::size_t>(region_side * region_side)),
       integral_(static_cast<std::size_t>((region_side + 1) * (region_side + 1) * bins_per_patch_)) {
   if (colour_channels != 1 && colour_channels != 3) {
@@ -65,66 +75,84 @@ double RegionFeatures::build(const cv::Mat& frame, const RegionGeometry& geometr
   }
   width_ = geometry.width;
   height_ = geometry.height;
-  resample(frame, geometry, dx, dy);
-  return accumulate();
+  if (colour_channels_ == 3) {
+    resample<3>(frame, geometry, dx, dy);
+    return accumulate<3>();
+  }
+  resample<1>(frame, geometry, dx, dy);
+  return accumulate<1>();
 }
 
+template <int channels>
 void RegionFeatures::resample(const cv::Mat& frame, const RegionGeometry& g, double dx, double dy) {
   const int cols = frame.cols;
   const int rows = frame.rows;
-  const int c = colour_channels_;
+  // Every row samples the same frame columns: centre of region pixel u in frame coordinates,
+  // the border repeated outside the frame.
+  for (int u = 0; u < width_; ++u) {
+    const double fx = std::clamp(g.origin_x + (u + 0.5) / g.scale - 0.5 + dx, 0.0, cols - 1.0);
+    const int x0 = std::min(static_cast<int>(fx), cols - 2 < 0 ? 0 : cols - 2);
+    column_x0_[static_cast<std::size_t>(u)] = x0 * channels;
+    column_x1_[static_cast<std::size_t>(u)] = std::min(x0 + 1, cols - 1) * channels;
+    column_wx_[static_cast<std::size_t>(u)] = static_cast<float>(fx - x0);
+  }
   for (int v = 0; v < height_; ++v) {
-    // Centre of region pixel v in frame coordinates; outside the frame the border repeats.
     const double fy = std::clamp(g.origin_y + (v + 0.5) / g.scale - 0.5 + dy, 0.0, rows - 1.0);
     const int y0 = std::min(static_cast<int>(fy), rows - 2 < 0 ? 0 : rows - 2);
     const int y1 = std::min(y0 + 1, rows - 1);
     const float wy = static_cast<float>(fy - y0);
     const std::uint8_t* row0 = frame.ptr<std::uint8_t>(y0);
     const std::uint8_t* row1 = frame.ptr<std::uint8_t>(y1);
-    for (int u = 0; u < width_; ++u) {
-      const double fx = std::clamp(g.origin_x + (u + 0.5) / g.scale - 0.5 + dx, 0.0, cols - 1.0);
-      const int x0 = std::min(static_cast<int>(fx), cols - 2 < 0 ? 0 : cols - 2);
-      const int x1 = std::min(x0 + 1, cols - 1);
-      const float wx = static_cast<float>(fx - x0);
-      float* out = &samples_[static_cast<std::size_t>((v * width_ + u) * c)];
-      for (int k = 0; k < c; ++k) {
-        const float top = row0[x0 * c + k] + wx * (row0[x1 * c + k] - row0[x0 * c + k]);
-        const float bottom = row1[x0 * c + k] + wx * (row1[x1 * c + k] - row1[x0 * c + k]);
+    float* out = &samples_[static_cast<std::size_t>(v * width_ * channels)];
+    float* grey = &grey_[static_cast<std::size_t>(v * width_)];
+    for (int u = 0; u < width_; ++u, out += channels) {
+      const std::uint8_t* left0 = row0 + column_x0_[static_cast<std::size_t>(u)];
+      const std::uint8_t* right0 = row0 + column_x1_[static_cast<std::size_t>(u)];
+      const std::uint8_t* left1 = row1 + column_x0_[static_cast<std::size_t>(u)];
+      const std::uint8_t* right1 = row1 + column_x1_[static_cast<std::size_t>(u)];
+      const float wx = column_wx_[static_cast<std::size_t>(u)];
+      for (int k = 0; k < channels; ++k) {
+        const float top = left0[k] + wx * (right0[k] - left0[k]);
+        const float bottom = left1[k] + wx * (right1[k] - left1[k]);
         out[k] = top + wy * (bottom - top);
       }
       // BGR luma weights; a grey image is its own grey.
-      grey_[static_cast<std::size_t>(v * width_ + u)] =
-          c == 3 ? 0.114f * out[0] + 0.587f * out[1] + 0.299f * out[2] : out[0];
+      if constexpr (channels == 3) {
+        grey[u] = 0.114f * out[0] + 0.587f * out[1] + 0.299f * out[2];
+      } else {
+        grey[u] = out[0];
+      }
     }
   }
 }
 
+template <int channels>
 double RegionFeatures::accumulate() {
-  const int b = bins_per_patch_;
+  constexpr int b = (channels + 1) * bins;
   const int stride = (width_ + 1) * b;
   std::fill_n(integral_.begin(), stride, 0.0f);
   double sum = 0.0;
   double sum_sq = 0.0;
   for (int v = 0; v < height_; ++v) {
-    std::array<float, max_bins> running{};
+    Eigen::Array<float, b, 1> running = Eigen::Array<float, b, 1>::Zero();
     float* row = &integral_[static_cast<std::size_t>((v + 1) * stride)];
     const float* above = row - stride;
     std::fill_n(row, b, 0.0f);
-    for (int u = 0; u < width_; ++u) {
-      const std::size_t at = static_cast<std::size_t>(v * width_ + u);
-      const float* colour = &samples_[at * colour_channels_];
-      for (int k = 0; k < colour_channels_; ++k) running[k * bins + colour_bin(colour[k])] += 1.0f;
-      // Central differences, one-sided at the region's border.
-      const int ul = std::max(u - 1, 0), ur = std::min(u + 1, width_ - 1);
-      const int vu = std::max(v - 1, 0), vd = std::min(v + 1, height_ - 1);
-      const float gx = grey_[v * width_ + ur] - grey_[v * width_ + ul];
-      const float gy = grey_[vd * width_ + u] - grey_[vu * width_ + u];
-      running[colour_channels_ * bins + orientation_bin(gx, gy)] += std::sqrt(gx * gx + gy * gy);
-      float* cell = row + (u + 1) * b;
-      const float* cell_above = above + (u + 1) * b;
-      for (int k = 0; k < b; ++k) cell[k] = cell_above[k] + running[k];
-      sum += grey_[at];
-      sum_sq += static_cast<double>(grey_[at]) * grey_[at];
+    // Central differences, one-sided at the region's border.
+    const float* grey = &grey_[static_cast<std::size_t>(v * width_)];
+    const float* grey_up = &grey_[static_cast<std::size_t>(std::max(v - 1, 0) * width_)];
+    const float* grey_down =
+        &grey_[static_cast<std::size_t>(std::min(v + 1, height_ - 1) * width_)];
+    const float* colour = &samples_[static_cast<std::size_t>(v * width_ * channels)];
+    for (int u = 0; u < width_; ++u, colour += channels) {
+      for (int k = 0; k < channels; ++k) running[k * bins + colour_bin(colour[k])] += 1.0f;
+      const float gx = grey[std::min(u + 1, width_ - 1)] - grey[std::max(u - 1, 0)];
+      const float gy = grey_down[u] - grey_up[u];
+      running[channels * bins + orientation_bin(gx, gy)] += std::sqrt(gx * gx + gy * gy);
+      // Through Eigen the bins are added in SIMD registers; GCC unrolls a plain loop unvectorised.
+      Bins<b>(row + (u + 1) * b) = ConstBins<b>(above + (u + 1) * b) + running;
+      sum += grey[u];
+      sum_sq += static_cast<double>(grey[u]) * grey[u];
     }
   }
   const double n = static_cast<double>(width_) * height_;
@@ -133,6 +161,15 @@ double RegionFeatures::accumulate() {
 }
 
 void RegionFeatures::describe(const RegionBox& box, float* out) const {
+  if (colour_channels_ == 3) {
+    describe_patches<3>(box, out);
+  } else {
+    describe_patches<1>(box, out);
+  }
+}
+
+template <int channels>
+void RegionFeatures::describe_patches(const RegionBox& box, float* out) const {
   std::array<int, patches_per_side + 1> xs{};
   std::array<int, patches_per_side + 1> ys{};
   for (int k = 0; k <= patches_per_side; ++k) {
@@ -141,28 +178,28 @@ void RegionFeatures::describe(const RegionBox& box, float* out) const {
     ys[k] =
         std::clamp(static_cast<int>(std::lround(box.y + box.h * k / patches_per_side)), 0, height_);
   }
-  const int b = bins_per_patch_;
+  constexpr int b = (channels + 1) * bins;
+  constexpr int colour_bins = channels * bins;
   const int stride = (width_ + 1) * b;
-  const float* integral = integral_.data();
+  // Neighbouring patches share corners: the integral's differences along each of the 9 corner
+  // rows first, then one difference of two of those per patch.
+  std::array<Eigen::Array<float, b, 1>, (patches_per_side + 1) * patches_per_side> along_row;
+  for (int r = 0; r <= patches_per_side; ++r) {
+    const float* corners = integral_.data() + ys[r] * stride;
+    for (int px = 0; px < patches_per_side; ++px) {
+      along_row[r * patches_per_side + px] =
+          ConstBins<b>(corners + xs[px + 1] * b) - ConstBins<b>(corners + xs[px] * b);
+    }
+  }
   for (int py = 0; py < patches_per_side; ++py) {
     for (int px = 0; px < patches_per_side; ++px) {
-      float* patch = out + (py * patches_per_side + px) * b;
-      const float* a = integral + ys[py] * stride + xs[px] * b;
-      const float* bb = integral + ys[py] * stride + xs[px + 1] * b;
-      const float* c = integral + ys[py + 1] * stride + xs[px] * b;
-      const float* d = integral + ys[py + 1] * stride + xs[px + 1] * b;
+      Bins<b> patch(out + (py * patches_per_side + px) * b);
+      patch = along_row[(py + 1) * patches_per_side + px] - along_row[py * patches_per_side + px];
       const float area = static_cast<float>((xs[px + 1] - xs[px]) * (ys[py + 1] - ys[py]));
-      const float colour_scale = area > 0.0f ? 1.0f / area : 0.0f;
-      for (int k = 0; k < colour_channels_ * bins; ++k)
-        patch[k] = (d[k] - bb[k] - c[k] + a[k]) * colour_scale;
-      float gradient_mass = 0.0f;
-      for (int k = colour_channels_ * bins; k < b; ++k) {
-        patch[k] = d[k] - bb[k] - c[k] + a[k];
-        gradient_mass += patch[k];
-      }
-      const float gradient_scale =
-          1.0f / (gradient_mass + gradient_floor_per_pixel * std::max(area, 1.0f));
-      for (int k = colour_channels_ * bins; k < b; ++k) patch[k] *= gradient_scale;
+      patch.template head<colour_bins>() *= area > 0.0f ? 1.0f / area : 0.0f;
+      const float gradient_mass = patch.template tail<bins>().sum();
+      patch.template tail<bins>() /=
+          gradient_mass + gradient_floor_per_pixel * std::max(area, 1.0f);
     }
   }
 }

@@ -48,17 +48,26 @@ class RegionFeatures {
   void describe(const RegionBox& box, float* out) const;
 
  private:
+  // Each step is compiled once per channel count, so the per-pixel loops over channels and
+  // bins have constant trip counts the compiler unrolls and vectorises.
+  template <int channels>
   void resample(const cv::Mat& frame, const RegionGeometry& geometry, double dx, double dy);
+  template <int channels>
   double accumulate();
+  template <int channels>
+  void describe_patches(const RegionBox& box, float* out) const;
 
   int colour_channels_;
   int side_;
   int bins_per_patch_;
   int width_ = 0;
   int height_ = 0;
-  std::vector<float> samples_;   // side² × colour channels, 0..255
-  std::vector<float> grey_;      // side²
-  std::vector<float> integral_;  // (side + 1)² × bins, zero row and column first
+  std::vector<float> samples_;  // side² × colour channels, 0..255
+  std::vector<int> column_x0_;  // per region column: the frame columns it interpolates…
+  std::vector<int> column_x1_;
+  std::vector<float> column_wx_;  // …and the weight of the right one
+  std::vector<float> grey_;       // side²
+  std::vector<float> integral_;   // (side + 1)² × bins, zero row and column first
 };
 
 }  // namespace rgbt::sgt

@@ -2,6 +2,7 @@
 // structured SVM and of the patch and modality weights.
 #include "tracker/sgt/sgt_tracker.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -9,6 +10,10 @@
 
 namespace rgbt::sgt {
 namespace {
+
+// Descriptors as Eigen arrays, so their products and sums run in SIMD registers.
+using Descriptor = Eigen::Map<Eigen::ArrayXf>;
+using ConstDescriptor = Eigen::Map<const Eigen::ArrayXf>;
 
 constexpr int visible = 0;
 constexpr int infrared = 1;
@@ -154,13 +159,10 @@ void SgtTracker::describe(const RegionBox& box, float* raw) const {
 
 // Ψ = [r^m ŝ_i x^m_i], normalised so that similarities are cosines.
 void SgtTracker::weigh(const float* raw, float* psi) const {
-  double norm2 = 0.0;
-  for (int d = 0; d < dimensions_; ++d) {
-    psi[d] = entry_weight_[static_cast<std::size_t>(d)] * raw[d];
-    norm2 += static_cast<double>(psi[d]) * psi[d];
-  }
-  const float scale = norm2 > 0.0 ? static_cast<float>(1.0 / std::sqrt(norm2)) : 0.0f;
-  for (int d = 0; d < dimensions_; ++d) psi[d] *= scale;
+  Descriptor weighted(psi, dimensions_);
+  weighted = ConstDescriptor(entry_weight_.data(), dimensions_) * ConstDescriptor(raw, dimensions_);
+  const float norm2 = weighted.square().sum();
+  weighted *= norm2 > 0.0f ? 1.0f / std::sqrt(norm2) : 0.0f;
 }
 
 // Eq. (7)'s classifier folded with Ψ's weights, so a candidate costs one pass over its patches.
@@ -172,13 +174,9 @@ void SgtTracker::fold_classifier() {
 // hᵀΨ without forming Ψ: (Σ h_d w_d x_d) / ‖w ⊙ x‖.
 float SgtTracker::score(const RegionBox& box) {
   describe(box, raw_.data());
-  float dot = 0.0f;
-  float norm2 = 0.0f;
-  for (std::size_t d = 0; d < raw_.size(); ++d) {
-    const float weighted = entry_weight_[d] * raw_[d];
-    dot += folded_[d] * raw_[d];
-    norm2 += weighted * weighted;
-  }
+  const ConstDescriptor raw(raw_.data(), dimensions_);
+  const float dot = (ConstDescriptor(folded_.data(), dimensions_) * raw).sum();
+  const float norm2 = (ConstDescriptor(entry_weight_.data(), dimensions_) * raw).square().sum();
   return norm2 > 0.0f ? dot / std::sqrt(norm2) : 0.0f;
 }
 

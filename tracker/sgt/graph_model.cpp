@@ -9,9 +9,6 @@
 namespace rgbt::sgt {
 namespace {
 
-using SmallSquare = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
-                                  max_feature_rows, max_feature_rows>;
-
 constexpr Real tiny = 1e-6f;
 
 // Euclidean projection onto the probability simplex (sort, then one threshold).
@@ -58,6 +55,7 @@ void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modal
       const Real norm = features[i].col(col).norm();
       if (norm > tiny) features[i].col(col) /= norm;
     }
+    feature_gram_[i].noalias() = features[i] * features[i].transpose();
   }
   modalities_ = modalities;
   iterations_ = std::min(params_.admm_iterations, max_admm_iterations);
@@ -108,9 +106,9 @@ void GraphModel::update_representation(int m, const FeatureMatrix& x) {
   const Real c = 2 * mu_;
   PatchMatrix rhs = r2 * (x.transpose() * (x - e_[i]));
   rhs += mu_ * (j_[i] + k_[i]) - y_sparse_[i] - y_smooth_[i];
-  SmallSquare inner = x * x.transpose();
+  FeatureGram inner = feature_gram_[i];
   inner.diagonal().array() += c / r2;
-  const Eigen::LLT<SmallSquare> cholesky(inner);
+  const Eigen::LLT<FeatureGram> cholesky(inner);
   const FeatureMatrix projected = x * rhs;
   const FeatureMatrix solved = cholesky.solve(projected);
   z_[i].noalias() = (rhs - x.transpose() * solved) / c;

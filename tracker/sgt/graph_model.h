@@ -20,6 +20,10 @@ using PatchVector = Eigen::Matrix<Real, patch_count, 1>;
 using FeatureMatrix = Eigen::Matrix<Real, Eigen::Dynamic, patch_count, Eigen::ColMajor,
                                     max_feature_rows, patch_count>;
 
+// X Xᵀ of a modality (d × d), the small system of the Woodbury identity.
+using FeatureGram = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                  max_feature_rows, max_feature_rows>;
+
 class GraphModel {
  public:
   explicit GraphModel(const SgtParams& params);
@@ -60,6 +64,8 @@ class GraphModel {
   // and E (noise).
   std::array<PatchMatrix, max_modalities> z_, j_, k_, y_sparse_, y_smooth_;
   std::array<FeatureMatrix, max_modalities> e_;
+  // X Xᵀ: X is fixed during a solve, only the shift added to it changes.
+  std::array<FeatureGram, max_modalities> feature_gram_;
   // X − XZ before shrinkage: E's input, kept because the modality weights need it again.
   std::array<FeatureMatrix, max_modalities> unexplained_;
   std::array<Real, max_modalities> r_{};

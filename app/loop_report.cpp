@@ -109,10 +109,11 @@ std::string summary_text(const LoopFigures& f) {
                    100.0 * f.tracking_success);
   if (f.drift.estimates > 0)
     text += format(
-        "alignment residual dx %+.2f px, dy %+.2f px (%llu estimates, %llu not confident; one "
-        "costs p50 %.2f ms, max %.2f ms)%s\n",
+        "alignment residual dx %+.2f px, dy %+.2f px (%llu estimates, %llu not confident, %llu "
+        "deferred while the table turned; one costs p50 %.2f ms, max %.2f ms)%s\n",
         f.drift.dx, f.drift.dy, static_cast<unsigned long long>(f.drift.estimates),
-        static_cast<unsigned long long>(f.drift.refused), f.drift_us[0] / 1000.0,
+        static_cast<unsigned long long>(f.drift.refused),
+        static_cast<unsigned long long>(f.drift.deferred), f.drift_us[0] / 1000.0,
         f.drift_us[1] / 1000.0,
         f.drift.exceeded ? ": past tolerance, the alignment has drifted; recalibrate" : "");
   return text;
@@ -137,6 +138,7 @@ void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
   if (f.drift.estimates > 0)
     json += ",\"alignment_residual_px\":{\"dx\":" + json_number(f.drift.dx) +
             ",\"dy\":" + json_number(f.drift.dy) + ",\"estimates\":" + count(f.drift.estimates) +
+            ",\"deferred\":" + count(f.drift.deferred) +
             ",\"exceeded\":" + (f.drift.exceeded ? "true" : "false") + "}";
   eval::write_file_atomically(file, json + "}\n");
 }

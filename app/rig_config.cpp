@@ -94,7 +94,8 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
              {"drift_every", r.value(c.drift_every)},
              {"drift_smoothing", r.value(c.drift_smoothing)},
              {"drift_search_px", r.value(c.drift_search_px)},
-             {"drift_decimation", r.value(c.drift_decimation)}});
+             {"drift_decimation", r.value(c.drift_decimation)},
+             {"drift_max_motion_px", r.value(c.drift_max_motion_px)}});
   if (c.frames < 1) r.fail(n, "calibration.frames: must be at least 1");
   if (c.policy.tolerance_px <= 0) r.fail(n, "calibration.tolerance_px: must be positive");
 }
@@ -221,6 +222,7 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                            {"misalign_x_px", r.value(c.sim.misalign_x_px)},
                            {"misalign_y_px", r.value(c.sim.misalign_y_px)},
                            {"dropout_probability", r.value(c.sim.dropout_probability)},
+                           {"thermal_lag_ms", r.value(c.sim.thermal_lag_ms)},
                            {"collimator_bearing_deg", r.value(c.sim.collimator_bearing_deg)},
                            {"collimator_row", r.value(c.sim.collimator_row)}});
               }},

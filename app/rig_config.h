@@ -29,6 +29,7 @@ struct SimSettings {
   double misalign_x_px = 0.0;
   double misalign_y_px = 0.0;
   double dropout_probability = 0.0;
+  double thermal_lag_ms = 0.0;          // the thermal camera exposes this long after the CCD
   double collimator_bearing_deg = 0.0;  // where `calibrate` finds the simulated collimator
   double collimator_row = 0.45;
 };
@@ -42,10 +43,11 @@ struct CalibrationSettings {
   std::vector<double> sweep_deg;  // turntable angles to measure the target at; empty: where it is
   double settle_s = 0.5;          // wait after each move before measuring
   calibration::TargetSpec target;
-  int drift_every = 150;         // cycles between drift estimates in the loop (5 s); 0: never
-  double drift_smoothing = 0.2;  // weight of each new estimate
-  int drift_search_px = 8;       // the largest residual looked for
-  int drift_decimation = 1;      // 2: at half the size, cheaper but biased by what differs
+  int drift_every = 150;             // cycles between drift estimates in the loop (5 s); 0: never
+  double drift_smoothing = 0.2;      // weight of each new estimate
+  int drift_search_px = 8;           // the largest residual looked for
+  int drift_decimation = 1;          // 2: at half the size, cheaper but biased by what differs
+  double drift_max_motion_px = 0.1;  // scene motion between the two exposures an estimate bears
 };
 
 struct RigConfig {

@@ -2,6 +2,7 @@
 #include "app/rig_loop.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "rt/monotonic_clock.h"
 #include "tracker/eval/metrics.h"
@@ -58,9 +59,13 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   }
   record.tracker_ns = rt::monotonic_ns() - tracking_from;
   if (drift_ != nullptr && drift_->due(record.cycle)) {
+    // The table's turning between the two exposures moves the scene by focal · tan(Δθ).
+    const double turned_rad =
+        (table_.angle_at(ir->timestamp_ns) - table_.angle_at(v.timestamp_ns)) * std::numbers::pi /
+        180.0;
     const std::int64_t drift_from = rt::monotonic_ns();
-    drift_->observe(v.image, ir->image);
-    record.drift_ns = rt::monotonic_ns() - drift_from;
+    if (drift_->observe(v.image, ir->image, servo_.config().focal_px * std::tan(turned_rad)))
+      record.drift_ns = rt::monotonic_ns() - drift_from;
   }
   if (drift_ != nullptr) record.drift = drift_->state();
   record.tracked = true;

@@ -72,6 +72,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drift.estimator.decimation = config.calibration.drift_decimation;
   drift.every = config.calibration.drift_every;
   drift.smoothing = config.calibration.drift_smoothing;
+  drift.max_motion_px = config.calibration.drift_max_motion_px;
   drift.tolerance_px = config.calibration.policy.tolerance_px;
   std::optional<calibration::DriftMonitor> monitor;  // its buffers only when it is used
   if (drift.every > 0) loop.watch_alignment(&monitor.emplace(drift));

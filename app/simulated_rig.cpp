@@ -33,6 +33,7 @@ drivers::sim::SimCameraConfig camera_for(const RigConfig& config, drivers::sim::
     c.seed = config.sim.seed + 1;
     c.misalign_x_px = config.sim.misalign_x_px;
     c.misalign_y_px = config.sim.misalign_y_px;
+    c.phase_s = config.sim.thermal_lag_ms / 1000.0;
   }
   return c;
 }

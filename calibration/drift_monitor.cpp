@@ -8,18 +8,24 @@ namespace rgbt::calibration {
 DriftMonitor::DriftMonitor(const DriftMonitorConfig& config)
     : c_(config), estimator_(config.estimator) {}
 
-void DriftMonitor::observe(const cv::Mat& visible, const cv::Mat& infrared) {
+bool DriftMonitor::observe(const cv::Mat& visible, const cv::Mat& infrared, double motion_px) {
+  deferred_ = std::abs(motion_px) > c_.max_motion_px;
+  if (deferred_) {
+    ++state_.deferred;
+    return false;
+  }
   const AlignmentShift shift = estimator_.estimate(visible, infrared);
   ++state_.estimates;
   if (!shift.valid) {
     ++state_.refused;
-    return;
+    return true;
   }
   const double a = state_.known ? c_.smoothing : 1.0;
   state_.dx += a * (shift.dx - state_.dx);
   state_.dy += a * (shift.dy - state_.dy);
   state_.known = true;
   state_.exceeded = std::hypot(state_.dx, state_.dy) > c_.tolerance_px;
+  return true;
 }
 
 }  // namespace rgbt::calibration

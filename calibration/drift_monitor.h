@@ -14,6 +14,10 @@ struct DriftMonitorConfig {
   int every = 30;          // cycles between estimates; 0: never
   double smoothing = 0.2;  // weight of each new estimate in the smoothed residual
   double tolerance_px = 1.0;
+  // The two cameras expose a few milliseconds apart, so while the table turns the scene has moved
+  // between them: an estimate then would read that motion as misalignment. Above this predicted
+  // shift the estimate waits for a calmer cycle.
+  double max_motion_px = 0.1;
 };
 
 struct DriftState {
@@ -22,7 +26,8 @@ struct DriftState {
   bool known = false;     // at least one valid estimate so far
   bool exceeded = false;  // |(dx, dy)| > tolerance
   std::uint64_t estimates = 0;
-  std::uint64_t refused = 0;  // estimates not confident enough to count
+  std::uint64_t refused = 0;   // estimates not confident enough to count
+  std::uint64_t deferred = 0;  // due cycles passed over because the table was turning
 };
 
 // Fixed memory: the estimator's buffers are sized here; observe() allocates nothing.
@@ -30,14 +35,20 @@ class DriftMonitor {
  public:
   explicit DriftMonitor(const DriftMonitorConfig& config);
 
-  bool due(std::uint64_t cycle) const { return c_.every > 0 && cycle % c_.every == 0; }
-  void observe(const cv::Mat& visible, const cv::Mat& infrared);
+  // Every Nth cycle, and each cycle after one deferred until an estimate is made.
+  bool due(std::uint64_t cycle) const {
+    return c_.every > 0 && (deferred_ || cycle % c_.every == 0);
+  }
+  // `motion_px`: how far the table's turning moved the scene between the two exposures.
+  // Returns whether an estimate ran (false: deferred).
+  bool observe(const cv::Mat& visible, const cv::Mat& infrared, double motion_px);
   const DriftState& state() const { return state_; }
 
  private:
   DriftMonitorConfig c_;
   AlignmentEstimator estimator_;
   DriftState state_;
+  bool deferred_ = false;
 };
 
 }  // namespace rgbt::calibration

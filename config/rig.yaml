@@ -87,3 +87,4 @@ calibration:            # docs/calibration.md
   drift_smoothing: 0.2
   drift_search_px: 8
   drift_decimation: 1   # 2 costs a quarter but reads up to ~0.5 px of scene-dependent bias
+  drift_max_motion_px: 0.1  # while the table turns faster, the two exposures see different scenes

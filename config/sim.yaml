@@ -36,6 +36,7 @@ sim:
   hfov_deg: 40
   misalign_x_px: 0       # the thermal camera's offset; not 0: calibrate first
   misalign_y_px: 0
+  thermal_lag_ms: 0      # free-running cameras expose apart: e.g. 8 for a thermal camera 8 ms late
   dropout_probability: 0
   collimator_bearing_deg: 0  # where `rgbt-rig calibrate` finds the simulated collimator
   collimator_row: 0.45
@@ -52,3 +53,4 @@ calibration:            # docs/calibration.md
   drift_smoothing: 0.2
   drift_search_px: 8
   drift_decimation: 1
+  drift_max_motion_px: 0.1

@@ -45,6 +45,7 @@ class AxisServo {
   ServoState state() const { return state_; }
   double error_deg() const { return error_deg_; }  // the target's bearing minus the table's, now
   double rate_deg_s() const { return rate_; }
+  const ServoConfig& config() const { return c_; }
 
  private:
   double limited(double wanted, double dt) const;

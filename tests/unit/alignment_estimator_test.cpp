@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/drift_monitor.h"
 #include "rt/seeded_random.h"
 #include "tests/unit/alignment_test_support.h"
 
@@ -171,6 +172,34 @@ TEST(AlignmentEstimator, BadConfigurationThrowsNamingTheField) {
   c = config_for(40, 30);
   c.search_px = 12;
   EXPECT_NE(message(c).find("search_px"), std::string::npos);
+}
+
+// While the table turns, the scene moves between the two exposures; the monitor must not read
+// that as misalignment, and must not wait a whole interval for the next chance either.
+TEST(DriftMonitor, DefersWhileTheTableTurnsThenEstimatesOnTheNextCalmCycle) {
+  const cv::Mat scene = render_scene(320, 240, 5);
+  DriftMonitorConfig c;
+  c.estimator = config_for(320, 240);
+  c.every = 5;
+  c.max_motion_px = 0.1;
+  DriftMonitor monitor(c);
+  const cv::Mat visible = visible_frame(scene);
+  const cv::Mat infrared = infrared_frame(scene, 1.5, -0.5, CV_8UC1, 3);
+  ASSERT_TRUE(monitor.due(0));
+  EXPECT_FALSE(monitor.due(1));
+  monitor.observe(visible, infrared, 0.4);
+  EXPECT_EQ(monitor.state().deferred, 1u);
+  EXPECT_EQ(monitor.state().estimates, 0u);
+  EXPECT_FALSE(monitor.state().known);
+  ASSERT_TRUE(monitor.due(1));
+  monitor.observe(visible, infrared, -0.05);
+  EXPECT_EQ(monitor.state().estimates, 1u);
+  ASSERT_TRUE(monitor.state().known);
+  EXPECT_NEAR(monitor.state().dx, 1.5, 0.1);
+  EXPECT_NEAR(monitor.state().dy, -0.5, 0.1);
+  EXPECT_TRUE(monitor.state().exceeded);
+  EXPECT_FALSE(monitor.due(2));
+  EXPECT_TRUE(monitor.due(5));
 }
 
 }  // namespace

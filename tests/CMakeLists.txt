@@ -16,7 +16,7 @@ endfunction()
 # The libraries without devices (rt, calibration, SGT): built for every target, the boards
 # included. Reading real images needs OpenCV's codecs, which a board's core build may lack.
 set(core_test_sources unit/alignment_estimator_test.cpp unit/calibration_test.cpp unit/rt_test.cpp
-                      unit/sgt_core_test.cpp unit/test_data.cpp)
+                      unit/rendered_scene.cpp unit/sgt_core_test.cpp unit/test_data.cpp)
 set(core_test_libraries rgbt_rt rgbt_calibration rgbt_sgt opencv_imgproc)
 if(TARGET opencv_imgcodecs)
   list(APPEND core_test_sources unit/alignment_roadscene_test.cpp)
@@ -24,6 +24,12 @@ if(TARGET opencv_imgcodecs)
 endif()
 rgbt_test_program(rgbt_core_tests GTest::gtest_main "${core_test_libraries}" ${core_test_sources})
 gtest_discover_tests(rgbt_core_tests DISCOVERY_TIMEOUT 120)
+
+# SGT's per-frame workload, whose instructions scripts/instructions-per-frame.sh counts on each ISA.
+add_executable(rgbt_sgt_frames bench/sgt_frames.cpp unit/rendered_scene.cpp)
+target_include_directories(rgbt_sgt_frames PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rgbt_sgt_frames PRIVATE rgbt_sgt)
+rgbt_target_defaults(rgbt_sgt_frames)
 
 if(NOT RGBT_BUILD_RIG)
   return()
@@ -85,6 +91,13 @@ add_test(NAME cli.run-kernel-devices
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh run-kernel-devices
                  $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
 set_tests_properties(cli.run-kernel-devices PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# SGT's instructions per frame on aarch64 (emulated) beside x86-64's, and the same boxes on both
+# ISAs: two Release trees of its own, a few minutes.
+add_test(NAME sgt.instructions-per-frame
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/instructions-per-frame.sh --frames 1,2
+                 --build-root ${CMAKE_BINARY_DIR}/instructions-per-frame x86-64 aarch64)
+set_tests_properties(sgt.instructions-per-frame PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200)
 
 # One formatter configuration for the tree: a file that drifts from it fails the build's tests.
 find_program(CLANG_FORMAT clang-format)

@@ -3,10 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "rt/seeded_random.h"
+#include "tests/unit/rendered_scene.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::sgt {
@@ -21,32 +20,8 @@ constexpr double target_h = 60.0;
 // little down.
 Box target_at(int k) { return {60.0 + 3.0 * k, 80.0 + 0.5 * k, target_w, target_h}; }
 
-// A striped, coloured target on a noisy background in the CCD; warm on a cooler, textured
-// background in the thermal band.
 FrameSet render(int k) {
-  rt::SeededRandom random(static_cast<std::uint64_t>(100 + k));
-  FrameSet f;
-  f.visible.create(height, width, CV_8UC3);
-  f.infrared.create(height, width, CV_8UC1);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      const int ground = 90 + ((x / 16 + y / 16) % 2) * 30;
-      const auto noise = static_cast<int>(8.0 * random.uniform());
-      f.visible.at<cv::Vec3b>(y, x) =
-          cv::Vec3b(static_cast<std::uint8_t>(ground + noise), static_cast<std::uint8_t>(ground),
-                    static_cast<std::uint8_t>(ground - noise));
-      f.infrared.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(60 + (x / 24) % 3 * 10 + noise);
-    }
-  const Box b = target_at(k);
-  const cv::Rect r(static_cast<int>(b.x - 1), static_cast<int>(b.y - 1), static_cast<int>(b.w),
-                   static_cast<int>(b.h));
-  for (int y = r.y; y < r.y + r.height; ++y)
-    for (int x = r.x; x < r.x + r.width; ++x) {
-      const bool stripe = ((y - r.y) / 6) % 2 == 0;
-      f.visible.at<cv::Vec3b>(y, x) = stripe ? cv::Vec3b(30, 40, 200) : cv::Vec3b(220, 200, 40);
-      f.infrared.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(stripe ? 200 : 180);
-    }
-  return f;
+  return test::render_scene(target_at(k), static_cast<std::uint64_t>(100 + k), {width, height});
 }
 
 double overlap(const Box& a, const Box& b) {

@@ -59,8 +59,10 @@ bool is_recording(const std::string& device) {
   return device.rfind("/dev/", 0) != 0 && std::filesystem::exists(device);
 }
 
-void print_report(const drivers::Camera& camera, const std::vector<double>& intervals_ms,
-                  double elapsed_s) {
+// The rate is the one the driver granted: drivers grant only rates they list (vivid: at most 25 fps
+// at 640x480), and say so only in what S_PARM returns.
+void print_report(const drivers::Camera& camera, int asked_fps,
+                  const std::vector<double>& intervals_ms, double elapsed_s) {
   const drivers::CameraCounters& c = camera.counters();
   double mean = 0.0;
   for (double v : intervals_ms) mean += v / static_cast<double>(intervals_ms.size());
@@ -69,8 +71,9 @@ void print_report(const drivers::Camera& camera, const std::vector<double>& inte
     variance += (v - mean) * (v - mean) / static_cast<double>(intervals_ms.size());
   const drivers::CameraConfig& g = camera.granted();
   std::cout << std::fixed << std::setprecision(2) << g.device << ": " << g.width << "x" << g.height
-            << " " << drivers::to_string(g.format) << " @ " << g.fps << " fps asked, " << g.buffers
-            << " buffers\n"
+            << " " << drivers::to_string(g.format) << " @ " << g.fps << " fps"
+            << (g.fps != asked_fps ? " (" + std::to_string(asked_fps) + " asked)" : std::string())
+            << ", " << g.buffers << " buffers\n"
             << "frames " << c.delivered << " in " << elapsed_s
             << " s = " << (elapsed_s > 0 ? static_cast<double>(c.delivered) / elapsed_s : 0.0)
             << " fps; dropped " << c.dropped << ", timed out " << c.timed_out << ", errors "
@@ -119,7 +122,8 @@ void stream(drivers::Camera& camera, const CameraTestOptions& options) {
     camera.release(frame);
   }
   camera.stop();
-  print_report(camera, intervals_ms, static_cast<double>(rt::monotonic_ns() - start) / 1e9);
+  print_report(camera, options.config.fps, intervals_ms,
+               static_cast<double>(rt::monotonic_ns() - start) / 1e9);
 }
 
 void test_camera(CameraTestOptions options) {

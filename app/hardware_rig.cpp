@@ -1,6 +1,8 @@
 // Opening the rig's cameras and turntable.
 #include "app/hardware_rig.h"
 
+#include <iostream>
+
 #include "drivers/camera/fake_v4l2_io.h"
 
 namespace rgbt::app {
@@ -13,6 +15,16 @@ std::unique_ptr<drivers::GpioLines> lines_for(const RigConfig& config) {
 }
 
 }  // namespace
+
+// Nothing else would say why some cycles track nothing: the loop finds no new frame on them.
+std::string slow_camera_warning(const drivers::CameraConfig& asked,
+                                const drivers::CameraConfig& granted, std::int64_t period_ns) {
+  const double loop_hz = 1e9 / static_cast<double>(period_ns);
+  if (granted.fps >= asked.fps || granted.fps >= loop_hz * 0.999) return "";
+  return asked.device + ": the driver grants " + std::to_string(granted.fps) + " fps at " +
+         std::to_string(granted.width) + "x" + std::to_string(granted.height) + ", not the " +
+         std::to_string(asked.fps) + " asked: some of the loop's cycles find no new frame";
+}
 
 HardwareRig::HardwareRig(const RigConfig& config)
     : ccd_io_(drivers::v4l2_io_for(config.visible.device)),
@@ -29,6 +41,12 @@ HardwareRig::HardwareRig(const RigConfig& config)
       table_(config.turntable, *gpio_) {
   ccd_.configure(config.visible);
   thermal_.configure(config.infrared);
+  for (const drivers::CameraConfig* asked : {&config.visible, &config.infrared}) {
+    const drivers::V4l2Camera& camera = asked == &config.visible ? ccd_ : thermal_;
+    const std::string warning =
+        slow_camera_warning(*asked, camera.granted(), config.loop.period_ns);
+    if (!warning.empty()) std::cerr << "warning: " << warning << "\n";
+  }
   table_.start_thread(rt::monotonic_clock(), config.step_rt);
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "app/rig_config.h"
 #include "drivers/camera/v4l2_camera.h"
@@ -14,10 +15,17 @@
 
 namespace rgbt::app {
 
+// The warning for a camera whose driver granted fewer frames a second than the loop runs cycles
+// (a driver grants only rates it lists: vivid 25 fps at 640x480 when 30 are asked); empty when
+// the camera keeps up.
+std::string slow_camera_warning(const drivers::CameraConfig& asked,
+                                const drivers::CameraConfig& granted, std::int64_t period_ns);
+
 class HardwareRig {
  public:
   // Opens and negotiates both cameras and requests the GPIO lines; every failure names the
-  // device or line. The turntable starts disabled.
+  // device or line, and a camera slower than the loop is warned of. The turntable starts
+  // disabled.
   explicit HardwareRig(const RigConfig& config);
   ~HardwareRig();
   // Homes the table; throws std::runtime_error if it has not homed within 60 s.

@@ -28,6 +28,8 @@ const char* RigLoop::safety_check(std::int64_t now_ns) {
   if (now_ns - visible_.last_frame_ns() > config_.camera_stall_ns) why = "CCD camera stalled";
   if (now_ns - infrared_.last_frame_ns() > config_.camera_stall_ns) why = "thermal camera stalled";
   if (recent_misses() >= config_.stop_after) why = "deadlines missed";
+  // A latched fault (the e-stop) holds the table whatever the loop asks; it is the reason to show.
+  if (table_.state() == drivers::TurntableState::fault) why = table_.stop_reason_literal();
   if (*why != '\0') {
     table_.disable();
   } else {

@@ -112,6 +112,8 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
             << ccd.granted().width << "x" << ccd.granted().height
             << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")
             << summary_text(figures);
+  if (table.state() == drivers::TurntableState::fault)
+    std::cout << "turntable stopped: " << table.stop_reason() << " (latched until reset)\n";
   if (!options.stats.empty()) write_stats_json(options.stats, figures);
 }
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <optional>
 
 #include "drivers/camera/pixel_format.h"
 #include "rt/monotonic_clock.h"
@@ -21,15 +22,18 @@ constexpr off_t buffer_offset_step = 1 << 16;
 
 bool hits(int every, int frame) { return every > 0 && frame % every == 0; }
 
-// MJPEG frames are sized for their worst case, as two bytes a pixel.
+// MJPEG frames are sized for their worst case, as two bytes a pixel; so is Y16_BE, the one
+// format listed that the rig has no name for.
 std::uint32_t buffer_bytes_per_pixel(std::uint32_t fourcc) {
-  const std::uint32_t bytes = bytes_per_pixel(pixel_format_of(fourcc).value());
+  const std::optional<PixelFormat> known = pixel_format_of(fourcc);
+  const std::uint32_t bytes = known ? bytes_per_pixel(*known) : 0;
   return bytes > 0 ? bytes : 2;
 }
 
-constexpr std::array<std::uint32_t, 7> formats = {
-    V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_UYVY,  V4L2_PIX_FMT_MJPEG, V4L2_PIX_FMT_GREY,
-    V4L2_PIX_FMT_Y16,  V4L2_PIX_FMT_RGB24, V4L2_PIX_FMT_BGR24};
+// Y16_BE as vivid lists it: a code with bit 31 set, which no listing may print as a character.
+constexpr std::array<std::uint32_t, 8> formats = {
+    V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_UYVY,   V4L2_PIX_FMT_MJPEG, V4L2_PIX_FMT_GREY,
+    V4L2_PIX_FMT_Y16,  V4L2_PIX_FMT_Y16_BE, V4L2_PIX_FMT_RGB24, V4L2_PIX_FMT_BGR24};
 constexpr std::array<std::array<std::uint32_t, 2>, 2> sizes = {{{640, 480}, {320, 240}}};
 constexpr std::array<std::uint32_t, 2> rates = {30, 15};
 
@@ -44,8 +48,8 @@ int enumerate_format(void* argument) {
     return -1;
   }
   format->pixelformat = formats[format->index];
-  std::snprintf(reinterpret_cast<char*>(format->description), sizeof format->description,
-                "fake %.4s", reinterpret_cast<const char*>(&format->pixelformat));
+  std::snprintf(reinterpret_cast<char*>(format->description), sizeof format->description, "fake %s",
+                fourcc_text(format->pixelformat).c_str());
   return 0;
 }
 
@@ -132,10 +136,16 @@ int FakeV4l2Io::ioctl(int fd, unsigned long request, void* argument) {
     case VIDIOC_S_FMT:
       return set_format(argument);
     case VIDIOC_S_PARM: {
+      // As vivid does: the fastest listed rate not above the one asked, else the slowest listed.
+      // A driver grants only what it lists; what it returns is what it runs at.
       auto* rate = static_cast<v4l2_streamparm*>(argument);
       v4l2_fract& period = rate->parm.capture.timeperframe;
       if (period.denominator == 0 || period.numerator == 0) period = {1, 30};
-      fps_ = std::max(1u, period.denominator / period.numerator);
+      const double asked = static_cast<double>(period.denominator) / period.numerator;
+      fps_ = rates.back();
+      for (const std::uint32_t listed : rates) {
+        if (listed <= asked) fps_ = std::max(fps_, listed);
+      }
       period = {1, fps_};
       return 0;
     }

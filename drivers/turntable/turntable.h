@@ -90,6 +90,8 @@ class Turntable {
   bool homed() const { return homed_.load(std::memory_order_acquire); }
   // Why the table last stopped on its own: "", "e-stop", "limit switch CW", …
   std::string stop_reason() const;
+  // The same literal, for a record that must not allocate (the rig loop's).
+  const char* stop_reason_literal() const { return stop_reason_.load(std::memory_order_acquire); }
 
  private:
   enum class Mode { hold, position, rate, homing };

@@ -1,6 +1,7 @@
 // The rig loop's safety rules on the simulated rig, in virtual time: the turntable is enabled
-// only while both cameras deliver and deadlines are kept; overruns degrade tracking to every
-// other cycle and then stop the table; records reach a consumer that drains them.
+// only while both cameras deliver, deadlines are kept and no e-stop is latched (which it names);
+// overruns degrade tracking to every other cycle and then stop the table; records reach a
+// consumer that drains them.
 #include "app/rig_loop.h"
 
 #include <gtest/gtest.h>
@@ -96,6 +97,20 @@ TEST(RigLoop, AStalledCameraDisablesTheTableUntilFramesReturn) {
   EXPECT_STREQ(after.back().safety, "");
   b.cycles(1);
   EXPECT_TRUE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+}
+
+// The e-stop latches in the step thread; the loop, which would enable the table, says why it
+// cannot.
+TEST(RigLoop, ALatchedEStopHoldsTheTableAndSaysWhy) {
+  Bench b;
+  b.cycles(5);
+  b.sim.rig().gpio().drive_input(drivers::GpioLine::estop, true);
+  b.cycles(2);
+  b.sim.rig().gpio().drive_input(drivers::GpioLine::estop, false);  // released, not reset
+  const std::vector<CycleRecord> records = b.cycles(3);
+  EXPECT_STREQ(records.back().safety, "e-stop input");
+  EXPECT_FALSE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_EQ(b.sim.table().state(), drivers::TurntableState::fault);
 }
 
 TEST(RigLoop, OverrunsDegradeTrackingThenStopTheTable) {

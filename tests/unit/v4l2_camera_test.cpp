@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <thread>
 
+#include "app/hardware_rig.h"
 #include "drivers/camera/fake_v4l2_io.h"
+#include "drivers/camera/v4l2_devices.h"
 #include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
@@ -66,6 +68,41 @@ TEST(V4l2Camera, ReadsBackWhatTheDriverAdjusted) {
   CameraFrame frame;
   ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
   EXPECT_EQ(frame.stride, 640u * 2 + 64);
+}
+
+// vivid grants at most 25 fps at 640x480 when 30 are asked: what S_PARM returns is the rate.
+TEST(V4l2Camera, ReadsBackTheRateTheDriverGrantsAndWarnsWhenTheLoopOutpacesIt) {
+  FakeV4l2Io io(device);
+  V4l2Camera camera(io);
+  CameraConfig asked = config();
+  asked.fps = 60;
+  camera.configure(asked);
+  EXPECT_EQ(camera.granted().fps, 30);  // the fastest it lists
+  EXPECT_EQ(app::slow_camera_warning(asked, camera.granted(), 33'333'333), "");
+  asked.fps = 25;
+  camera.configure(asked);
+  EXPECT_EQ(camera.granted().fps, 15);
+  EXPECT_EQ(app::slow_camera_warning(asked, camera.granted(), 33'333'333),
+            std::string(device) +
+                ": the driver grants 15 fps at 640x480, not the 25 asked: some of the loop's "
+                "cycles find no new frame");
+  EXPECT_EQ(app::slow_camera_warning(asked, camera.granted(), 66'666'667), "");
+}
+
+// vivid lists Y16_BE, whose code has bit 31 set: the listing names it as v4l2-ctl does, in ASCII.
+TEST(V4l2Devices, NamesABigEndianFormatWithoutItsFlagBit) {
+  EXPECT_EQ(fourcc_text(V4L2_PIX_FMT_Y16_BE), "Y16 -BE");
+  EXPECT_EQ(fourcc_text(V4L2_PIX_FMT_Y16), "Y16 ");
+  FakeV4l2Io io(device);
+  const std::vector<DeviceDescription> devices = describe_devices(io, {device});
+  ASSERT_EQ(devices.size(), 1u);
+  bool listed = false;
+  for (const FormatDescription& format : devices[0].formats) {
+    listed = listed || format.fourcc == "Y16 -BE";
+    for (const char c : format.fourcc + format.description)
+      EXPECT_TRUE(c >= ' ' && c <= '~') << format.fourcc << ": not printable ASCII";
+  }
+  EXPECT_TRUE(listed);
 }
 
 TEST(V4l2Camera, RefusesADriverThatGrantsOneBuffer) {

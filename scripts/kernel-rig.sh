@@ -6,7 +6,8 @@
 # The guest sees the host's root read-only (9p) with a tmpfs /tmp, each -w DIR writable at its
 # own path, /dev/video0 (CCD: vivid) and /dev/video1 (thermal: vivid), and gpiochip0 from
 # gpio-sim with lines named as config/rig.yaml wires them. The command runs as root in the same
-# working directory; it finds the simulated lines' sysfs folder in $KERNEL_RIG_SIM. The script
+# working directory; it finds the chip's name in $KERNEL_RIG_CHIP and its lines' sysfs folder
+# (sim_gpioN/pull drives an input, sim_gpioN/value reads an output) in $KERNEL_RIG_SIM. The script
 # exits with the command's status, or 77 (SKIPPED) when qemu or the kernel cannot be had.
 #
 # The kernel, its modules and the headers come from the Debian archive (apt-get download) into
@@ -37,33 +38,36 @@ busybox --list | grep -x cpio >/dev/null || skip "this busybox has no cpio"
 # The kernel, vivid and its dependencies, 9p over virtio, and gpio-sim, in one initramfs.
 fetch_kernel() {
   local image release headers work kdir line module
-  image=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-/ {print $2; exit}')
-  [ -n "$image" ] || skip "the Debian archive is not reachable (apt-cache depends linux-image-amd64)"
+  image=$(apt-cache depends linux-image-amd64 2>/dev/null |
+    awk '/Depends: linux-image-/ {print $2; exit}')
+  [ -n "$image" ] || skip "no Debian archive to fetch from (apt-cache depends linux-image-amd64)"
   release=${image#linux-image-}
   headers=linux-headers-$release
   work=$cache/fetch
   rm -rf "$work" && mkdir -p "$work"
   echo "kernel-rig: fetching $image and its headers into $cache" >&2
   (cd "$work" && apt-get download -q "$image" "$headers" "${headers%-amd64}-common" \
-    "linux-kbuild-${release%%.0-*}" "linux-source-${release%%.0-*}" 2>&1 | grep -v '^W:' >&2) ||
-    skip "apt-get download $image failed"
+    "linux-kbuild-${release%%.0-*}" "linux-source-${release%%.0-*}" 2>&1 |
+    { grep -v '^W:' >&2 || true; }) || skip "apt-get download $image failed"
   for deb in "$work"/linux-{image,headers,kbuild}-*.deb; do dpkg-deb -x "$deb" "$work/root"; done
   kdir=$work/root/usr/src/$headers
   sed -i "s|/usr/src/|$work/root/usr/src/|" "$kdir/Makefile"  # the headers include by absolute path
 
   # gpio-sim.c with irq_sim.c linked in; irq_to_desc() is not exported to modules, and
   # generic_handle_irq() runs the same handle_simple_irq() the domain installed.
-  mkdir -p "$work/gpio-sim"
-  dpkg-deb --fsys-tarfile "$work"/linux-source-*.deb | tar -xO --wildcards './usr/src/linux-source-*.tar.xz' |
-    xz -dc | tar -x -C "$work" --wildcards \
-      '*/drivers/gpio/gpio-sim.c' '*/drivers/gpio/gpiolib.h' '*/kernel/irq/irq_sim.c'
-  cp "$work"/linux-source-*/drivers/gpio/gpiolib.h "$work"/linux-source-*/kernel/irq/irq_sim.c "$work/gpio-sim/"
-  cp "$work"/linux-source-*/drivers/gpio/gpio-sim.c "$work/gpio-sim/gpio-sim-main.c"
-  sed -i 's/handle_simple_irq(irq_to_desc(irqnum));/generic_handle_irq(irqnum);/' "$work/gpio-sim/irq_sim.c"
-  printf 'obj-m := gpio-sim.o\ngpio-sim-y := gpio-sim-main.o irq_sim.o\n' >"$work/gpio-sim/Kbuild"
-  make -s -C "$kdir" M="$work/gpio-sim" modules >&2
+  local sim=$work/gpio-sim source
+  mkdir -p "$sim"
+  dpkg-deb --fsys-tarfile "$work"/linux-source-*.deb |
+    tar -xO --wildcards './usr/src/linux-source-*.tar.xz' | xz -dc |
+    tar -x -C "$work" --wildcards '*/gpio/gpio-sim.c' '*/gpio/gpiolib.h' '*/irq/irq_sim.c'
+  source=$work/linux-source-${release%%.0-*}  # the tarball's top folder
+  cp "$source/drivers/gpio/gpiolib.h" "$source/kernel/irq/irq_sim.c" "$sim/"
+  cp "$source/drivers/gpio/gpio-sim.c" "$sim/gpio-sim-main.c"
+  sed -i 's/handle_simple_irq(irq_to_desc(irqnum));/generic_handle_irq(irqnum);/' "$sim/irq_sim.c"
+  printf 'obj-m := gpio-sim.o\ngpio-sim-y := gpio-sim-main.o irq_sim.o\n' >"$sim/Kbuild"
+  make -s -C "$kdir" M="$sim" modules >&2
   local modules=$work/root/lib/modules/$release
-  mkdir -p "$modules/extra" && cp "$work/gpio-sim/gpio-sim.ko" "$modules/extra/"
+  mkdir -p "$modules/extra" && cp "$sim/gpio-sim.ko" "$modules/extra/"
   busybox depmod -b "$work/root" "$release"
 
   for module in virtio_pci 9pnet_virtio 9p vivid extra/gpio-sim; do
@@ -75,7 +79,7 @@ fetch_kernel() {
   cp "$modules"/modules.{dep,alias,symbols,builtin,order} "$cache/modules/"
   cp "$work/root/boot/vmlinuz-$release" "$cache/vmlinuz"
   echo "$release" >"$cache/release"
-  rm -rf "$work"  # 500 MB of unpacked packages; the two boot files are all that is kept
+  rm -rf "$work"  # 500 MB unpacked: only the kernel and the modules the guest loads are kept
 }
 
 build_initrd() {
@@ -111,14 +115,14 @@ for i in "${!writable[@]}"; do
 done
 
 started=$(date +%s)
-timeout "$timeout_s" qemu-system-x86_64 -machine q35 -cpu max -accel tcg,thread=multi -smp 2 -m 1G \
-  -nographic -no-reboot -kernel "$cache/vmlinuz" -initrd "$cache/initrd.gz" \
+timeout "$timeout_s" qemu-system-x86_64 -machine q35 -cpu max -accel tcg,thread=multi \
+  -smp 2 -m 1G -nographic -no-reboot -kernel "$cache/vmlinuz" -initrd "$cache/initrd.gz" \
   -append "console=ttyS0 quiet panic=-1 loglevel=4" "${shares[@]}" \
   >"$state/console.log" 2>&1 </dev/null || true
 cat "$state/stdout" 2>/dev/null || true
 cat "$state/stderr" >&2 2>/dev/null || true
 if [ ! -f "$state/status" ]; then
-  echo "kernel-rig: the guest ended without a status after $(($(date +%s) - started)) s; its console:" >&2
+  echo "kernel-rig: no status from the guest after $(($(date +%s) - started)) s; its console:" >&2
   tail -n 40 "$state/console.log" >&2
   exit 1
 fi

@@ -304,45 +304,64 @@ PY
     exit $?
     ;;
   kernel-devices-guest)
-    # Inside the guest only. Emulation (TCG) is some 20x slower than the rig: frames are cut to
-    # 320x180 at 25 fps and the checks are on what the kernel saw, not on deadlines kept.
+    # Inside the guest only. Emulation (TCG) is some 20x slower than the rig: SGT takes ~0.5 s a
+    # frame, so deadlines are missed and frames dropped by design here; the checks are on what
+    # the kernel's drivers saw and said, and on counts that do not depend on speed.
     [ -n "${KERNEL_RIG_SIM:-}" ] || { echo "SKIPPED: runs inside scripts/kernel-rig.sh"; exit 77; }
     lines=$KERNEL_RIG_SIM
     trace=/sys/kernel/tracing
+    pull() { echo "pull-$2" >"$lines/sim_gpio$1/pull"; }  # a switch: down closes it (active-low)
+    # The home switch closes 0.5 s after ENABLE asserts, as on a table that starts near home.
+    home_switch() {
+      until [ "$(cat "$lines/sim_gpio22/value")" = 0 ]; do sleep 0.02; done
+      sleep 0.5 && pull 13 down && sleep 0.3 && pull 13 up
+    }
+    # The unit tests that skip without a real camera or a gpio-sim chip, when they were built.
+    units="$(dirname "$rig")/../tests/rgbt_unit_tests"
+    if [ -x "$units" ]; then
+      RGBT_GPIO_SIM_CHIP=$KERNEL_RIG_CHIP "$units" \
+        --gtest_filter='LibgpiodLines.*:V4l2Camera.CapturesFromARealDevice*' >"$work/units.txt" ||
+        { cat "$work/units.txt" >&2; fail "the unit tests on real devices"; }
+      grep -q "SKIPPED" "$work/units.txt" && { cat "$work/units.txt" >&2; fail "a test skipped"; }
+    fi
     "$rig" cameras >"$work/cameras.txt" || fail "cameras exited $?"
     expect_in "/dev/video0: vivid (vivid, platform:vivid-000)" "$work/cameras.txt"
     expect_in "/dev/video1: vivid (vivid, platform:vivid-001)" "$work/cameras.txt"
     expect_in "  Y16   16-bit Greyscale" "$work/cameras.txt"
+    expect_in "  Y16 -BE  16-bit Greyscale BE" "$work/cameras.txt"
     expect_in "    320x180 @ 1, 2, 4, 5, 10, 12.5, 15, 25, 30, 40, 50, 60 fps" "$work/cameras.txt"
-    "$rig" camera-test --device /dev/video1 --format Y16 --width 320 --height 180 --fps 25 \
-      --seconds 2 >"$work/ct.txt" || fail "camera-test exited $?"
-    expect_in "/dev/video1: 320x180 Y16  @ 25 fps" "$work/ct.txt"
-    expect_in "errors 0, reopened 0" "$work/ct.txt"
-    sed -e 's/width: 640/width: 320/; s/height: 480/height: 180/; s/fps: 30/fps: 25/' \
-      -e 's/period_ms: 33.333/period_ms: 40/; s/^start_box: .*/start_box: {x: 141, y: 61, w: 40, h: 60}/' \
+    LC_ALL=C grep -q '[^ -~]' "$work/cameras.txt" && fail "the listing is not printable ASCII"
+    "$rig" camera-test --device /dev/video0 --seconds 2 >"$work/ct0.txt" || fail "camera-test $?"
+    expect_in "/dev/video0: 640x480 YUYV @ 25 fps (30 asked), 4 buffers" "$work/ct0.txt"
+    "$rig" camera-test --device /dev/video1 --format Y16 --width 320 --height 180 \
+      --seconds 2 >"$work/ct1.txt" || fail "camera-test exited $?"
+    expect_in "/dev/video1: 320x180 Y16  @ 30 fps, 4 buffers" "$work/ct1.txt"
+    expect_in "errors 0, reopened 0" "$work/ct1.txt"
+    # config/rig.yaml as shipped, but for frames cut to 320x180 (and the start box with them).
+    sed -e 's/width: 640/width: 320/; s/height: 480/height: 180/' \
+      -e 's/^start_box: .*/start_box: {x: 141, y: 61, w: 40, h: 60}/' \
       "$(dirname "$0")/../../config/rig.yaml" >"$work/kernel.yaml"
     # Every level the program writes to the chip, as the kernel saw it (raw: ENABLE is active-low).
     echo 16384 >$trace/buffer_size_kb
     echo 'get == 0' >$trace/events/gpio/gpio_value/filter
     echo 1 >$trace/events/gpio/gpio_value/enable
     base=$(sed -n 's/.*GPIOs \([0-9]*\)-.*gpio-sim.*/\1/p' /sys/kernel/debug/gpio)
-    # The home switch: it closes 0.5 s after ENABLE asserts, as on a table that starts near home.
-    (
-      until [ "$(cat "$lines/sim_gpio22/value")" = 0 ]; do sleep 0.02; done
-      sleep 0.5
-      echo pull-down >"$lines/sim_gpio13/pull"
-      sleep 0.3
-      echo pull-up >"$lines/sim_gpio13/pull"
-    ) &
+    # The e-stop is pressed 2 s after homing, while the loop runs (4 s at the least).
+    (home_switch && sleep 2 && pull 26 down) &
     "$rig" run --config "$work/kernel.yaml" --seconds 4 --force --stats "$work/st.json" \
-      >"$work/out.txt" 2>"$work/err.txt" || { cat "$work/err.txt" >&2; fail "run exited $?"; }
+      >"$work/out.txt" 2>"$work/err.txt"
+    status=$?
+    [ "$status" -eq 0 ] || { cat "$work/err.txt" >&2; fail "run exited $status"; }
     wait
+    pull 26 up
     echo 0 >$trace/events/gpio/gpio_value/enable
     awk -v b="$base" '/gpio_value:/ {print $(NF-2) - b, $NF}' $trace/trace >"$work/writes.txt"
     cat "$work/out.txt" "$work/err.txt"
     expect_in "rig, sgt, 320x180, real time" "$work/out.txt"
-    expect_in "cycles 100 in" "$work/out.txt"
-    expect_in '"cycles":100' "$work/st.json"
+    expect_in "cycles 120 in" "$work/out.txt"
+    expect_in '"cycles":120' "$work/st.json"
+    expect_in "HELD: e-stop input" "$work/err.txt"
+    expect_in "turntable stopped: e-stop input (latched until reset)" "$work/out.txt"
     steps=$(grep -c '^17 1$' "$work/writes.txt")
     [ "$steps" -ge 50 ] || fail "$steps STEP pulses reached the chip while homing"
     grep -q '^22 0$' "$work/writes.txt" || fail "ENABLE was never asserted"
@@ -350,12 +369,23 @@ PY
     [ "$(grep '^17 ' "$work/writes.txt" | tail -1)" = "17 0" ] || fail "STEP not left low"
     [ "$(cat "$lines/sim_gpio22/value")" = 1 ] || fail "ENABLE not disabled after exit"
     echo "kernel: $steps STEP pulses, $(grep -c '^22 ' "$work/writes.txt") ENABLE writes"
-    # An e-stop pressed before start: the table does not home and the program says why.
-    echo pull-down >"$lines/sim_gpio26/pull"
-    "$rig" run --config "$work/kernel.yaml" --seconds 2 --force >/dev/null 2>"$work/err.txt" &&
-      fail "ran with the e-stop pressed"
+    # A session recorded from the kernel's cameras.
+    home_switch &
+    "$rig" capture --config "$work/kernel.yaml" --seconds 2 --force --out "$work/s" \
+      >"$work/out.txt" 2>"$work/err.txt"
+    status=$?
+    [ "$status" -eq 0 ] || { cat "$work/err.txt" >&2; fail "capture exited $status"; }
+    wait
+    grep -q "^recorded [1-9][0-9]* pairs to $work/s" "$work/out.txt" || fail "$(cat "$work/out.txt")"
+    [ -f "$work/s/visible/00001v.png" ] && [ -f "$work/s/infrared/00001i.png" ] || fail "images"
+    # rig.yaml as shipped, with the e-stop pressed: vivid grants 25 of the 30 fps asked at
+    # 640x480, which is told, and the table does not home, which is told too.
+    pull 26 down
+    "$rig" run --config "$(dirname "$0")/../../config/rig.yaml" --seconds 2 --force >/dev/null \
+      2>"$work/err.txt" && fail "ran with the e-stop pressed"
+    expect_in "/dev/video0: the driver grants 25 fps at 640x480, not the 30 asked" "$work/err.txt"
     expect_in "turntable: e-stop input while homing" "$work/err.txt"
-    echo pull-up >"$lines/sim_gpio26/pull"
+    pull 26 up
     ;;
   run-sigint)
     "$rig" run --seconds 60 --width 320 --height 240 >"$work/out.txt" 2>/dev/null &

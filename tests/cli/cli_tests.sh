@@ -396,6 +396,20 @@ PY
     expect_in "simulated rig, sgt, 320x240, real time" "$work/out.txt"
     expect_in "loop lateness p50" "$work/out.txt"
     ;;
+  drift-while-turning)
+    # A thermal camera exposing 8 ms after the CCD sees the scene moved while the table turns; the
+    # drift estimate waits for calm cycles instead of reading that motion as misalignment.
+    printf 'sim: {thermal_lag_ms: 8}\ncalibration: {drift_every: 10}\n' >"$work/lag.yaml"
+    "$rig" run --config "$work/lag.yaml" --virtual-clock --seconds 20 --stats "$work/st.json" \
+      >"$work/out.txt" 2>/dev/null || fail "run exited $?"
+    expect_in "deferred while the table turned" "$work/out.txt"
+    python3 - "$work/st.json" <<'PY' || fail "the deferral in --stats"
+import json, sys
+r = json.load(open(sys.argv[1]))["alignment_residual_px"]
+assert r["deferred"] > 0 and r["estimates"] > 0, r
+assert abs(r["dx"]) < 0.25 and abs(r["dy"]) < 0.25 and not r["exceeded"], r
+PY
+    ;;
   calibrate-sim)
     # The simulated thermal camera sits 2.4 px right and 1 px up of the CCD.
     printf 'sim: {misalign_x_px: 2.4, misalign_y_px: -1}\n' >"$work/mis.yaml"

@@ -10,3 +10,7 @@ target_link_libraries(rgbt_sgt PUBLIC opencv_core Eigen3::Eigen)
 # Eigen's allocation guard: with it a test can forbid Eigen to allocate (asserts in Debug builds).
 target_compile_definitions(rgbt_sgt PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 rgbt_target_defaults(rgbt_sgt)
+# GCC fuses a * b + c into one rounding where the ISA has FMA (every aarch64, some x86-64), and
+# then a board's boxes drift from the workstation's after a few dozen frames. Without fusion a
+# session replayed here gives the rig's own boxes, bit for bit.
+target_compile_options(rgbt_sgt PRIVATE -ffp-contract=off)

@@ -27,4 +27,19 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${CMAKE_BINARY_DIR}/debian/conffiles ${PROJECT_SOURCE_DIR}/packaging/debian/postinst
     ${PROJECT_SOURCE_DIR}/packaging/debian/prerm ${PROJECT_SOURCE_DIR}/packaging/debian/postrm)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+# A board build packages for the board (rgbt_deb_arch comes from toolchains/). dpkg-shlibdeps then
+# runs as for that architecture (its objdump, its multiarch folders), set at cpack time, and reads
+# the sysroot's libraries, whose symbols and shlibs files scripts/board-sysroot.sh gathers in
+# SYSROOT/DEBIAN, where dpkg-shlibdeps looks for those of libraries outside its dpkg database.
+if(CMAKE_CROSSCOMPILING)
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE ${rgbt_deb_arch})
+  file(WRITE ${CMAKE_BINARY_DIR}/debian/cpack-board.cmake
+       "set(ENV{DEB_HOST_ARCH} ${rgbt_deb_arch})\n")
+  set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_BINARY_DIR}/debian/cpack-board.cmake)
+  if(RGBT_SYSROOT)
+    set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS
+        ${RGBT_SYSROOT}/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+        ${RGBT_SYSROOT}/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE})
+  endif()
+endif()
 include(CPack)

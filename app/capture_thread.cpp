@@ -107,13 +107,21 @@ void CaptureThread::stop_thread() {
 const CapturedFrame* CaptureThread::newest() {
   int slot = -1;
   int newest = -1;
+  int before = -1;
   while (ready_.pop(slot)) {
-    if (newest >= 0) free_.push(newest);
+    if (before >= 0) free_.push(before);
+    before = newest;
     newest = slot;
   }
   fresh_ = newest >= 0;
   if (fresh_) {
-    if (held_ >= 0) free_.push(held_);
+    if (before < 0) {
+      before = held_;  // one new frame: the one held so far comes just before it
+    } else if (held_ >= 0) {
+      free_.push(held_);
+    }
+    if (previous_ >= 0) free_.push(previous_);
+    previous_ = before;
     held_ = newest;
   }
   return held_ >= 0 ? &frames_[static_cast<std::size_t>(held_)] : nullptr;

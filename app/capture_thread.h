@@ -54,6 +54,11 @@ class CaptureThread {
   // free slots), or the one held before when none is newer; nullptr before the first.
   const CapturedFrame* newest();
   bool fresh() const { return fresh_; }  // newest() returned a frame not seen before
+  // The frame handed over just before the newest, held too: free-running cameras' frames that
+  // match can be one period apart in arrival. nullptr until there are two.
+  const CapturedFrame* previous() const {
+    return previous_ >= 0 ? &frames_[static_cast<std::size_t>(previous_)] : nullptr;
+  }
   // The camera said `lost` last: a recording's end, or a V4L2 device being reopened.
   bool ended() const { return ended_.load(std::memory_order_acquire); }
   std::int64_t last_frame_ns() const { return last_frame_ns_.load(std::memory_order_acquire); }
@@ -79,6 +84,7 @@ class CaptureThread {
   rt::SpscRing<int, 16> ready_;  // capture → loop
   rt::SpscRing<int, 16> free_;   // loop → capture
   int held_ = -1;                // the slot the loop is reading
+  int previous_ = -1;            // the slot handed over before it
   bool fresh_ = false;
   std::atomic<bool> ended_{false};
   std::atomic<std::int64_t> last_frame_ns_{0};

@@ -43,9 +43,14 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   record.visible_sequence = v.sequence;
   if (!record.paired) {
     ++unpaired_;  // the tracker sees registered pairs only
+    // Nothing seen this cycle: the servo holds its rate briefly and then stops the table, as for
+    // a target lost from view; a table left at its last rate would run to its limit.
+    if (*record.safety == '\0')
+      table_.set_rate(servo_.update({}, table_.angle_deg(), table_.angle_deg(), clock_.now_ns()));
     return;
   }
   record.infrared_sequence = ir->sequence;
+  paired_sequence_ = v.sequence;
   const FrameSet pair{v.image, ir->image};
   TrackResult result;
   const std::int64_t tracking_from = rt::monotonic_ns();
@@ -95,6 +100,25 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   if (tap_ != nullptr) tap_->offer(v, *ir, record);
 }
 
+// The cameras run free, so the frames that belong together can arrive a period apart: the pair is
+// the closest in time among the newest two of each camera, and a CCD frame is paired once only.
+RigLoop::Pair RigLoop::closest_pair(const CapturedFrame* ccd, const CapturedFrame* thermal) const {
+  Pair best{ccd, thermal};
+  if (ccd == nullptr || thermal == nullptr) return best;
+  const auto apart = [](const Pair& p) {
+    return std::abs(p.visible->timestamp_ns - p.infrared->timestamp_ns);
+  };
+  const CapturedFrame* ccd_before = visible_.previous();
+  const CapturedFrame* thermal_before = infrared_.previous();
+  for (const Pair candidate :
+       {Pair{ccd, thermal_before}, Pair{ccd_before, thermal}, Pair{ccd_before, thermal_before}}) {
+    if (candidate.visible == nullptr || candidate.infrared == nullptr) continue;
+    if (candidate.visible == ccd_before && ccd_before->sequence == paired_sequence_) continue;
+    if (apart(candidate) < apart(best)) best = candidate;
+  }
+  return best;
+}
+
 std::uint64_t RigLoop::recent_misses() const {
   std::uint64_t n = 0;
   for (const std::uint8_t m : missed_) n += m;
@@ -116,9 +140,9 @@ bool RigLoop::cycle() {
     visible_.pump(start.deadline_ns);
     infrared_.pump(start.deadline_ns);
   }
-  const CapturedFrame* v = visible_.newest();
+  const CapturedFrame* ccd = visible_.newest();
   const bool fresh = visible_.fresh();
-  const CapturedFrame* ir = infrared_.newest();
+  const auto [v, ir] = closest_pair(ccd, infrared_.newest());
   if (!fresh && visible_.ended()) {
     loop_.done();
     return false;

@@ -95,6 +95,11 @@ class RigLoop {
   std::int64_t heartbeat_ns() const { return heartbeat_ns_.load(std::memory_order_acquire); }
 
  private:
+  struct Pair {
+    const CapturedFrame* visible;
+    const CapturedFrame* infrared;
+  };
+  Pair closest_pair(const CapturedFrame* ccd, const CapturedFrame* thermal) const;
   void track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record);
   const char* safety_check(std::int64_t now_ns);
 
@@ -116,6 +121,7 @@ class RigLoop {
   static constexpr std::size_t miss_window = 30;
   std::array<std::uint8_t, miss_window> missed_{};  // overran before this cycle, by cycle
   std::uint64_t unpaired_ = 0;
+  std::uint64_t paired_sequence_ = ~std::uint64_t{0};  // the CCD frame last paired
   std::uint64_t records_dropped_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<std::int64_t> heartbeat_ns_{0};

@@ -30,8 +30,8 @@ class SlowTracker final : public Tracker {
 };
 
 struct Bench {
-  Bench()
-      : sim(clock, small()),
+  explicit Bench(const RigConfig& config = small(), const RigLoopConfig& loop_config = {})
+      : sim(clock, config),
         visible(sim.ccd(), CaptureBand::visible),
         thermal(sim.thermal(), CaptureBand::thermal),
         tracker(sim.rig()),
@@ -40,13 +40,18 @@ struct Bench {
     sim.ccd().start();
     sim.thermal().start();
     loop = std::make_unique<RigLoop>(sim.rig(), visible, thermal, tracker, sim.table(), servo,
-                                     RigLoopConfig{});
+                                     loop_config);
     loop->pump_cameras_in_loop(true);
   }
   static RigConfig small() {
     RigConfig c = default_rig_config();
     c.sim.width = 160;
     c.sim.height = 120;
+    return c;
+  }
+  static RigConfig lagged(double thermal_lag_ms) {
+    RigConfig c = small();
+    c.sim.thermal_lag_ms = thermal_lag_ms;
     return c;
   }
   static drivers::ServoConfig servo_for(SimulatedRig& s) {
@@ -82,6 +87,38 @@ TEST(RigLoop, TracksEveryPairAndEnablesTheTableWhileHealthy) {
   EXPECT_STREQ(records.back().safety, "");
   EXPECT_TRUE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
   EXPECT_EQ(b.loop->timing().misses(), 0u);
+}
+
+// Free-running cameras: whatever the thermal camera's phase, each CCD frame is paired with the
+// thermal frame nearest it, even when that one arrives after the loop has woken.
+TEST(RigLoop, PairsFreeRunningCamerasWhateverTheirPhase) {
+  // The thermal camera's lag and the loop's wake-up both across one 33 ms period.
+  for (int lag_ms = 0; lag_ms < 33; lag_ms += 4) {
+    for (int wake_ms = 1; wake_ms < 33; wake_ms += 6) {
+      RigLoopConfig waking;
+      waking.phase_ns = wake_ms * 1'000'000;
+      Bench b(Bench::lagged(lag_ms), waking);
+      const std::vector<CycleRecord> records = b.cycles(30);
+      int paired = 0;
+      for (const CycleRecord& r : records) paired += r.tracked && r.paired ? 1 : 0;
+      EXPECT_GE(paired, 29) << "thermal " << lag_ms << " ms behind, loop " << wake_ms << " ms in";
+      EXPECT_EQ(b.loop->unpaired(), records.size() - static_cast<std::size_t>(paired));
+    }
+  }
+}
+
+// With nothing paired there is nothing to follow: the servo holds briefly, then stops the table
+// instead of leaving it at its last rate to run into a limit.
+TEST(RigLoop, ATableWithNothingPairedComesToRest) {
+  RigLoopConfig strict;
+  strict.skew_ns = 1'000'000;  // 1 ms: a thermal camera 8 ms behind never pairs
+  Bench b(Bench::lagged(8.0), strict);
+  b.cycles(2);
+  b.sim.table().set_rate(20.0);
+  const std::vector<CycleRecord> records = b.cycles(60);  // 2 s
+  for (const CycleRecord& r : records) EXPECT_FALSE(r.paired);
+  EXPECT_NEAR(b.sim.table().rate_deg_s(), 0.0, 1e-9);
+  EXPECT_LT(std::abs(b.sim.table().angle_deg()), 30.0);
 }
 
 TEST(RigLoop, AStalledCameraDisablesTheTableUntilFramesReturn) {

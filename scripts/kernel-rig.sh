@@ -28,6 +28,10 @@ while getopts w: option; do
 done
 shift $((OPTIND - 1))
 [ $# -gt 0 ] || { echo "usage: $0 [-w DIR]... COMMAND [ARG]..." >&2; exit 2; }
+# The guest's /tmp is its own, which would hide a checkout or a working directory under the
+# host's /tmp (a CI clone, say): those are shared at their own paths too.
+[[ $repo != /tmp/* ]] || writable+=("$repo")
+[[ $PWD != /tmp/* || $PWD == "$repo"/* ]] || writable+=("$PWD")
 
 skip() { echo "SKIPPED: $*"; exit 77; }
 for tool in qemu-system-x86_64 busybox apt-get dpkg-deb make gcc-12 gzip; do

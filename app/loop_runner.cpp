@@ -53,8 +53,6 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a failed write, not the rig's death
-  for (const std::string& warning : rt::apply_rt(run.rt))
-    std::cerr << "warning: " << warning << "\n";
   loop.pump_cameras_in_loop(run.virtual_clock);
   loop.tap(run.recorder);
   if (!run.virtual_clock) {
@@ -87,6 +85,10 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
         }
       });
     }
+    // Last, so that the helper threads started above do not inherit the loop's priority and CPU:
+    // a capture thread at the loop's priority would hold off the loop it feeds.
+    for (const std::string& warning : rt::apply_rt(run.rt))
+      std::cerr << "warning: " << warning << "\n";
     bool failure_told = false;
     for (std::uint64_t k = 0;
          (run.cycles == 0 || k < run.cycles) && !stop_signal.load() && loop.cycle(); ++k) {

@@ -73,8 +73,8 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  track-reset-protocol cameras-none camera-test-fake convert-round-trip
                  convert-bad-input camera-test-recording run-sim-virtual capture-session
                  capture-killed capture-disk-full replay-deterministic config-check
-                 run-hardware-absent run-hardware-dry run-sigint drift-while-turning calibrate-sim
-                 calibrate-offline align-pair)
+                 run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
+                 calibrate-sim calibrate-offline align-pair)
   add_test(NAME cli.${cli_case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh ${cli_case}
                    $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})

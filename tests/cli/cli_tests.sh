@@ -396,6 +396,34 @@ PY
     expect_in "simulated rig, sgt, 320x240, real time" "$work/out.txt"
     expect_in "loop lateness p50" "$work/out.txt"
     ;;
+  run-rt-threads)
+    # Only the loop thread gets the loop's SCHED_FIFO priority and CPU: a helper thread that
+    # inherited them (a capture thread rendering at the loop's priority) would hold the loop off.
+    [ "$(nproc)" -ge 2 ] || { echo "SKIPPED: one CPU, no affinity to tell apart"; exit 77; }
+    printf 'loop: {rt: {fifo_priority: 80, cpu: 1}}\n' >"$work/rt.yaml"
+    "$rig" run --config "$work/rt.yaml" --seconds 30 --width 320 --height 240 \
+      >"$work/out.txt" 2>"$work/err.txt" &
+    pid=$!
+    sleep 3
+    grep -q "SCHED_FIFO priority 80 refused" "$work/err.txt" && {
+      kill -INT "$pid"; wait "$pid"
+      echo "SKIPPED: SCHED_FIFO not permitted here (CAP_SYS_NICE)"; exit 77
+    }
+    threads=$(for task in /proc/"$pid"/task/*; do
+      printf '%s %s %s\n' "${task##*/}" "$(awk '{print $41}' "$task/stat")" \
+        "$(awk '/^Cpus_allowed_list/ {print $2}' "$task/status")"
+    done)
+    kill -INT "$pid"
+    wait "$pid" || fail "run exited $?"
+    echo "$threads" >"$work/threads.txt"
+    # /proc/PID/stat's policy field: 1 is SCHED_FIFO, 0 SCHED_OTHER.
+    [ "$(awk '$2 == 1' "$work/threads.txt" | wc -l)" -eq 1 ] ||
+      { cat "$work/threads.txt" >&2; fail "expected one SCHED_FIFO thread"; }
+    awk '$2 == 1' "$work/threads.txt" | grep -q "^$pid 1 1\$" ||
+      { cat "$work/threads.txt" >&2; fail "the loop thread is not the FIFO one on CPU 1"; }
+    [ "$(awk '$3 == "1"' "$work/threads.txt" | wc -l)" -eq 1 ] ||
+      { cat "$work/threads.txt" >&2; fail "a helper thread inherited the loop's CPU"; }
+    ;;
   drift-while-turning)
     # A thermal camera exposing 8 ms after the CCD sees the scene moved while the table turns; the
     # drift estimate waits for calm cycles instead of reading that motion as misalignment.

@@ -20,7 +20,7 @@ RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrar
       table_(table),
       servo_(servo),
       config_(config),
-      loop_(clock, config.period_ns, clock.now_ns() + config.phase_ns - config.period_ns) {}
+      loop_(clock, config.period_ns, config.phase_ns) {}
 
 // The turntable runs only while the loop is healthy: both cameras delivering, deadlines kept.
 const char* RigLoop::safety_check(std::int64_t now_ns) {

@@ -19,9 +19,11 @@ struct CycleStart {
 
 class PeriodicLoop {
  public:
-  // The first deadline is one period after `start_ns`. Compute time is measured on `work`
-  // (the real clock, so a replay on a virtual clock still reports what the work costs).
-  PeriodicLoop(Clock& clock, std::int64_t period_ns, std::int64_t start_ns,
+  // The first deadline is `phase_ns` after the first wait(), so the set-up before it (locking
+  // memory, starting threads) is not counted as the first cycle's lateness. Compute time is
+  // measured on `work` (the real clock, so a replay on a virtual clock still reports what the work
+  // costs).
+  PeriodicLoop(Clock& clock, std::int64_t period_ns, std::int64_t phase_ns,
                Clock& work = monotonic_clock());
 
   // Sleeps until the next deadline still ahead. A cycle that overran past deadlines counts them
@@ -42,7 +44,8 @@ class PeriodicLoop {
   Clock& clock_;
   Clock& work_;
   std::int64_t period_ns_;
-  std::int64_t deadline_ns_;
+  std::int64_t phase_ns_;
+  std::int64_t deadline_ns_ = 0;
   std::uint64_t cycle_ = 0;
   std::uint64_t cycles_ = 0;
   std::uint64_t misses_ = 0;
@@ -53,14 +56,15 @@ class PeriodicLoop {
   LatencyHistogram compute_;
 };
 
-inline PeriodicLoop::PeriodicLoop(Clock& clock, std::int64_t period_ns, std::int64_t start_ns,
+inline PeriodicLoop::PeriodicLoop(Clock& clock, std::int64_t period_ns, std::int64_t phase_ns,
                                   Clock& work)
-    : clock_(clock), work_(work), period_ns_(period_ns), deadline_ns_(start_ns) {}
+    : clock_(clock), work_(work), period_ns_(period_ns), phase_ns_(phase_ns) {}
 
 inline CycleStart PeriodicLoop::wait() {
   CycleStart start;
-  std::int64_t next = deadline_ns_ + period_ns_;
   const std::int64_t now = clock_.now_ns();
+  if (cycles_ == 0) deadline_ns_ = now + phase_ns_ - period_ns_;
+  std::int64_t next = deadline_ns_ + period_ns_;
   if (cycles_ > 0 && now > next) {
     start.skipped = static_cast<std::uint64_t>((now - next) / period_ns_ + 1);
     next += static_cast<std::int64_t>(start.skipped) * period_ns_;

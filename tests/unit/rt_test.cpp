@@ -23,7 +23,7 @@ constexpr std::int64_t ms = 1'000'000;
 
 TEST(PeriodicLoop, WakesOnAbsoluteDeadlines) {
   VirtualClock clock(1000 * ms);
-  PeriodicLoop loop(clock, 10 * ms, clock.now_ns(), clock);
+  PeriodicLoop loop(clock, 10 * ms, 10 * ms, clock);
   for (int k = 1; k <= 5; ++k) {
     const CycleStart start = loop.wait();
     EXPECT_EQ(start.deadline_ns, 1000 * ms + k * 10 * ms);
@@ -37,7 +37,7 @@ TEST(PeriodicLoop, WakesOnAbsoluteDeadlines) {
 
 TEST(PeriodicLoop, CountsMissesAndSkipsAheadInsteadOfBursting) {
   VirtualClock clock(0);
-  PeriodicLoop loop(clock, 10 * ms, 0, clock);
+  PeriodicLoop loop(clock, 10 * ms, 10 * ms, clock);
   loop.wait();                // deadline 10 ms
   clock.advance_ns(25 * ms);  // overran the deadlines at 20 and 30 ms
   loop.done();
@@ -53,6 +53,18 @@ TEST(PeriodicLoop, CountsMissesAndSkipsAheadInsteadOfBursting) {
   EXPECT_EQ(loop.miss_streak(), 0u);
 }
 
+TEST(PeriodicLoop, CountsNoLatenessForTheSetUpBeforeTheFirstCycle) {
+  VirtualClock clock(0);
+  PeriodicLoop loop(clock, 10 * ms, 4 * ms, clock);
+  clock.advance_ns(70 * ms);  // locking memory, starting the capture threads
+  const CycleStart first = loop.wait();
+  EXPECT_EQ(first.deadline_ns, 74 * ms);
+  EXPECT_EQ(first.lateness_ns, 0);
+  loop.done();
+  EXPECT_EQ(loop.wait().deadline_ns, 84 * ms);
+  EXPECT_EQ(loop.misses(), 0u);
+}
+
 // A virtual clock whose sleeps overrun by a fixed time, as a loaded kernel's do.
 class OversleepingClock final : public Clock {
  public:
@@ -65,7 +77,7 @@ class OversleepingClock final : public Clock {
 
 TEST(PeriodicLoop, MeasuresWakeUpLateness) {
   OversleepingClock clock;
-  PeriodicLoop loop(clock, 10 * ms, 0, clock);
+  PeriodicLoop loop(clock, 10 * ms, 10 * ms, clock);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(loop.wait().lateness_ns, 300'000);
     loop.done();

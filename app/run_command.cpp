@@ -87,6 +87,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
     SessionOptions session = options.session;
     session.configuration = config.text;
     session.calibration = alignment.session_yaml;
+    session.wait_for_disk = options.virtual_clock;
     recorder = std::make_unique<SessionRecorder>(session, visible, thermal);
   }
   LoopRun drive;

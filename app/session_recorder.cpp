@@ -109,9 +109,12 @@ void SessionRecorder::offer(const CapturedFrame& visible, const CapturedFrame& i
                             const CycleRecord& record) {
   int k = -1;
   if (failed_.load(std::memory_order_acquire)) return;
-  if (!free_.pop(k)) {
-    dropped_.fetch_add(1, std::memory_order_acq_rel);
-    return;
+  while (!free_.pop(k)) {
+    if (!options_.wait_for_disk) {
+      dropped_.fetch_add(1, std::memory_order_acq_rel);
+      return;
+    }
+    rt::sleep_until_ns(rt::monotonic_ns() + 1'000'000);  // the writer frees every slot it takes
   }
   Slot& s = slots_[static_cast<std::size_t>(k)];
   visible.image.copyTo(s.visible);

@@ -32,6 +32,9 @@ struct SessionOptions {
   std::filesystem::path folder;
   bool append = false;  // continue a session already there, numbering on
   int fsync_every = 30;
+  // On a virtual clock nothing is live to keep up with: offer() waits for the disk instead of
+  // dropping, so the session holds every cycle's pair whatever the machine's load.
+  bool wait_for_disk = false;
   std::string configuration;  // the configuration in force, as text, kept in session.yaml
   std::string calibration;    // the `calibration:` block in force, as YAML
 };
@@ -48,7 +51,8 @@ class SessionRecorder final : public PairTap {
   SessionRecorder(const SessionRecorder&) = delete;
   SessionRecorder& operator=(const SessionRecorder&) = delete;
 
-  // Loop side, never blocking: copies the pair into a free slot, or counts a drop.
+  // Loop side, never blocking (unless wait_for_disk): copies the pair into a free slot, or counts
+  // a drop.
   void offer(const CapturedFrame& visible, const CapturedFrame& infrared,
              const CycleRecord& record) override;
   void finish();

@@ -110,7 +110,7 @@ std::string summary_text(const LoopFigures& f) {
   if (f.drift.estimates > 0)
     text += format(
         "alignment residual dx %+.2f px, dy %+.2f px (%llu estimates, %llu not confident, %llu "
-        "deferred while the table turned; one costs p50 %.2f ms, max %.2f ms)%s\n",
+        "deferred while the table turned; a cycle's share p50 %.2f ms, max %.2f ms)%s\n",
         f.drift.dx, f.drift.dy, static_cast<unsigned long long>(f.drift.estimates),
         static_cast<unsigned long long>(f.drift.refused),
         static_cast<unsigned long long>(f.drift.deferred), f.drift_us[0] / 1000.0,

@@ -24,7 +24,7 @@ struct LoopFigures {
   double tracking_success = -1.0;      // frames with overlap > 0.5 against the truth; sim only
   double seconds = 0.0;
   calibration::DriftState drift;  // the alignment as last watched
-  double drift_us[2] = {0, 0};    // p50, max of one drift estimate's cost
+  double drift_us[2] = {0, 0};    // p50, max of a drift estimate stage's cost
 };
 
 class LoopReport {

@@ -65,16 +65,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     result = tracker_.update(pair);
   }
   record.tracker_ns = rt::monotonic_ns() - tracking_from;
-  if (drift_ != nullptr && drift_->due(record.cycle)) {
-    // The table's turning between the two exposures moves the scene by focal · tan(Δθ).
-    const double turned_rad =
-        (table_.angle_at(ir->timestamp_ns) - table_.angle_at(v.timestamp_ns)) * std::numbers::pi /
-        180.0;
-    const std::int64_t drift_from = rt::monotonic_ns();
-    if (drift_->observe(v.image, ir->image, servo_.config().focal_px * std::tan(turned_rad)))
-      record.drift_ns = rt::monotonic_ns() - drift_from;
-  }
-  if (drift_ != nullptr) record.drift = drift_->state();
+  if (drift_ != nullptr) watch_drift(v, *ir, record);
   record.tracked = true;
   record.box = result.box;
   record.confidence = result.confidence;
@@ -98,6 +89,21 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
         servo_.update(seen, record.table_at_exposure_deg, table_.angle_deg(), clock_.now_ns()));
   }
   if (tap_ != nullptr) tap_->offer(v, *ir, record);
+}
+
+// A drift estimate under way runs one stage a cycle, and only then a due one starts on this pair
+// unless the table's turning between the two exposures, focal · tan(Δθ), would read as
+// misalignment.
+void RigLoop::watch_drift(const CapturedFrame& v, const CapturedFrame& ir, CycleRecord& record) {
+  const std::int64_t drift_from = rt::monotonic_ns();
+  bool worked = drift_->advance();
+  if (!worked && drift_->due(record.cycle)) {
+    const double turned_rad = (table_.angle_at(ir.timestamp_ns) - table_.angle_at(v.timestamp_ns)) *
+                              std::numbers::pi / 180.0;
+    worked = drift_->observe(v.image, ir.image, servo_.config().focal_px * std::tan(turned_rad));
+  }
+  if (worked) record.drift_ns = rt::monotonic_ns() - drift_from;
+  record.drift = drift_->state();
 }
 
 // The cameras run free, so the frames that belong together can arrive a period apart: the pair is

@@ -53,7 +53,7 @@ struct CycleRecord {
   std::uint64_t infrared_sequence = 0;
   const char* safety = "";        // why the turntable is held, if it is
   calibration::DriftState drift;  // the alignment as watched so far
-  std::int64_t drift_ns = 0;      // the drift estimate's share of this cycle, when one ran
+  std::int64_t drift_ns = 0;      // the drift estimate's share of this cycle: one stage
 };
 
 // Takes each tracked pair as the loop finishes with it, without blocking (the recorder).
@@ -101,6 +101,7 @@ class RigLoop {
   };
   Pair closest_pair(const CapturedFrame* ccd, const CapturedFrame* thermal) const;
   void track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record);
+  void watch_drift(const CapturedFrame& v, const CapturedFrame& ir, CycleRecord& record);
   const char* safety_check(std::int64_t now_ns);
 
   rt::Clock& clock_;

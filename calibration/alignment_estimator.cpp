@@ -457,17 +457,48 @@ bool AlignmentEstimator::refine(Level& level, Candidate& candidate) {
 }
 
 AlignmentShift AlignmentEstimator::estimate(const cv::Mat& visible, const cv::Mat& infrared) {
+  start(visible, infrared);
+  bool finished = false;
+  while (!finished) finished = advance();
+  return result_;
+}
+
+void AlignmentEstimator::start(const cv::Mat& visible, const cv::Mat& infrared) {
   check_frames(visible, infrared);
   load_grey(visible, infrared);
+  result_ = AlignmentShift{};
+  stage_ = Stage::visible_edges;
+}
+
+bool AlignmentEstimator::advance() {
+  switch (stage_) {
+    case Stage::visible_edges:
+      stage_ = Stage::infrared_edges;
+      if (edge_strength(grey_visible_, levels_.front().visible) < flat_gradient) {
+        result_.reason = "no structure in the visible frame";
+        stage_ = Stage::done;
+      }
+      break;
+    case Stage::infrared_edges:
+      stage_ = Stage::search;
+      if (edge_strength(grey_infrared_, levels_.front().infrared) < flat_gradient) {
+        result_.reason = "no structure in the infrared frame";
+        stage_ = Stage::done;
+      }
+      break;
+    case Stage::search:
+      result_ = search();
+      stage_ = Stage::done;
+      break;
+    case Stage::done:
+      break;
+  }
+  return stage_ == Stage::done;
+}
+
+// Coarse to fine over both edge maps' pyramids.
+AlignmentShift AlignmentEstimator::search() {
   AlignmentShift shift;
-  if (edge_strength(grey_visible_, levels_.front().visible) < flat_gradient) {
-    shift.reason = "no structure in the visible frame";
-    return shift;
-  }
-  if (edge_strength(grey_infrared_, levels_.front().infrared) < flat_gradient) {
-    shift.reason = "no structure in the infrared frame";
-    return shift;
-  }
   build_pyramids();
   coarse_search();
   Level& coarse = levels_[static_cast<std::size_t>(coarse_)];

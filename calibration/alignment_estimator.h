@@ -25,8 +25,8 @@ struct AlignmentShift {
   const char* reason = "";  // why the estimate is not valid; empty when it is
 };
 
-// Every buffer is sized by the constructor, so estimate() allocates nothing and can run inside
-// the real-time loop.
+// Every buffer is sized by the constructor, so neither estimate() nor its stages allocate, and they
+// can run inside the real-time loop.
 class AlignmentEstimator {
  public:
   // Throws std::invalid_argument naming the field when the configuration cannot work.
@@ -36,7 +36,16 @@ class AlignmentEstimator {
   // size, else std::invalid_argument.
   AlignmentShift estimate(const cv::Mat& visible, const cv::Mat& infrared);
 
+  // The same estimate in four stages of about equal cost, so that the rig loop spreads it over
+  // cycles instead of lengthening one: start() copies the frames (the caller may release them
+  // then) and each advance() runs the next stage, returning true once result() holds the estimate.
+  void start(const cv::Mat& visible, const cv::Mat& infrared);
+  bool advance();
+  bool under_way() const { return stage_ != Stage::done; }
+  const AlignmentShift& result() const { return result_; }
+
  private:
+  enum class Stage { visible_edges, infrared_edges, search, done };
   // How a refinement step came out: the shift's change, in level pixels, and the correlation
   // coefficient where it started.
   struct Step {
@@ -77,6 +86,7 @@ class AlignmentEstimator {
   void coarse_search();
   static bool refine(Level& level, Candidate& candidate);
   AlignmentShift judge(const Candidate& best) const;
+  AlignmentShift search();
 
   AlignmentEstimatorConfig c_;
   int coarse_ = 0;  // the level searched exhaustively
@@ -89,6 +99,8 @@ class AlignmentEstimator {
   std::vector<float> columns_;  // running column sums of the local-contrast box
   std::vector<float> scores_;   // the coarse search's correlation at each integer shift
   std::vector<Candidate> candidates_;
+  Stage stage_ = Stage::done;
+  AlignmentShift result_;
 };
 
 }  // namespace rgbt::calibration

@@ -14,7 +14,14 @@ bool DriftMonitor::observe(const cv::Mat& visible, const cv::Mat& infrared, doub
     ++state_.deferred;
     return false;
   }
-  const AlignmentShift shift = estimator_.estimate(visible, infrared);
+  estimator_.start(visible, infrared);
+  return true;
+}
+
+bool DriftMonitor::advance() {
+  if (!estimator_.under_way()) return false;
+  if (!estimator_.advance()) return true;
+  const AlignmentShift& shift = estimator_.result();
   ++state_.estimates;
   if (!shift.valid) {
     ++state_.refused;

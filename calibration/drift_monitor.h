@@ -30,18 +30,23 @@ struct DriftState {
   std::uint64_t deferred = 0;  // due cycles passed over because the table was turning
 };
 
-// Fixed memory: the estimator's buffers are sized here; observe() allocates nothing.
+// Fixed memory: the estimator's buffers are sized here; observe() and advance() allocate nothing.
 class DriftMonitor {
  public:
   explicit DriftMonitor(const DriftMonitorConfig& config);
 
-  // Every Nth cycle, and each cycle after one deferred until an estimate is made.
+  // Every Nth cycle, and each cycle after one deferred until an estimate starts; never while one
+  // is under way.
   bool due(std::uint64_t cycle) const {
-    return c_.every > 0 && (deferred_ || cycle % c_.every == 0);
+    return c_.every > 0 && !estimator_.under_way() && (deferred_ || cycle % c_.every == 0);
   }
-  // `motion_px`: how far the table's turning moved the scene between the two exposures.
-  // Returns whether an estimate ran (false: deferred).
+  // Starts an estimate on this pair: its first stage, the frames copied. `motion_px`: how far the
+  // table's turning moved the scene between the two exposures. Returns whether it started (false:
+  // deferred).
   bool observe(const cv::Mat& visible, const cv::Mat& infrared, double motion_px);
+  // Runs the next stage of an estimate under way, one per cycle, so that no cycle carries the
+  // whole estimate; the last stage updates state(). Returns whether there was a stage to run.
+  bool advance();
   const DriftState& state() const { return state_; }
 
  private:

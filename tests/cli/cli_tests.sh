@@ -477,7 +477,7 @@ PY
       --out "$work/refused" >/dev/null 2>"$work/err.txt" && fail "tracked a rig whose alignment moved"
     expect_in "stored offset (-2.40, +1.00) px, measured now (-4.40, +1.00) px" "$work/err.txt"
     [ -e "$work/refused" ] && fail "a refused capture left a session"
-    "$rig" capture --config "$work/moved.yaml" --virtual-clock --seconds 2 --check-calibration \
+    "$rig" capture --config "$work/moved.yaml" --virtual-clock --seconds 3 --check-calibration \
       --force --out "$work/forced" >"$work/out.txt" 2>"$work/err.txt" || fail "--force exited $?"
     expect_in "forced: true" "$work/forced/session.yaml"
     expect_in "measured now (-4.40, +1.00) px" "$work/forced/session.yaml"

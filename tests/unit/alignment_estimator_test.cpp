@@ -192,7 +192,14 @@ TEST(DriftMonitor, DefersWhileTheTableTurnsThenEstimatesOnTheNextCalmCycle) {
   EXPECT_EQ(monitor.state().estimates, 0u);
   EXPECT_FALSE(monitor.state().known);
   ASSERT_TRUE(monitor.due(1));
-  monitor.observe(visible, infrared, -0.05);
+  ASSERT_TRUE(monitor.observe(visible, infrared, -0.05));
+  // One stage a cycle: the frames copied, then three more before the estimate lands.
+  for (int stage = 0; stage < 3; ++stage) {
+    EXPECT_FALSE(monitor.due(2 + stage));
+    EXPECT_EQ(monitor.state().estimates, 0u);
+    ASSERT_TRUE(monitor.advance());
+  }
+  EXPECT_FALSE(monitor.advance());
   EXPECT_EQ(monitor.state().estimates, 1u);
   ASSERT_TRUE(monitor.state().known);
   EXPECT_NEAR(monitor.state().dx, 1.5, 0.1);

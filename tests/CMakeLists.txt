@@ -111,3 +111,13 @@ if(CLANG_FORMAT)
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})
 endif()
+
+# The scheduler-trace report on a written trace of known causes, and a short run under the
+# kernel's trace (root and tracefs, else skipped).
+add_test(NAME scripts.loop-trace-report
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/loop_trace_report_test.py
+                 ${PROJECT_SOURCE_DIR}/scripts/loop_trace_report.py)
+add_test(NAME cli.loop-trace
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh loop-trace
+                 $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
+set_tests_properties(cli.loop-trace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

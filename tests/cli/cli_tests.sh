@@ -424,6 +424,22 @@ PY
     [ "$(awk '$3 == "1"' "$work/threads.txt" | wc -l)" -eq 1 ] ||
       { cat "$work/threads.txt" >&2; fail "a helper thread inherited the loop's CPU"; }
     ;;
+  loop-trace)
+    here=$(cd "$(dirname "$0")/../.." && pwd)
+    "$here/scripts/loop-trace.sh" --rig "$rig" --out "$work/trace" -- --cycles 90 --width 320 \
+      --height 240 >"$work/out.txt" 2>&1
+    status=$?
+    [ "$status" -eq 77 ] && { cat "$work/out.txt"; exit 77; }
+    [ "$status" -eq 0 ] || { cat "$work/out.txt" >&2; fail "loop-trace exited $status"; }
+    expect_in "cycles 90 in" "$work/out.txt"
+    python3 - "$work/trace/report.txt" <<'PY' || fail "the report does not cover the run"
+import re, sys
+text = open(sys.argv[1]).read()
+traced = int(re.search(r"^(\d+) cycles traced", text, re.M).group(1))
+assert 85 <= traced <= 91, text
+assert "late wake-ups (> 1 ms):" in text and "compute (woken to asleep again)" in text, text
+PY
+    ;;
   drift-while-turning)
     # A thermal camera exposing 8 ms after the CCD sees the scene moved while the table turns; the
     # drift estimate waits for calm cycles instead of reading that motion as misalignment.

@@ -77,7 +77,7 @@ def read_cycles(path, loop, tick_s):
                 if cycles and cycles[-1].running_s is None and cycles[-1].fired_s is not None:
                     current = cycles[-1]
                     current.running_s = now
-                    current.behind = fields["prev_comm"]
+                    current.behind = "%s-%s" % (fields["prev_comm"], fields["prev_pid"])
     return on_the_period(
         [c for c in cycles if c.running_s is not None and c.sleeping_s is not None])
 
@@ -103,15 +103,17 @@ def on_the_period(cycles):
 
 
 def tick_of(path):
-    """The timer tick's period: the commonest gap between timer interrupts on a busy CPU."""
+    """The scheduler tick's period: the commonest gap between the tick handler's runs on a CPU."""
     gaps = collections.Counter()
     last = {}
     for line in open(path, errors="replace"):
         match = LINE.match(line)
-        if not match or match.group(5) != "local_timer_entry":
+        if not match or match.group(5) != "hrtimer_expire_entry":
+            continue
+        if "function=tick_" not in match.group(6):  # tick_nohz_handler, tick_sched_timer
             continue
         cpu, now = int(match.group(3)), float(match.group(4))
-        if match.group(2) != "0" and cpu in last:
+        if cpu in last:
             gaps[round((now - last[cpu]) * 1e4)] += 1  # 0.1 ms bins
         last[cpu] = now
     common = [g for g, _ in gaps.most_common() if g > 0]
@@ -135,9 +137,16 @@ def report(cycles, late_ms, tick_s):
     cpu_late = [c for c in late if (c.fired_s - c.deadline_s) * ms > late_ms / 2]
     print("late wake-ups (> %g ms): %d" % (late_ms, len(late)))
     print("  the interrupt came late (the CPU was not running): %d" % len(cpu_late))
-    behind = collections.Counter(c.behind for c in late if c not in cpu_late)
-    print("  woken on time, then waited for the CPU: %d %s" % (
+    held = [c for c in late if c not in cpu_late]
+    idle = [c for c in held if c.behind.startswith("swapper/")]
+    print("  woken on time, then an idle CPU slow to start (its wake-up interrupt late): %d"
+          % len(idle))
+    behind = collections.Counter(c.behind for c in held if c not in idle)
+    print("  woken on time, then waited for a busy CPU: %d %s" % (
         sum(behind.values()), ", ".join("behind %s ×%d" % kv for kv in behind.most_common())))
+    for c in sorted(held, key=lambda c: c.deadline_s - c.running_s)[:5]:
+        print("    %.1f ms at %.3f s, behind %s" % (
+            (c.running_s - c.deadline_s) * ms, c.deadline_s, c.behind))
     print("compute (woken to asleep again)          " + spread(compute))
     print("  less stretches with no interrupt on its CPU (over 2 ticks) and preemption")
     print("                                         " + spread(running))

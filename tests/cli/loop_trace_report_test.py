@@ -26,7 +26,8 @@ def cycle(k, fired_late_ms=0.0, waited_ms=0.0, behind="swapper/1", silent_ms=0.0
     t = running + 1.0
     while t < running + compute:
         if not (silent_ms and running + 2.0 < t < running + 2.0 + silent_ms):
-            out.append(line("rgbt-rig", LOOP, 1, t, "local_timer_entry", "vector=236"))
+            out.append(line("rgbt-rig", LOOP, 1, t, "hrtimer_expire_entry",
+                            "hrtimer=ffff0001 function=tick_nohz_handler now=%d" % round(t * 1e6)))
         t += TICK_MS
     asleep = running + compute
     out.append(line("rgbt-rig", LOOP, 1, asleep, "hrtimer_start",
@@ -56,7 +57,7 @@ def main():
     expected = ["12 cycles traced; timer tick 4.0 ms",
                 "late wake-ups (> 1 ms): 2",
                 "the interrupt came late (the CPU was not running): 1",
-                "woken on time, then waited for the CPU: 1 behind hog ×1",
+                "woken on time, then waited for a busy CPU: 1 behind hog-7 ×1",
                 "cycles with such a stretch: 1, longest 8.0 ms"]
     missing = [e for e in expected if e not in out]
     if missing:

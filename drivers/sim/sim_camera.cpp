@@ -133,12 +133,12 @@ void SimCamera::draw_targets(double t_s) {
 
 // The collimator's uniform field and its target, a Gaussian spot where the target's bearing falls
 // in this camera (the thermal camera's misalignment included).
-void SimCamera::draw_collimator() {
+void SimCamera::draw_collimator(double pointing_deg) {
   const SimCollimator& c = rig_.scene().config().collimator;
   const int w = granted_.width;
   const int h = granted_.height;
   const double shift = c_.band == Band::thermal ? c_.misalign_x_px : 0.0;
-  const double d = bearing_difference(c.bearing_deg, rig_.table_angle_deg());
+  const double d = bearing_difference(c.bearing_deg, pointing_deg);
   const double x0 = w / 2.0 + shift - 0.5 + focal_px_ * std::tan(d / degrees);
   const double y0 = c.row * h + row_shift();
   const bool thermal = c_.band == Band::thermal;
@@ -176,10 +176,10 @@ void SimCamera::blur(double rate_deg_s) {
   }
 }
 
-void SimCamera::render(std::int64_t exposure_ns, std::uint8_t* out) {
-  aim(rig_.table_angle_deg());
+void SimCamera::render(std::int64_t exposure_ns, double pointing_deg, std::uint8_t* out) {
+  aim(pointing_deg);
   if (rig_.collimator_shown()) {
-    draw_collimator();
+    draw_collimator(pointing_deg);
   } else {
     draw_background();
     draw_targets(rig_.seconds_at(exposure_ns));
@@ -205,12 +205,11 @@ void SimCamera::render(std::int64_t exposure_ns, std::uint8_t* out) {
   }
 }
 
-TruthBox SimCamera::truth_at(double t_s) const {
+TruthBox SimCamera::truth_at(double t_s, double pointing_deg) const {
   const SceneConfig& sc = rig_.scene().config();
   if (sc.targets.empty()) return {};
   const SimTarget& target = sc.targets.front();
-  const double angle = rig_.table_angle_deg();
-  const double centre = bearing_difference(target.bearing_at(t_s), angle);
+  const double centre = bearing_difference(target.bearing_at(t_s), pointing_deg);
   const double left = centre - target.width_deg / 2.0;
   const double right = centre + target.width_deg / 2.0;
   if (left <= -89.0 || right >= 89.0) return {};
@@ -258,8 +257,9 @@ NextStatus SimCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
     }
     const int slot = static_cast<int>(k % slots);
     std::uint8_t* out = pixels_.data() + static_cast<std::size_t>(slot) * frame_bytes_;
-    render(due, out);
-    last_truth_ = truth_at(rig_.seconds_at(due));
+    const double pointing = rig_.table_angle_at(due);
+    render(due, pointing, out);
+    last_truth_ = truth_at(rig_.seconds_at(due), pointing);
     if (truth_.size() < truth_.capacity()) truth_.push_back(last_truth_);
     frame.data = out;
     frame.bytes = static_cast<std::uint32_t>(frame_bytes_);

@@ -71,11 +71,11 @@ class SimCamera final : public Camera {
   void aim(double angle_deg);
   void draw_background();
   void draw_targets(double t_s);
-  void draw_collimator();
+  void draw_collimator(double pointing_deg);
   void skip_overwritten_frames();
   void blur(double rate_deg_s);
-  void render(std::int64_t exposure_ns, std::uint8_t* out);
-  TruthBox truth_at(double t_s) const;
+  void render(std::int64_t exposure_ns, double pointing_deg, std::uint8_t* out);
+  TruthBox truth_at(double t_s, double pointing_deg) const;
 
   SimRig& rig_;
   SimCameraConfig c_;

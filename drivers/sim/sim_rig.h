@@ -38,6 +38,13 @@ class SimRig final : public rt::Clock {
   void advance_to(std::int64_t t_ns);
   double seconds_at(std::int64_t t_ns) const { return static_cast<double>(t_ns - start_ns_) / 1e9; }
   double table_angle_deg() const { return plant_.angle_deg(); }
+  // Where the cameras pointed at `t_ns`. On the real clock a frame can be rendered after its
+  // exposure time (its thread waited for a CPU) while the table has turned on: the plant's angle
+  // now, less the turntable's travel since. On a virtual clock time stands at the exposure.
+  double table_angle_at(std::int64_t t_ns) const {
+    if (virtual_time_ || table_ == nullptr) return plant_.angle_deg();
+    return plant_.angle_deg() - (table_->angle_deg() - table_->angle_at(t_ns));
+  }
   double table_rate_deg_s() const { return table_ != nullptr ? table_->rate_deg_s() : 0.0; }
 
  private:

@@ -5,12 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
 
 namespace rgbt::drivers::sim {
@@ -185,6 +188,36 @@ TEST(SimCamera, BlursWithTheTablesRate) {
   for (int k = 0; k < 15; ++k) bench.grab();  // up to speed
   EXPECT_NEAR(table.rate_deg_s(), 50.0, 0.5);
   EXPECT_LT(sharpness(bench.grab()), 0.7 * still);
+}
+
+// On the real clock a capture thread can reach a frame after its exposure time; by then the table
+// has turned on, and the frame must still show (and its true box say) where the camera pointed
+// when it was exposed, for that is the angle the servo pairs the frame with.
+TEST(SimCamera, AFrameRenderedLateShowsWhereTheTablePointedAtExposure) {
+  rt::Clock& clock = rt::monotonic_clock();
+  SimRig rig(clock, one_target(0.0), plant());
+  SimCamera camera(rig, quiet(Band::visible));
+  CameraConfig size;
+  size.width = 320;
+  camera.configure(size);
+  Turntable table(TurntableMechanics{}, rig.gpio());
+  rig.attach(&table);
+  table.start_thread(clock, {});
+  table.enable();
+  table.set_rate(40.0);
+  camera.start();
+  clock.sleep_until_ns(clock.now_ns() + 400'000'000);  // up to speed, and frames left waiting
+  CameraFrame f;
+  ASSERT_EQ(camera.next(never, f), NextStatus::frame);
+  const double at_exposure = table.angle_at(f.timestamp_ns);
+  const double turned_since = table.angle_deg() - at_exposure;
+  table.stop_thread();
+  ASSERT_GT(turned_since, 1.0) << "the frame was not late enough to tell";
+  const TruthBox truth = camera.last_truth();
+  ASSERT_TRUE(truth.visible);
+  const double expected_centre =
+      160.0 - camera.focal_px() * std::tan(at_exposure * std::numbers::pi / 180.0);
+  EXPECT_NEAR(truth.x - 1.0 + truth.w / 2.0, expected_centre, 1.0);
 }
 
 TEST(SimScene, BuildsFromRealAlignedPairs) {

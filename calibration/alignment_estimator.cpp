@@ -470,21 +470,24 @@ void AlignmentEstimator::start(const cv::Mat& visible, const cv::Mat& infrared) 
   stage_ = Stage::visible_edges;
 }
 
+// One band's edge map; a flat band ends the estimate, with `flat` as the reason.
+AlignmentEstimator::Stage AlignmentEstimator::band_edges(std::vector<float>& grey,
+                                                         std::vector<float>& edges,
+                                                         const char* flat, Stage next) {
+  if (edge_strength(grey, edges) >= flat_gradient) return next;
+  result_.reason = flat;
+  return Stage::done;
+}
+
 bool AlignmentEstimator::advance() {
   switch (stage_) {
     case Stage::visible_edges:
-      stage_ = Stage::infrared_edges;
-      if (edge_strength(grey_visible_, levels_.front().visible) < flat_gradient) {
-        result_.reason = "no structure in the visible frame";
-        stage_ = Stage::done;
-      }
+      stage_ = band_edges(grey_visible_, levels_.front().visible,
+                          "no structure in the visible frame", Stage::infrared_edges);
       break;
     case Stage::infrared_edges:
-      stage_ = Stage::search;
-      if (edge_strength(grey_infrared_, levels_.front().infrared) < flat_gradient) {
-        result_.reason = "no structure in the infrared frame";
-        stage_ = Stage::done;
-      }
+      stage_ = band_edges(grey_infrared_, levels_.front().infrared,
+                          "no structure in the infrared frame", Stage::search);
       break;
     case Stage::search:
       result_ = search();

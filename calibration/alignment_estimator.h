@@ -86,6 +86,8 @@ class AlignmentEstimator {
   void coarse_search();
   static bool refine(Level& level, Candidate& candidate);
   AlignmentShift judge(const Candidate& best) const;
+  Stage band_edges(std::vector<float>& grey, std::vector<float>& edges, const char* flat,
+                   Stage next);
   AlignmentShift search();
 
   AlignmentEstimatorConfig c_;

@@ -32,12 +32,20 @@ class Cycle:
         self.running_s = None  # the loop on a CPU again
         self.behind = None  # who ran on that CPU just before it
         self.sleeping_s = None  # the loop asleep on its next deadline
-        self.silent_s = 0.0  # stretches of the compute with no interrupt on the loop's CPU
+        self.gaps_s = []  # the compute's longer gaps between events on the loop's CPU
+        self.silent_s = 0.0  # of them, the stretches with no interrupt: over two ticks
         self.preempted_s = 0.0
 
 
-def read_cycles(path, loop, tick_s):
+# No tick is shorter than 1 ms (HZ ≤ 1000), so shorter gaps can never be a silent stretch.
+SHORTEST_SILENCE_S = 2e-3
+
+
+def read_cycles(path, loop):
+    """The loop's cycles and the scheduler tick's period, in one pass over the trace."""
     cycles = []
+    tick_gaps = collections.Counter()  # between the tick handler's runs, in 0.1 ms bins
+    last_tick_s = {}  # per CPU
     timers = {}  # hrtimer pointer -> its cycle, for the loop's own sleeps
     current = None  # the cycle whose compute is running
     last_event_s = {}  # per CPU
@@ -51,10 +59,15 @@ def read_cycles(path, loop, tick_s):
         pid, cpu, now = int(pid), int(cpu), float(stamp)
         if current is not None and cpu == loop_cpu and preempted_at is None:
             gap = now - last_event_s.get(cpu, now)
-            if gap > 2 * tick_s:
-                current.silent_s += gap - tick_s
+            if gap >= SHORTEST_SILENCE_S:
+                current.gaps_s.append(gap)
         last_event_s[cpu] = now
         if event not in ("hrtimer_start", "hrtimer_expire_entry", "sched_switch"):
+            continue
+        if event == "hrtimer_expire_entry" and "function=tick_" in rest:  # tick_nohz_handler, …
+            if cpu in last_tick_s:
+                tick_gaps[round((now - last_tick_s[cpu]) * 1e4)] += 1
+            last_tick_s[cpu] = now
             continue
         fields = dict(FIELD.findall(rest))
         if event == "hrtimer_start" and pid == loop and fields.get("function") == "hrtimer_wakeup":
@@ -78,8 +91,12 @@ def read_cycles(path, loop, tick_s):
                     current = cycles[-1]
                     current.running_s = now
                     current.behind = "%s-%s" % (fields["prev_comm"], fields["prev_pid"])
-    return on_the_period(
-        [c for c in cycles if c.running_s is not None and c.sleeping_s is not None])
+    common = [g for g, _ in tick_gaps.most_common() if g > 0]
+    tick_s = (common[0] if common else 40) / 1e4
+    for cycle in cycles:
+        cycle.silent_s = sum(g - tick_s for g in cycle.gaps_s if g > 2 * tick_s)
+    complete = [c for c in cycles if c.running_s is not None and c.sleeping_s is not None]
+    return on_the_period(complete), tick_s
 
 
 def on_the_period(cycles):
@@ -100,24 +117,6 @@ def on_the_period(cycles):
         if len(run) > len(best):
             best = run
     return best
-
-
-def tick_of(path):
-    """The scheduler tick's period: the commonest gap between the tick handler's runs on a CPU."""
-    gaps = collections.Counter()
-    last = {}
-    for line in open(path, errors="replace"):
-        match = LINE.match(line)
-        if not match or match.group(5) != "hrtimer_expire_entry":
-            continue
-        if "function=tick_" not in match.group(6):  # tick_nohz_handler, tick_sched_timer
-            continue
-        cpu, now = int(match.group(3)), float(match.group(4))
-        if cpu in last:
-            gaps[round((now - last[cpu]) * 1e4)] += 1  # 0.1 ms bins
-        last[cpu] = now
-    common = [g for g, _ in gaps.most_common() if g > 0]
-    return (common[0] if common else 40) / 1e4
 
 
 def report(cycles, late_ms, tick_s):
@@ -160,8 +159,8 @@ def main():
         sys.exit(__doc__)
     path, loop = sys.argv[1], int(sys.argv[2])
     late_ms = float(sys.argv[3]) if len(sys.argv) == 4 else 1.0
-    tick_s = tick_of(path)
-    report(read_cycles(path, loop, tick_s), late_ms, tick_s)
+    cycles, tick_s = read_cycles(path, loop)
+    report(cycles, late_ms, tick_s)
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ set -uo pipefail
 case_name=$1
 rig=$2
 data=$3
+checkout=$(cd "$(dirname "$0")/../.." && pwd)  # the project's tree: config/, scripts/
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -254,7 +255,7 @@ PY
     expect_in "not a session or sequence" "$work/err.txt"
     ;;
   config-check)
-    config="$(dirname "$0")/../../config"
+    config="$checkout/config"
     "$rig" config --check "$config/sim.yaml" >"$work/out.txt" || fail "sim.yaml refused"
     expect_in "sim.yaml: valid (rig: sim" "$work/out.txt"
     "$rig" config --check "$config/rig.yaml" >"$work/out.txt" || fail "rig.yaml refused"
@@ -277,7 +278,7 @@ PY
     ;;
   run-hardware-absent)
     ls /dev/gpiochip* >/dev/null 2>&1 && { echo "SKIPPED: this machine has GPIO chips"; exit 77; }
-    "$rig" run --config "$(dirname "$0")/../../config/rig.yaml" --seconds 1 2>"$work/err.txt" &&
+    "$rig" run --config "$checkout/config/rig.yaml" --seconds 1 2>"$work/err.txt" &&
       fail "ran without hardware"
     expect_in "GPIO STEP (gpiochip0 line 17): cannot open the chip" "$work/err.txt"
     ;;
@@ -300,7 +301,7 @@ PY
   run-kernel-devices)
     # The hardware path on real kernel drivers: Debian 12's kernel under qemu with vivid cameras
     # and a gpio-sim chip (scripts/kernel-rig.sh, docs/kernel-devices.md); the checks run inside.
-    "$(dirname "$0")/../../scripts/kernel-rig.sh" bash "$0" kernel-devices-guest "$rig" "$data"
+    "$checkout/scripts/kernel-rig.sh" bash "$0" kernel-devices-guest "$rig" "$data"
     exit $?
     ;;
   kernel-devices-guest)
@@ -340,7 +341,7 @@ PY
     # config/rig.yaml as shipped, but for frames cut to 320x180 (and the start box with them).
     sed -e 's/width: 640/width: 320/; s/height: 480/height: 180/' \
       -e 's/^start_box: .*/start_box: {x: 141, y: 61, w: 40, h: 60}/' \
-      "$(dirname "$0")/../../config/rig.yaml" >"$work/kernel.yaml"
+      "$checkout/config/rig.yaml" >"$work/kernel.yaml"
     # Every level the program writes to the chip, as the kernel saw it (raw: ENABLE is active-low).
     echo 16384 >$trace/buffer_size_kb
     echo 'get == 0' >$trace/events/gpio/gpio_value/filter
@@ -381,7 +382,7 @@ PY
     # rig.yaml as shipped, with the e-stop pressed: vivid grants 25 of the 30 fps asked at
     # 640x480, which is told, and the table does not home, which is told too.
     pull 26 down
-    "$rig" run --config "$(dirname "$0")/../../config/rig.yaml" --seconds 2 --force >/dev/null \
+    "$rig" run --config "$checkout/config/rig.yaml" --seconds 2 --force >/dev/null \
       2>"$work/err.txt" && fail "ran with the e-stop pressed"
     expect_in "/dev/video0: the driver grants 25 fps at 640x480, not the 30 asked" "$work/err.txt"
     expect_in "turntable: e-stop input while homing" "$work/err.txt"
@@ -425,8 +426,7 @@ PY
       { cat "$work/threads.txt" >&2; fail "a helper thread inherited the loop's CPU"; }
     ;;
   loop-trace)
-    here=$(cd "$(dirname "$0")/../.." && pwd)
-    "$here/scripts/loop-trace.sh" --rig "$rig" --out "$work/trace" -- --cycles 90 --width 320 \
+    "$checkout/scripts/loop-trace.sh" --rig "$rig" --out "$work/trace" -- --cycles 90 --width 320 \
       --height 240 >"$work/out.txt" 2>&1
     status=$?
     [ "$status" -eq 77 ] && { cat "$work/out.txt"; exit 77; }
@@ -593,8 +593,7 @@ PY
   package-deb)
     # The .deb from a build of its own (Release, /usr and /etc), its contents and control files;
     # then a prefix install from the build under test.
-    root="$(cd "$(dirname "$0")/../.." && pwd)"
-    RGBT_PACKAGE_BUILD="$work/build" "$root/scripts/package.sh" >"$work/out.txt" 2>&1 ||
+    RGBT_PACKAGE_BUILD="$work/build" "$checkout/scripts/package.sh" >"$work/out.txt" 2>&1 ||
       { tail -20 "$work/out.txt" >&2; fail "package.sh exited"; }
     deb=$(ls "$work"/build/rgbt-rig_*_"$(dpkg --print-architecture)".deb) || fail "no .deb"
     dpkg-deb -c "$deb" >"$work/contents.txt"
@@ -611,7 +610,7 @@ PY
     dpkg-deb -e "$deb" "$work/control"
     expect_in "/etc/rgbt-rig/rig.yaml" "$work/control/conffiles"
     [ -x "$work/control/postinst" ] || fail "postinst is not executable"
-    expect_in 'GROUP="rgbt"' "$root/config/60-rgbt-rig.rules"
+    expect_in 'GROUP="rgbt"' "$checkout/config/60-rgbt-rig.rules"
     dpkg-deb -x "$deb" "$work/unpacked"
     "$work/unpacked/usr/bin/rgbt-rig" config --check "$work/unpacked/etc/rgbt-rig/rig.yaml" \
       >"$work/out.txt" || fail "the packaged binary refused the packaged rig.yaml"

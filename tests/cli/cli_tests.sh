@@ -164,6 +164,21 @@ assert s["centre_error_px"]["p95"] < 0.05 * 320, s
 PY
     [ "$(grep -c ' fps ' "$work/status.txt")" -ge 10 ] || fail "no status line each second"
     ;;
+  run-sim-occlusion)
+    # The pole covers part of the target about 3.5 s in. At these loop phases the frames caught
+    # it so that SGT's box shrank off the occluded side, 0.70x in 8 frames, and stayed small
+    # (tracking success 28% and 29%) until scale changes were given a cost.
+    for phase in 5 25; do
+      printf 'loop: {phase_ms: %s}\n' "$phase" >"$work/phase.yaml"
+      "$rig" run --config "$work/phase.yaml" --virtual-clock --cycles 400 \
+        --stats "$work/stats.json" >"$work/out.txt" 2>/dev/null || fail "run exited $?"
+      python3 - "$work/stats.json" <<'PY' || fail "lost the target's size at phase_ms $phase"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["tracking_success"] >= 0.95, s
+PY
+    done
+    ;;
   capture-session)
     "$rig" capture --out "$work/s" --virtual-clock --seconds 3 --width 320 --height 240 \
       >"$work/out.txt" 2>/dev/null || fail "capture exited $?"

@@ -44,6 +44,9 @@ struct SgtParams {
   // Scale: N scales a^n around the new centre.
   int scales = 5;
   double scale_step = 1.03;
+  // What a^n gives up in score per step |n|: the size changes slowly. Without it a partly
+  // occluded target's box shrinks away from the occluder frame after frame and learns the part.
+  double scale_change_cost = 0.02;
 
   // A modality whose region has less grey-level spread than this (standard deviation) is
   // treated as blind: a covered lens, a flat-field pause, a saturated sensor.

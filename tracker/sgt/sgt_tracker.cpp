@@ -211,9 +211,11 @@ SgtTracker::Candidate SgtTracker::search_translation(const RegionBox& previous) 
   return best;
 }
 
-// The pyramid b = a^n, n = −(N−1)/2 … (N−1)/2, around the new centre; the same size wins ties.
+// The pyramid b = a^n, n = −(N−1)/2 … (N−1)/2, around the new centre; a new size must beat the
+// same size by the change's cost, and the same size wins ties.
 SgtTracker::Candidate SgtTracker::search_scale(const Candidate& centre) {
   Candidate best = centre;
+  const auto change_cost = static_cast<float>(params_.scale_change_cost);
   const double cx = centre.box.x + centre.box.w / 2.0;
   const double cy = centre.box.y + centre.box.h / 2.0;
   for (int n = -(params_.scales - 1) / 2; n <= (params_.scales - 1) / 2; ++n) {
@@ -222,7 +224,7 @@ SgtTracker::Candidate SgtTracker::search_scale(const Candidate& centre) {
     const RegionBox scaled = centred({0, 0, centre.box.w * b, centre.box.h * b}, cx, cy);
     if (scaled.w / geometry_.scale < minimum_side || scaled.h / geometry_.scale < minimum_side)
       continue;
-    const float s = score(scaled);
+    const float s = score(scaled) - change_cost * static_cast<float>(std::abs(n));
     if (s > best.score) best = {scaled, s};
   }
   return best;

@@ -230,7 +230,9 @@ int FakeV4l2Io::queue(void* argument) {
 
 int FakeV4l2Io::dequeue(void* argument) {
   if (!streaming_) return fail(EINVAL);
-  if (queue_size_ == 0 || rt::monotonic_ns() < ready_at_ns()) return fail(EAGAIN);
+  const std::int64_t now_ns = rt::monotonic_ns();
+  const std::int64_t ready_ns = ready_at_ns();
+  if (queue_size_ == 0 || now_ns < ready_ns) return fail(EAGAIN);
   const int frame = produced_ + 1;
   if (faults_.unplug_at > 0 && frame >= faults_.unplug_at) {
     faults_.unplug_at = 0;
@@ -253,10 +255,15 @@ int FakeV4l2Io::dequeue(void* argument) {
                   (hits(faults_.error_flag_every, frame) ? V4L2_BUF_FLAG_ERROR : 0u);
   buffer->sequence = faults_.never_set_sequence ? 0 : sequence_++;
   buffer->field = V4L2_FIELD_NONE;
-  timespec now{};
-  clock_gettime(faults_.realtime_timestamps ? CLOCK_REALTIME : CLOCK_MONOTONIC, &now);
-  buffer->timestamp.tv_sec = now.tv_sec;
-  buffer->timestamp.tv_usec = now.tv_nsec / 1000;
+  // As a driver does, a frame is stamped when its capture ended, however late it is dequeued.
+  std::int64_t stamp_ns = faults_.paced ? ready_ns : now_ns;
+  if (faults_.realtime_timestamps) {
+    timespec now{};
+    clock_gettime(CLOCK_REALTIME, &now);
+    stamp_ns = now.tv_sec * 1'000'000'000LL + now.tv_nsec;
+  }
+  buffer->timestamp.tv_sec = stamp_ns / 1'000'000'000;
+  buffer->timestamp.tv_usec = stamp_ns % 1'000'000'000 / 1000;
   return 0;
 }
 

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include "app/hardware_rig.h"
 #include "drivers/camera/fake_v4l2_io.h"
@@ -206,6 +207,26 @@ TEST(V4l2Camera, DetectsADriverThatNeverSetsSequence) {
     camera.release(frame);
   }
   EXPECT_TRUE(camera.sequence_unreliable());
+}
+
+// A reader that falls behind gets the frames the sensor took then, stamped a period apart.
+TEST(V4l2Camera, StampsAFrameWhenItsCaptureEndedNotWhenItIsDequeued) {
+  FakeV4l2Faults faults;
+  faults.paced = true;
+  FakeV4l2Io io(device, faults);
+  V4l2Camera camera(io);
+  camera.configure(config());
+  camera.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  CameraFrame frame;
+  std::vector<std::int64_t> stamps;
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
+    stamps.push_back(frame.timestamp_ns);
+    camera.release(frame);
+  }
+  for (std::size_t k = 1; k < stamps.size(); ++k)
+    EXPECT_NEAR(static_cast<double>(stamps[k] - stamps[k - 1]), 33.333333e6, 1e3) << "frame " << k;
 }
 
 TEST(V4l2Camera, StampsAtDequeueWhenTimestampsAreNotMonotonic) {

@@ -3,6 +3,8 @@
 # `rgbt-rig run --config config/rig.yaml`. Keys left out keep the defaults of config/sim.yaml.
 # A dry run of this same code without hardware: `device: fake` for a camera (the in-memory V4L2
 # device) and `gpio: {backend: fake}` (fake lines over the simulated stepper).
+# A relative calibration.file is taken from the working directory (/ under systemd), not from
+# this file's folder.
 rig: hardware
 tracker: sgt
 start_box: {x: 281, y: 181, w: 80, h: 120}  # where the target is when tracking starts (1-based)

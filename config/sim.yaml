@@ -1,5 +1,7 @@
 # The simulated rig: what `rgbt-rig run` uses with no --config, written out. Every key is
 # optional; an unknown key is an error (`rgbt-rig config --check config/sim.yaml`).
+# A relative path (calibration.file, sim.pairs_folder) is taken from the working directory,
+# not from this file's folder.
 rig: sim
 tracker: sgt
 loop:

@@ -155,9 +155,8 @@ void SimCamera::draw_collimator(double pointing_deg) {
 }
 
 // The table's travel during the exposure smears each row: a box filter that wide.
-void SimCamera::blur(double rate_deg_s) {
-  const int width_px =
-      static_cast<int>(std::lround(std::abs(rate_deg_s) * c_.exposure_s * focal_px_ / degrees));
+void SimCamera::blur(double travel_deg) {
+  const int width_px = static_cast<int>(std::lround(std::abs(travel_deg) * focal_px_ / degrees));
   if (width_px < 2) return;
   const int w = granted_.width;
   const auto ch = static_cast<int>(channels());
@@ -184,7 +183,9 @@ void SimCamera::render(std::int64_t exposure_ns, double pointing_deg, std::uint8
     draw_background();
     draw_targets(rig_.seconds_at(exposure_ns));
   }
-  blur(rig_.table_rate_deg_s());
+  // The turn during this frame's exposure, which a late render must not take from the table now.
+  blur(rig_.table_travel_deg(exposure_ns - static_cast<std::int64_t>(c_.exposure_s * 1e9),
+                             exposure_ns));
   const std::size_t offset = static_cast<std::size_t>(random_.uniform() * noise_texture);
   const auto sigma = static_cast<float>(c_.noise);
   const std::size_t n = canvas_.size();

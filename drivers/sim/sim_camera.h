@@ -1,6 +1,7 @@
 // A simulated CCD or thermal camera: renders the scene's field of view at the table's angle at
-// each frame's exposure time, with noise, motion blur from the table's rate, thermal gain, an
-// optional misalignment, and dropouts; keeps the target's true box for every frame.
+// each frame's exposure time, with noise, motion blur from the table's turn during the exposure,
+// thermal gain, an optional misalignment, and dropouts; keeps the target's true box for every
+// frame.
 #pragma once
 
 #include <array>
@@ -73,7 +74,7 @@ class SimCamera final : public Camera {
   void draw_targets(double t_s);
   void draw_collimator(double pointing_deg);
   void skip_overwritten_frames();
-  void blur(double rate_deg_s);
+  void blur(double travel_deg);
   void render(std::int64_t exposure_ns, double pointing_deg, std::uint8_t* out);
   TruthBox truth_at(double t_s, double pointing_deg) const;
 

@@ -31,7 +31,7 @@ class SimRig final : public rt::Clock {
   rt::Clock& clock() { return clock_; }
   bool virtual_time() const { return virtual_time_; }
   // The turntable driving the plant. On a virtual clock the rig runs its step events; on the
-  // real clock its own thread does, and the rig only reads its rate (for motion blur).
+  // real clock its own thread does, and the rig only reads its record of steps.
   void attach(Turntable* table) { table_ = table; }
 
   // Moves time to `t_ns`: on a virtual clock, servicing the turntable at each of its events.
@@ -45,7 +45,10 @@ class SimRig final : public rt::Clock {
     if (virtual_time_ || table_ == nullptr) return plant_.angle_deg();
     return plant_.angle_deg() - (table_->angle_deg() - table_->angle_at(t_ns));
   }
-  double table_rate_deg_s() const { return table_ != nullptr ? table_->rate_deg_s() : 0.0; }
+  // The table's turn from `from_ns` to `to_ns`, from its record of its steps (for motion blur).
+  double table_travel_deg(std::int64_t from_ns, std::int64_t to_ns) const {
+    return table_ != nullptr ? table_->angle_at(to_ns) - table_->angle_at(from_ns) : 0.0;
+  }
 
  private:
   rt::Clock& clock_;

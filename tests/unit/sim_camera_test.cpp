@@ -12,6 +12,9 @@
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
@@ -218,6 +221,54 @@ TEST(SimCamera, AFrameRenderedLateShowsWhereTheTablePointedAtExposure) {
   const double expected_centre =
       160.0 - camera.focal_px() * std::tan(at_exposure * std::numbers::pi / 180.0);
   EXPECT_NEAR(truth.x - 1.0 + truth.w / 2.0, expected_centre, 1.0);
+}
+
+// A frame exposed while the table turned but rendered after it stopped is smeared by that turn:
+// against a twin camera with no exposure time, read as late, it is as much softer as when the
+// table turns under a camera read on time. At 5 fps the cameras' three slots hold the last 600 ms,
+// in which the table speeds up and stops.
+TEST(SimCamera, AFrameRenderedLateIsBlurredByTheTurnDuringItsExposure) {
+  rt::Clock& clock = rt::monotonic_clock();
+  SimRig rig(clock, one_target(0.0), plant());
+  SimCameraConfig exposed = quiet(Band::visible);
+  exposed.exposure_s = 0.02;
+  SimCameraConfig instant = exposed;
+  instant.exposure_s = 0.0;
+  SimCamera blurred(rig, exposed);
+  SimCamera sharp(rig, instant);
+  CameraConfig slow;
+  slow.width = 320;
+  slow.fps = 5;
+  blurred.configure(slow);
+  sharp.configure(slow);
+  Turntable table(TurntableMechanics{}, rig.gpio());
+  rig.attach(&table);
+  table.start_thread(clock, {});
+  blurred.start();
+  sharp.start();
+  table.enable();
+  table.set_rate(50.0);
+  const std::int64_t at_speed = clock.now_ns() + 250'000'000;  // 240°/s² takes 208 ms
+  const std::int64_t stopping = at_speed + 200'000'000;
+  clock.sleep_until_ns(stopping);
+  table.set_rate(0.0);
+  clock.sleep_until_ns(stopping + 300'000'000);
+  const double rate_when_rendered = table.rate_deg_s();
+  CameraFrame f;
+  CameraFrame g;
+  do {
+    ASSERT_EQ(blurred.next(never, f), NextStatus::frame);
+    ASSERT_EQ(sharp.next(never, g), NextStatus::frame);
+  } while (f.timestamp_ns < at_speed);
+  table.stop_thread();
+  ASSERT_EQ(rate_when_rendered, 0.0) << "the table had not stopped before the frame was rendered";
+  ASSERT_LT(f.timestamp_ns, stopping) << "no frame exposed at full speed was left to render";
+  ASSERT_EQ(f.sequence, g.sequence);
+  const auto image = [](const CameraFrame& frame) {
+    return cv::Mat(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.data),
+                   frame.stride);
+  };
+  EXPECT_LT(sharpness(image(f)), 0.85 * sharpness(image(g)));
 }
 
 TEST(SimScene, BuildsFromRealAlignedPairs) {

@@ -69,7 +69,7 @@ SimulatedRig::SimulatedRig(rt::Clock& clock, const RigConfig& config)
       thermal_(rig_, camera_for(config, drivers::sim::Band::thermal)) {
   ccd_.configure(frame_size(config.sim.width, config.sim.height));
   thermal_.configure(frame_size(config.sim.width, config.sim.height));
-  rig_.attach(&table_);  // on the real clock for its rate only: its own thread steps it
+  rig_.attach(&table_);  // on the real clock for its step record only: its own thread steps it
   if (!rig_.virtual_time()) table_.start_thread(clock, config.step_rt);
 }
 

@@ -225,14 +225,17 @@ int FakeV4l2Io::queue(void* argument) {
     if (queued_[(queue_head_ + k) % queued_.size()] == buffer->index) return fail(EINVAL);
   }
   queued_[(queue_head_ + queue_size_++) % queued_.size()] = buffer->index;
+  queued_at_ns_[buffer->index] = rt::monotonic_ns();
   return 0;
 }
 
 int FakeV4l2Io::dequeue(void* argument) {
   if (!streaming_) return fail(EINVAL);
+  if (queue_size_ == 0) return fail(EAGAIN);
+  drop_frames_that_found_no_buffer();
   const std::int64_t now_ns = rt::monotonic_ns();
   const std::int64_t ready_ns = ready_at_ns();
-  if (queue_size_ == 0 || now_ns < ready_ns) return fail(EAGAIN);
+  if (now_ns < ready_ns) return fail(EAGAIN);
   const int frame = produced_ + 1;
   if (faults_.unplug_at > 0 && frame >= faults_.unplug_at) {
     faults_.unplug_at = 0;
@@ -288,6 +291,17 @@ void* FakeV4l2Io::mmap(std::size_t length, int fd, off_t offset) {
 int FakeV4l2Io::munmap(void*, std::size_t) {
   --mapped_;
   return 0;
+}
+
+// A paced frame that ended before the oldest queued buffer was queued found every buffer full, as
+// when the reader fell behind: the driver dropped it, and the sequence shows the gap.
+void FakeV4l2Io::drop_frames_that_found_no_buffer() {
+  if (!faults_.paced) return;
+  const std::int64_t queued_at = queued_at_ns_[queued_[queue_head_]];
+  while (ready_at_ns() < queued_at) {
+    ++produced_;
+    ++sequence_;
+  }
 }
 
 std::int64_t FakeV4l2Io::ready_at_ns() const {

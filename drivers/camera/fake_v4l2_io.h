@@ -59,6 +59,7 @@ class FakeV4l2Io final : public V4l2Io {
   int dequeue(void* argument);
   void fill(std::uint32_t index);
   std::int64_t ready_at_ns() const;
+  void drop_frames_that_found_no_buffer();
 
   std::string path_;
   FakeV4l2Faults faults_;
@@ -76,6 +77,7 @@ class FakeV4l2Io final : public V4l2Io {
   std::vector<std::vector<std::uint8_t>> buffers_;
   // Queued buffer indices in order: a ring, so streaming allocates nothing.
   std::array<std::uint32_t, 32> queued_{};
+  std::array<std::int64_t, 32> queued_at_ns_{};  // by buffer index: when it was last queued
   std::size_t queue_head_ = 0;
   std::size_t queue_size_ = 0;
   int timed_out_frame_ = 0;

@@ -3,6 +3,7 @@
 // closed-loop run is deterministic; on the real clock the turntable steps on its own thread.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
 
@@ -46,8 +47,12 @@ class SimRig final : public rt::Clock {
     return plant_.angle_deg() - (table_->angle_deg() - table_->angle_at(t_ns));
   }
   // The table's turn from `from_ns` to `to_ns`, from its record of its steps (for motion blur).
+  // Homing re-zeroes that record; the table cannot have turned faster than its top rate.
   double table_travel_deg(std::int64_t from_ns, std::int64_t to_ns) const {
-    return table_ != nullptr ? table_->angle_at(to_ns) - table_->angle_at(from_ns) : 0.0;
+    if (table_ == nullptr) return 0.0;
+    const double most =
+        table_->mechanics().max_rate_deg_s * static_cast<double>(to_ns - from_ns) / 1e9;
+    return std::clamp(table_->angle_at(to_ns) - table_->angle_at(from_ns), -most, most);
   }
 
  private:

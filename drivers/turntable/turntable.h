@@ -39,7 +39,8 @@ enum class TurntableState { disabled, idle, moving, homing, fault };
 std::string to_string(TurntableState state);
 
 // The table's step count at a time, kept for every step in a fixed ring. Written by the step
-// thread, read by the loop, without locks: a reader retries if the writer lapped it.
+// thread, read by the loop and the simulated cameras, without locks: a reader retries if the
+// writer lapped it.
 class StepHistory {
  public:
   static constexpr std::size_t capacity = 8192;

@@ -170,6 +170,7 @@ PY
     # (tracking success 28% and 29%) until scale changes were given a cost.
     for phase in 5 25; do
       printf 'loop: {phase_ms: %s}\n' "$phase" >"$work/phase.yaml"
+      rm -f "$work/stats.json"
       "$rig" run --config "$work/phase.yaml" --virtual-clock --cycles 400 \
         --stats "$work/stats.json" >"$work/out.txt" 2>/dev/null || fail "run exited $?"
       python3 - "$work/stats.json" <<'PY' || fail "lost the target's size at phase_ms $phase"

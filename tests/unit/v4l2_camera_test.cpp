@@ -209,24 +209,29 @@ TEST(V4l2Camera, DetectsADriverThatNeverSetsSequence) {
   EXPECT_TRUE(camera.sequence_unreliable());
 }
 
-// A reader that falls behind gets the frames the sensor took then, stamped a period apart.
-TEST(V4l2Camera, StampsAFrameWhenItsCaptureEndedNotWhenItIsDequeued) {
+// A reader that falls behind gets the frames its buffers took then, stamped a period apart; the
+// frames that then found every buffer full are dropped, as a driver drops them, and counted.
+TEST(V4l2Camera, StampsAFrameWhenItsCaptureEndedAndDropsThoseThatFoundNoBuffer) {
   FakeV4l2Faults faults;
   faults.paced = true;
   FakeV4l2Io io(device, faults);
   V4l2Camera camera(io);
   camera.configure(config());
   camera.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::int64_t caught_up = rt::monotonic_ns();
+  const auto buffers = static_cast<std::size_t>(camera.granted().buffers);
   CameraFrame frame;
   std::vector<std::int64_t> stamps;
-  for (int k = 0; k < 4; ++k) {
+  while (stamps.size() <= buffers) {
     ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame);
     stamps.push_back(frame.timestamp_ns);
     camera.release(frame);
   }
-  for (std::size_t k = 1; k < stamps.size(); ++k)
+  for (std::size_t k = 1; k < buffers; ++k)
     EXPECT_NEAR(static_cast<double>(stamps[k] - stamps[k - 1]), 33.333333e6, 1e3) << "frame " << k;
+  EXPECT_GE(stamps[buffers], caught_up);  // into the first buffer queued again
+  EXPECT_GE(camera.counters().dropped, 4u);
 }
 
 TEST(V4l2Camera, StampsAtDequeueWhenTimestampsAreNotMonotonic) {

@@ -22,6 +22,13 @@ constexpr off_t buffer_offset_step = 1 << 16;
 
 bool hits(int every, int frame) { return every > 0 && frame % every == 0; }
 
+// The wall clock, for a driver that stamps with it (V4L2_BUF_FLAG_TIMESTAMP_UNKNOWN).
+std::int64_t realtime_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  return now.tv_sec * 1'000'000'000LL + now.tv_nsec;
+}
+
 // MJPEG frames are sized for their worst case, as two bytes a pixel; so is Y16_BE, the one
 // format listed that the rig has no name for.
 std::uint32_t buffer_bytes_per_pixel(std::uint32_t fourcc) {
@@ -259,12 +266,9 @@ int FakeV4l2Io::dequeue(void* argument) {
   buffer->sequence = faults_.never_set_sequence ? 0 : sequence_++;
   buffer->field = V4L2_FIELD_NONE;
   // As a driver does, a frame is stamped when its capture ended, however late it is dequeued.
-  std::int64_t stamp_ns = faults_.paced ? ready_ns : now_ns;
-  if (faults_.realtime_timestamps) {
-    timespec now{};
-    clock_gettime(CLOCK_REALTIME, &now);
-    stamp_ns = now.tv_sec * 1'000'000'000LL + now.tv_nsec;
-  }
+  const std::int64_t stamp_ns = faults_.realtime_timestamps ? realtime_ns()
+                                : faults_.paced             ? ready_ns
+                                                            : now_ns;
   buffer->timestamp.tv_sec = stamp_ns / 1'000'000'000;
   buffer->timestamp.tv_usec = stamp_ns % 1'000'000'000 / 1000;
   return 0;

@@ -12,9 +12,6 @@
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
-#include <tuple>
-#include <utility>
-#include <vector>
 
 #include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
@@ -39,6 +36,12 @@ PlantConfig plant() {
   return p;
 }
 
+// The frame in its camera's slot, not copied.
+cv::Mat image_of(const CameraFrame& f) {
+  const int type = f.format == PixelFormat::y16 ? CV_16UC1 : CV_8UC3;
+  return cv::Mat(f.height, f.width, type, const_cast<std::uint8_t*>(f.data), f.stride);
+}
+
 // A rig on a virtual clock with one camera of the band; frames come from `grab`.
 struct Bench {
   explicit Bench(SimCameraConfig c, SceneConfig scene = one_target())
@@ -51,8 +54,7 @@ struct Bench {
   cv::Mat grab() {
     CameraFrame f;
     EXPECT_EQ(camera.next(never, f), NextStatus::frame);
-    const int type = f.format == PixelFormat::y16 ? CV_16UC1 : CV_8UC3;
-    return cv::Mat(f.height, f.width, type, const_cast<std::uint8_t*>(f.data), f.stride).clone();
+    return image_of(f).clone();
   }
   rt::VirtualClock clock{5'000'000'000};
   SimRig rig;
@@ -261,11 +263,7 @@ TEST(SimCamera, AFrameRenderedLateIsBlurredByTheTurnDuringItsExposure) {
   ASSERT_EQ(rate_when_rendered, 0.0) << "the table had not stopped before the frame was rendered";
   ASSERT_LT(f.timestamp_ns, stopping) << "no frame exposed at full speed was left to render";
   ASSERT_EQ(f.sequence, g.sequence);
-  const auto image = [](const CameraFrame& frame) {
-    return cv::Mat(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.data),
-                   frame.stride);
-  };
-  EXPECT_LT(sharpness(image(f)), 0.95 * sharpness(image(g)));  // 0.87 here
+  EXPECT_LT(sharpness(image_of(f)), 0.95 * sharpness(image_of(g)));  // 0.87 here
 }
 
 TEST(SimScene, BuildsFromRealAlignedPairs) {

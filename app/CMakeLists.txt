@@ -20,6 +20,7 @@ add_library(rgbt_app STATIC
   simulated_rig.cpp
   track_command.cpp
   tracking_job.cpp
+  weight_maps.cpp
   yaml_reader.cpp
 )
 target_include_directories(rgbt_app PUBLIC ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})

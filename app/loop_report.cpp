@@ -55,12 +55,13 @@ std::string LoopReport::status_line(const RigLoop& loop) {
   return format(
       "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  drops %llu"
       "  unpaired %llu"
-      "  conf %.2f  w %.2f/%.2f  table %7.2f deg%s%s%s",
+      "  conf %.2f  w %.2f/%.2f  bg %2d/%zu  table %7.2f deg%s%s%s",
       static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, t.lateness().percentile_us(0.99),
       t.compute().percentile_us(0.99) / 1000.0, static_cast<unsigned long long>(t.misses()),
       static_cast<unsigned long long>(loop.camera_drops()),
       static_cast<unsigned long long>(loop.unpaired()), latest_.confidence, latest_.visible_weight,
-      latest_.infrared_weight, latest_.table_deg, *latest_.safety ? "  HELD: " : "", latest_.safety,
+      latest_.infrared_weight, latest_.patch_weights.suppressed, PatchWeights{}.size(),
+      latest_.table_deg, *latest_.safety ? "  HELD: " : "", latest_.safety,
       drift_text(latest_.drift).c_str());
 }
 

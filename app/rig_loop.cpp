@@ -1,14 +1,24 @@
 // One cycle of the rig: pair, track, servo, command, publish; and the safety rules around it.
 #include "app/rig_loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "rt/monotonic_clock.h"
 #include "tracker/eval/metrics.h"
-#include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::app {
+
+PatchWeightSummary summarise(const PatchWeights& weights) {
+  PatchWeightSummary summary;
+  const float largest = *std::max_element(weights.begin(), weights.end());
+  for (const float w : weights) {
+    summary.mean += w / static_cast<double>(weights.size());
+    summary.suppressed += w < 0.75f * largest ? 1 : 0;
+  }
+  return summary;
+}
 
 RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrared,
                  Tracker& tracker, drivers::Turntable& table, drivers::AxisServo& servo,
@@ -69,9 +79,10 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   record.tracked = true;
   record.box = result.box;
   record.confidence = result.confidence;
-  if (const auto* sgt = dynamic_cast<const sgt::SgtTracker*>(&tracker_)) {
-    record.visible_weight = sgt->modality_weight(0);
-    record.infrared_weight = sgt->modality_weight(1);
+  if (const std::optional<LearnedWeights> learned = tracker_.learned_weights()) {
+    record.visible_weight = learned->modalities[0];
+    record.infrared_weight = learned->modalities[1];
+    record.patch_weights = summarise(learned->patches);
   }
   drivers::ServoObservation seen;
   seen.seen = result.confidence > 0.0;

@@ -30,6 +30,14 @@ struct RigLoopConfig {
   std::int64_t camera_stall_ns = 1'000'000'000;  // no frame this long: the turntable is stopped
 };
 
+// The tracker's patch weights in two numbers: how much of the box it trusts as target.
+struct PatchWeightSummary {
+  double mean = 0.0;
+  int suppressed = 0;  // patches weighted under ¾ of the box's largest weight: background
+};
+
+PatchWeightSummary summarise(const PatchWeights& weights);
+
 // One cycle's outcome, for the status line, the recorder and the summary.
 struct CycleRecord {
   std::uint64_t cycle = 0;
@@ -44,6 +52,7 @@ struct CycleRecord {
   double confidence = 0.0;
   double visible_weight = 0.0;
   double infrared_weight = 0.0;
+  PatchWeightSummary patch_weights;
   double table_deg = 0.0;
   double table_at_exposure_deg = 0.0;
   double centre_error_px = 0.0;

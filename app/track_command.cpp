@@ -1,6 +1,7 @@
 // `rgbt-rig track`: runs a tracker on one sequence, or on every sequence of a dataset in parallel.
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -9,9 +10,11 @@
 
 #include "app/commands.h"
 #include "app/tracking_job.h"
+#include "app/weight_maps.h"
 #include "tracker/eval/atomic_file.h"
 #include "tracker/eval/json.h"
 #include "tracker/eval/results.h"
+#include "tracker/eval/sequence_images.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
@@ -25,6 +28,7 @@ struct TrackOptions {
   std::string results;
   std::string out;
   std::string json;
+  std::string weights;
   std::string shard;
   std::string protocol = "no-reset";
   std::size_t frames = 0;
@@ -44,9 +48,34 @@ TrackingJob job_for(const TrackOptions& options, const fs::path& sequence, bool 
   return job;
 }
 
+// "modality_weights":[[v,t],…], one pair per frame, for a tracker that learns them.
+std::string modality_weights_json(const std::vector<LearnedWeights>& weights) {
+  std::string json = "\"modality_weights\":[";
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    json += (i > 0 ? ",[" : "[") + eval::json_number(weights[i].modalities[0]) + "," +
+            eval::json_number(weights[i].modalities[1]) + "]";
+  }
+  return json + "]";
+}
+
+// DIR/00001w.png…: each frame's box under its patch weights.
+void write_weight_maps(const TrackOptions& options, const TrackingOutcome& outcome) {
+  if (outcome.run.weights.empty())
+    throw std::invalid_argument("--weights: " + options.tracker + " learns no patch weights");
+  fs::create_directories(options.weights);
+  const eval::SequenceFiles files = eval::find_sequence_files(options.sequence);
+  for (std::size_t i = 0; i < outcome.run.weights.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%05zuw.png", i + 1);
+    write_weight_map(fs::path(options.weights) / name, eval::decode_frame(files, i),
+                     outcome.run.rows[i].box, outcome.run.weights[i].patches);
+  }
+}
+
 void track_one(const TrackOptions& options) {
   const TrackingOutcome outcome = run_tracking_job(job_for(options, options.sequence, true));
   if (!options.out.empty()) eval::write_result_rows(options.out, outcome.run.rows);
+  if (!options.weights.empty()) write_weight_maps(options, outcome);
   std::string json = "{\"tracker\":" + eval::json_string(options.tracker) +
                      ",\"sequence\":" + eval::json_string(outcome.sequence) +
                      ",\"frames\":" + std::to_string(outcome.run.rows.size()) +
@@ -54,9 +83,15 @@ void track_one(const TrackOptions& options) {
                      ",\"mean_ms\":" + eval::json_number(outcome.timing.mean_ms) +
                      ",\"p99_ms\":" + eval::json_number(outcome.timing.p99_ms);
   const std::string scores = score_members_json(outcome);
-  json += (scores.empty() ? "" : "," + scores) + "}\n";
-  std::cout << json;
-  if (!options.json.empty()) eval::write_file_atomically(options.json, json);
+  json += scores.empty() ? "" : "," + scores;
+  std::cout << json << "}\n";
+  // The per-frame weights go to the file only: a long sequence's would flood the terminal.
+  if (!options.json.empty()) {
+    const bool weighs = !outcome.run.weights.empty();
+    eval::write_file_atomically(
+        options.json,
+        json + (weighs ? "," + modality_weights_json(outcome.run.weights) : "") + "}\n");
+  }
 }
 
 // "K/N" with 1 <= K <= N: this run takes every N-th sequence, starting at the K-th.
@@ -149,7 +184,12 @@ void add_track_command(CLI::App& app) {
   sequence->excludes(dataset);
   track->add_option("--frames", options->frames, "Track only the first N frames");
   track->add_option("--out", options->out, "With --sequence: write one x,y,w,h line per frame");
-  track->add_option("--json", options->json, "With --sequence: write the timing and scores");
+  track->add_option("--json", options->json,
+                    "With --sequence: write the timing, the scores and, for sgt, each frame's "
+                    "modality weights");
+  track->add_option("--weights", options->weights,
+                    "With --sequence and sgt: write each frame's patch weights over its box as "
+                    "DIR/00001w.png…");
   track->add_option("--results", options->results, "With --dataset: folder for <seq>.txt files");
   track->add_option("--jobs", options->jobs, "Sequences tracked in parallel")
       ->capture_default_str();

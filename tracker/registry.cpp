@@ -4,10 +4,27 @@
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt {
+namespace {
+
+// SGT and its ablations: each switches one learned part off, to measure what that part does.
+struct SgtVariant {
+  const char* name;
+  void (*configure)(sgt::SgtParams&);
+};
+
+constexpr SgtVariant sgt_variants[] = {
+    {"sgt", [](sgt::SgtParams&) {}},
+    {"sgt-seed-weights", [](sgt::SgtParams& p) { p.learned_patch_weights = false; }},
+    {"sgt-equal-bands", [](sgt::SgtParams& p) { p.learned_modality_weights = false; }},
+    {"sgt-no-gate", [](sgt::SgtParams& p) { p.confidence_gate = false; }},
+};
+
+}  // namespace
 
 const std::vector<std::string>& tracker_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> all = {"sgt"};
+    std::vector<std::string> all;
+    for (const SgtVariant& v : sgt_variants) all.emplace_back(v.name);
     const std::vector<std::string>& baselines = baselines::baseline_names();
     all.insert(all.end(), baselines.begin(), baselines.end());
     return all;
@@ -17,7 +34,12 @@ const std::vector<std::string>& tracker_names() {
 
 std::unique_ptr<Tracker> make_tracker(const std::string& name,
                                       const baselines::BaselineOptions& options) {
-  if (name == "sgt") return std::make_unique<sgt::SgtTracker>();
+  for (const SgtVariant& v : sgt_variants) {
+    if (name != v.name) continue;
+    sgt::SgtParams params;
+    v.configure(params);
+    return std::make_unique<sgt::SgtTracker>(params);
+  }
   return baselines::make_baseline(name, options);
 }
 

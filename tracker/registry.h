@@ -10,7 +10,8 @@
 
 namespace rgbt {
 
-// "sgt", then the baselines' names.
+// "sgt" and its ablations ("sgt-seed-weights", "sgt-equal-bands", "sgt-no-gate"), then the
+// baselines' names.
 const std::vector<std::string>& tracker_names();
 
 // Throws std::invalid_argument naming the known trackers for an unknown name.

@@ -1,7 +1,9 @@
 // The interface every tracker of the rig implements, for RGB-T, RGB-only and thermal-only input.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 
 #include "tracker/box.h"
@@ -20,6 +22,18 @@ struct Modalities {
   bool infrared = false;
 };
 
+// The paper's patch grid: a box is cut into 8 × 8 patches, row by row.
+inline constexpr int weight_grid_side = 8;
+using PatchWeights = std::array<float, weight_grid_side * weight_grid_side>;
+
+// What a tracker that learns to weigh its input trusted for a frame's box: each
+// band's weight in its descriptor (visible, infrared; 0 for a band it does not see) and the
+// box's patch weights (1 trusted as target, lower suppressed as background).
+struct LearnedWeights {
+  std::array<double, 2> modalities{};
+  PatchWeights patches{};
+};
+
 struct TrackResult {
   Box box;
   double confidence = 0.0;  // 0 when the tracker reports it lost the target
@@ -33,6 +47,9 @@ class Tracker {
   virtual Modalities uses() const = 0;
   virtual void init(const FrameSet& frames, const Box& target) = 0;
   virtual TrackResult update(const FrameSet& frames) = 0;
+  // The weights behind the last box reported (by init or update); none from a tracker that does
+  // not learn any.
+  virtual std::optional<LearnedWeights> learned_weights() const { return std::nullopt; }
 };
 
 }  // namespace rgbt

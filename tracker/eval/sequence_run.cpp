@@ -37,6 +37,7 @@ SequenceRun run_without_resets(Tracker& tracker, const FrameSource& frames, std:
   SequenceRun run;
   run.rows.reserve(count);
   run.step_ms.reserve(count);
+  if (tracker.learned_weights()) run.weights.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
     if (i == 0) {
       timed(run.step_ms, [&] {
@@ -44,10 +45,12 @@ SequenceRun run_without_resets(Tracker& tracker, const FrameSource& frames, std:
         return 0;
       });
       run.rows.push_back({Kind::box, start});
-      continue;
+    } else {
+      const TrackResult result = timed(run.step_ms, [&] { return tracker.update(frames(i)); });
+      run.rows.push_back({Kind::box, result.box});
     }
-    const TrackResult result = timed(run.step_ms, [&] { return tracker.update(frames(i)); });
-    run.rows.push_back({Kind::box, result.box});
+    if (const std::optional<LearnedWeights> learned = tracker.learned_weights())
+      run.weights.push_back(*learned);
   }
   return run;
 }

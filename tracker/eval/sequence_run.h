@@ -17,6 +17,8 @@ using FrameSource = std::function<const FrameSet&(std::size_t index)>;
 struct SequenceRun {
   std::vector<ResultRow> rows;  // boxes; a reset run also writes VOT's codes
   std::vector<double> step_ms;  // one per init() or update()
+  // One per frame from a tracker that learns weights (a run without resets), else empty.
+  std::vector<LearnedWeights> weights;
   int failures = 0;
 };
 

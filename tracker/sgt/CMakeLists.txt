@@ -1,6 +1,7 @@
 # SGT, the rig's tracker: OpenCV's core and Eigen only, so it builds for the boards' core too.
 add_library(rgbt_sgt
   graph_model.cpp
+  modality_weights.cpp
   region_features.cpp
   sgt_tracker.cpp
   structured_svm.cpp

@@ -1,5 +1,5 @@
 // ADMM for eq. (5): Z by the Woodbury identity, E and J by shrinkage, K by one Cholesky solve,
-// A by simplex projection, s by one Cholesky solve, r in closed form (derivations in docs/sgt.md).
+// A by simplex projection, s by one Cholesky solve (derivations in docs/sgt.md).
 #include "tracker/sgt/graph_model.h"
 
 #include <Eigen/Cholesky>
@@ -12,8 +12,8 @@ namespace {
 constexpr Real tiny = 1e-6f;
 
 // Euclidean projection onto the probability simplex (sort, then one threshold).
-void project_onto_simplex(std::array<Real, patch_count>& v, int size) {
-  std::array<Real, patch_count> sorted = v;
+void project_onto_simplex(std::array<Real, node_count>& v, int size) {
+  std::array<Real, node_count> sorted = v;
   std::sort(sorted.begin(), sorted.begin() + size, std::greater<>());
   Real cumulative = 0;
   Real threshold = 0;
@@ -38,20 +38,20 @@ double column_norms(const FeatureMatrix& m) {
 
 GraphModel::GraphModel(const SgtParams& params) : params_(params) {
   for (int m = 0; m < max_modalities; ++m) {
-    e_[static_cast<std::size_t>(m)].resize(max_feature_rows, patch_count);
-    unexplained_[static_cast<std::size_t>(m)].resize(max_feature_rows, patch_count);
+    e_[static_cast<std::size_t>(m)].resize(max_feature_rows, node_count);
   }
 }
 
 void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
-                       const PatchVector& seeds) {
+                       const NodeVector& seeds,
+                       const std::array<Real, max_modalities>& modality_weights) {
   // Unit columns: a patch is represented by its pattern, not its gradient mass, and the
   // modalities' residuals are comparable.
   std::array<FeatureMatrix, max_modalities> features;
   for (int m = 0; m < modalities; ++m) {
     const auto i = static_cast<std::size_t>(m);
     features[i] = descriptors[i];
-    for (int col = 0; col < patch_count; ++col) {
+    for (int col = 0; col < node_count; ++col) {
       const Real norm = features[i].col(col).norm();
       if (norm > tiny) features[i].col(col) /= norm;
     }
@@ -62,7 +62,7 @@ void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modal
   q_ = seeds;
   s_ = seeds;
   mu_ = static_cast<Real>(params_.admm_mu);
-  a_.setConstant(1.0f / (patch_count - 1));
+  a_.setConstant(1.0f / (node_count - 1));
   a_.diagonal().setZero();
   laplacian_ = -(a_ + a_.transpose());
   laplacian_.diagonal() = a_.rowwise().sum().array() + 1.0f;
@@ -73,8 +73,8 @@ void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modal
     k_[i].setZero();
     y_sparse_[i].setZero();
     y_smooth_[i].setZero();
-    e_[i].setZero(features[i].rows(), patch_count);
-    r_[i] = 1.0f;
+    e_[i].setZero(features[i].rows(), node_count);
+    r_[i] = std::max(tiny, modality_weights[i]);
   }
   objective_.fill(0.0);
   for (int it = 0; it < iterations_; ++it) {
@@ -89,9 +89,11 @@ void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modal
       y_sparse_[i] += mu_ * (z_[i] - j_[i]);
       y_smooth_[i] += mu_ * (z_[i] - k_[i]);
     }
-    update_affinity();
+    // The first affinity comes from the representations alone: s still equals q then, and
+    // α(q_i − q_j)² would cut every edge between the seeds' classes, so that s = q stayed the
+    // fixed point whatever the patches look like.
+    update_affinity(it > 0);
     update_patch_weights();
-    update_modality_weights(features, it == 0);
     if (record_objective_) objective_[static_cast<std::size_t>(it)] = evaluate(features);
     mu_ =
         std::min(static_cast<Real>(params_.admm_mu_max), mu_ * static_cast<Real>(params_.admm_rho));
@@ -104,7 +106,7 @@ void GraphModel::update_representation(int m, const FeatureMatrix& x) {
   const auto i = static_cast<std::size_t>(m);
   const Real r2 = std::max(tiny, r_[i] * r_[i]);
   const Real c = 2 * mu_;
-  PatchMatrix rhs = r2 * (x.transpose() * (x - e_[i]));
+  NodeMatrix rhs = r2 * (x.transpose() * (x - e_[i]));
   rhs += mu_ * (j_[i] + k_[i]) - y_sparse_[i] - y_smooth_[i];
   FeatureGram inner = feature_gram_[i];
   inner.diagonal().array() += c / r2;
@@ -118,9 +120,8 @@ void GraphModel::update_representation(int m, const FeatureMatrix& x) {
 void GraphModel::update_noise(int m, const FeatureMatrix& x) {
   const auto i = static_cast<std::size_t>(m);
   const Real threshold = static_cast<Real>(params_.lambda) / std::max(tiny, r_[i] * r_[i]);
-  unexplained_[i].noalias() = x - x * z_[i];
-  e_[i] = unexplained_[i];
-  for (int col = 0; col < patch_count; ++col) {
+  e_[i].noalias() = x - x * z_[i];
+  for (int col = 0; col < node_count; ++col) {
     const Real norm = e_[i].col(col).norm();
     e_[i].col(col) *= norm > threshold ? 1 - threshold / norm : 0;
   }
@@ -130,8 +131,8 @@ void GraphModel::update_noise(int m, const FeatureMatrix& x) {
 // once, which is what makes the representation joint.
 void GraphModel::update_sparse_copy() {
   const Real threshold = static_cast<Real>(params_.gamma) / mu_;
-  for (int col = 0; col < patch_count; ++col) {
-    for (int row = 0; row < patch_count; ++row) {
+  for (int col = 0; col < node_count; ++col) {
+    for (int row = 0; row < node_count; ++row) {
       Real norm2 = 0;
       for (int m = 0; m < modalities_; ++m) {
         const auto i = static_cast<std::size_t>(m);
@@ -140,7 +141,9 @@ void GraphModel::update_sparse_copy() {
         norm2 += v * v;
       }
       const Real norm = std::sqrt(norm2);
-      const Real keep = norm > threshold ? 1 - threshold / norm : 0;
+      // A patch is represented by the others (diag Z = 0): else Z = I fits every patch exactly,
+      // all representations are equally far apart and the affinity says nothing.
+      const Real keep = row != col && norm > threshold ? 1 - threshold / norm : 0;
       for (int m = 0; m < modalities_; ++m) j_[static_cast<std::size_t>(m)](row, col) *= keep;
     }
   }
@@ -148,47 +151,47 @@ void GraphModel::update_sparse_copy() {
 
 // K (2δL + μI) = μZ + Y_K: one Cholesky of an n × n matrix shared by the modalities.
 void GraphModel::update_smooth_copy() {
-  PatchMatrix system = static_cast<Real>(2 * params_.delta) * laplacian_;
+  NodeMatrix system = static_cast<Real>(2 * params_.delta) * laplacian_;
   system.diagonal().array() += mu_;
-  const Eigen::LLT<PatchMatrix> cholesky(system);
+  const Eigen::LLT<NodeMatrix> cholesky(system);
   // The modalities' right-hand sides side by side: one solve with all of them costs less than one
   // per modality.
-  Eigen::Matrix<Real, patch_count, max_modalities * patch_count> rhs;
+  Eigen::Matrix<Real, node_count, max_modalities * node_count> rhs;
   for (int m = 0; m < modalities_; ++m) {
     const auto i = static_cast<std::size_t>(m);
-    rhs.middleCols<patch_count>(m * patch_count) = (mu_ * z_[i] + y_smooth_[i]).transpose();
+    rhs.middleCols<node_count>(m * node_count) = (mu_ * z_[i] + y_smooth_[i]).transpose();
   }
-  auto stacked = rhs.leftCols(modalities_ * patch_count);
+  auto stacked = rhs.leftCols(modalities_ * node_count);
   cholesky.solveInPlace(stacked);
   for (int m = 0; m < modalities_; ++m) {
-    k_[static_cast<std::size_t>(m)] = rhs.middleCols<patch_count>(m * patch_count).transpose();
+    k_[static_cast<std::size_t>(m)] = rhs.middleCols<node_count>(m * node_count).transpose();
   }
 }
 
 // Each column of A minimises Σ_i A_ij (δ‖Z_i − Z_j‖² + α(s_i − s_j)²) + ω/2 ‖A_j‖² on the simplex,
 // without self-loops.
-void GraphModel::update_affinity() {
+void GraphModel::update_affinity(bool with_patch_weights) {
   // Σ_m Z_mᵀ Z_m is symmetric: only its lower triangle is computed, for half the products.
-  PatchMatrix gram = PatchMatrix::Zero();
+  NodeMatrix gram = NodeMatrix::Zero();
   for (int m = 0; m < modalities_; ++m) {
     gram.selfadjointView<Eigen::Lower>().rankUpdate(z_[static_cast<std::size_t>(m)].transpose());
   }
   const Real delta = static_cast<Real>(params_.delta);
-  const Real alpha = static_cast<Real>(params_.alpha);
+  const Real alpha = with_patch_weights ? static_cast<Real>(params_.alpha) : Real{0};
   const Real omega = static_cast<Real>(params_.omega);
-  for (int col = 0; col < patch_count; ++col) {
-    std::array<Real, patch_count> v{};
+  for (int col = 0; col < node_count; ++col) {
+    std::array<Real, node_count> v{};
     int k = 0;
-    for (int row = 0; row < patch_count; ++row) {
+    for (int row = 0; row < node_count; ++row) {
       if (row == col) continue;
       const Real cross = row > col ? gram(row, col) : gram(col, row);
       const Real distance = std::max<Real>(0, gram(row, row) + gram(col, col) - 2 * cross);
       const Real ds = s_(row) - s_(col);
       v[static_cast<std::size_t>(k++)] = -(delta * distance + alpha * ds * ds) / omega;
     }
-    project_onto_simplex(v, patch_count - 1);
+    project_onto_simplex(v, node_count - 1);
     k = 0;
-    for (int row = 0; row < patch_count; ++row) {
+    for (int row = 0; row < node_count; ++row) {
       a_(row, col) = row == col ? 0 : v[static_cast<std::size_t>(k++)];
     }
   }
@@ -199,34 +202,10 @@ void GraphModel::update_affinity() {
 
 // (αL + βI) s = βq.
 void GraphModel::update_patch_weights() {
-  PatchMatrix system = static_cast<Real>(params_.alpha) * laplacian_;
+  NodeMatrix system = static_cast<Real>(params_.alpha) * laplacian_;
   system.diagonal().array() += static_cast<Real>(params_.beta);
-  const PatchVector rhs = static_cast<Real>(params_.beta) * q_;
-  s_ = Eigen::LLT<PatchMatrix>(system).solve(rhs);
-}
-
-// r_m = 2Γ / (R_m + 2Γ), R_m = ‖X − XZ − E‖²: the modality that reconstructs worse weighs less.
-void GraphModel::update_modality_weights(const std::array<FeatureMatrix, max_modalities>& features,
-                                         bool first) {
-  std::array<Real, max_modalities> residual{};
-  for (int m = 0; m < modalities_; ++m) {
-    const auto i = static_cast<std::size_t>(m);
-    residual[i] = (unexplained_[i] - e_[i]).squaredNorm();
-  }
-  if (first) {
-    // Γ is half the energy a zero representation would leave unexplained: then r → 0 with Z = 0
-    // never beats a real fit, and r ranks the modalities between about 1/2 and 1.
-    Real unexplained = 0;
-    for (int m = 0; m < modalities_; ++m) {
-      const auto i = static_cast<std::size_t>(m);
-      unexplained += (features[i] - e_[i]).squaredNorm() / static_cast<Real>(modalities_);
-    }
-    adaptive_gamma_ = std::max(tiny, unexplained / 2);
-  }
-  for (int m = 0; m < modalities_; ++m) {
-    const auto i = static_cast<std::size_t>(m);
-    r_[i] = 2 * adaptive_gamma_ / (residual[i] + 2 * adaptive_gamma_);
-  }
+  const NodeVector rhs = static_cast<Real>(params_.beta) * q_;
+  s_ = Eigen::LLT<NodeMatrix>(system).solve(rhs);
 }
 
 double GraphModel::evaluate(const std::array<FeatureMatrix, max_modalities>& features) const {
@@ -235,12 +214,11 @@ double GraphModel::evaluate(const std::array<FeatureMatrix, max_modalities>& fea
     const auto i = static_cast<std::size_t>(m);
     const FeatureMatrix residual = features[i] - features[i] * z_[i] - e_[i];
     value += 0.5 * r_[i] * r_[i] * residual.squaredNorm() + params_.lambda * column_norms(e_[i]) +
-             params_.delta * (z_[i] * laplacian_ * z_[i].transpose()).trace() +
-             adaptive_gamma_ * (1.0 - r_[i]) * (1.0 - r_[i]);
+             params_.delta * (z_[i] * laplacian_ * z_[i].transpose()).trace();
   }
   double sparse = 0.0;
-  for (int col = 0; col < patch_count; ++col) {
-    for (int row = 0; row < patch_count; ++row) {
+  for (int col = 0; col < node_count; ++col) {
+    for (int row = 0; row < node_count; ++row) {
       double norm2 = 0.0;
       for (int m = 0; m < modalities_; ++m) {
         norm2 +=

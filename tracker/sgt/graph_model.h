@@ -1,5 +1,6 @@
-// The joint model of eq. (5): patch weights s and modality weights r from a graph learned over the
-// box's 64 patches, solved by ADMM with a closed form for every subproblem (docs/sgt.md).
+// The joint model of eq. (5): patch weights s from a graph learned over the box's 64 patches and
+// the background ring around them, solved by ADMM with a closed form for every subproblem, the
+// modality weights r given (docs/sgt.md).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,11 +15,11 @@ inline constexpr int max_feature_rows = 32;  // d: 3 colour channels + gradient,
 inline constexpr int max_admm_iterations = 16;
 
 using Real = float;
-using PatchMatrix = Eigen::Matrix<Real, patch_count, patch_count>;
-using PatchVector = Eigen::Matrix<Real, patch_count, 1>;
-// A modality's patch descriptors, one column per patch (X^m, d × n).
-using FeatureMatrix = Eigen::Matrix<Real, Eigen::Dynamic, patch_count, Eigen::ColMajor,
-                                    max_feature_rows, patch_count>;
+using NodeMatrix = Eigen::Matrix<Real, node_count, node_count>;
+using NodeVector = Eigen::Matrix<Real, node_count, 1>;
+// A modality's patch descriptors, one column per node (X^m, d × n).
+using FeatureMatrix =
+    Eigen::Matrix<Real, Eigen::Dynamic, node_count, Eigen::ColMajor, max_feature_rows, node_count>;
 
 // X Xᵀ of a modality (d × d), the small system of the Woodbury identity.
 using FeatureGram = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
@@ -28,15 +29,15 @@ class GraphModel {
  public:
   explicit GraphModel(const SgtParams& params);
 
-  // Solves eq. (5) for the given modalities' descriptors (columns scaled to unit length first)
-  // and seeds (1 in the shrunk box, 0 elsewhere), a fixed number of iterations, from a fresh
-  // start each time.
+  // Solves eq. (5) for the given modalities' descriptors of the nodes (the box's patches and
+  // the ring around it; columns scaled to unit length first) and seeds (1 in the shrunk box, 0
+  // elsewhere), with each modality's fit weighted by r (ModalityWeights), a fixed number of
+  // iterations, from a fresh start each time.
   void solve(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
-             const PatchVector& seeds);
+             const NodeVector& seeds, const std::array<Real, max_modalities>& modality_weights);
 
-  const PatchVector& patch_weights() const { return s_; }  // s, before the sigmoid
-  Real modality_weight(int m) const { return r_[static_cast<std::size_t>(m)]; }
-  const PatchMatrix& affinity() const { return a_; }
+  const NodeVector& patch_weights() const { return s_; }  // s, before the sigmoid
+  const NodeMatrix& affinity() const { return a_; }
   int iterations() const { return iterations_; }
   // Evaluating eq. (5) costs as much as an iteration, so it is done only when asked for.
   void record_objective(bool on) { record_objective_ = on; }
@@ -48,10 +49,8 @@ class GraphModel {
   void update_noise(int m, const FeatureMatrix& x);
   void update_sparse_copy();
   void update_smooth_copy();
-  void update_affinity();
+  void update_affinity(bool with_patch_weights);
   void update_patch_weights();
-  void update_modality_weights(const std::array<FeatureMatrix, max_modalities>& features,
-                               bool first);
   double evaluate(const std::array<FeatureMatrix, max_modalities>& features) const;
 
   SgtParams params_;
@@ -59,20 +58,17 @@ class GraphModel {
   int iterations_ = 0;
   bool record_objective_ = false;
   Real mu_ = 0;
-  Real adaptive_gamma_ = 0;  // Γ of eq. (5), set after the first iteration
   // Per modality: Z (representation), J (its l2,1 copy), K (its graph copy), their multipliers,
   // and E (noise).
-  std::array<PatchMatrix, max_modalities> z_, j_, k_, y_sparse_, y_smooth_;
+  std::array<NodeMatrix, max_modalities> z_, j_, k_, y_sparse_, y_smooth_;
   std::array<FeatureMatrix, max_modalities> e_;
   // X Xᵀ: X is fixed during a solve, only the shift added to it changes.
   std::array<FeatureGram, max_modalities> feature_gram_;
-  // X − XZ before shrinkage: E's input, kept because the modality weights need it again.
-  std::array<FeatureMatrix, max_modalities> unexplained_;
   std::array<Real, max_modalities> r_{};
-  PatchMatrix a_;
-  PatchMatrix laplacian_;  // of A: Σ_ij A_ij ‖u_i − u_j‖² = tr(U L Uᵀ)
-  PatchVector s_;
-  PatchVector q_;
+  NodeMatrix a_;
+  NodeMatrix laplacian_;  // of A: Σ_ij A_ij ‖u_i − u_j‖² = tr(U L Uᵀ)
+  NodeVector s_;
+  NodeVector q_;
   std::array<double, max_admm_iterations> objective_{};
 };
 

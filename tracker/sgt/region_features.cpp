@@ -162,39 +162,49 @@ double RegionFeatures::accumulate() {
 
 void RegionFeatures::describe(const RegionBox& box, float* out) const {
   if (colour_channels_ == 3) {
-    describe_patches<3>(box, out);
+    describe_patches<3, patches_per_side>(box, out);
   } else {
-    describe_patches<1>(box, out);
+    describe_patches<1, patches_per_side>(box, out);
   }
 }
 
-template <int channels>
+// The same patches as describe() gives, as the inner 8 × 8 of a grid one patch wider on each side.
+void RegionFeatures::describe_with_surround(const RegionBox& box, float* out) const {
+  const double pw = box.w / patches_per_side;
+  const double ph = box.h / patches_per_side;
+  const RegionBox grown{box.x - pw, box.y - ph, box.w + 2 * pw, box.h + 2 * ph};
+  if (colour_channels_ == 3) {
+    describe_patches<3, surround_per_side>(grown, out);
+  } else {
+    describe_patches<1, surround_per_side>(grown, out);
+  }
+}
+
+template <int channels, int per_side>
 void RegionFeatures::describe_patches(const RegionBox& box, float* out) const {
-  std::array<int, patches_per_side + 1> xs{};
-  std::array<int, patches_per_side + 1> ys{};
-  for (int k = 0; k <= patches_per_side; ++k) {
-    xs[k] =
-        std::clamp(static_cast<int>(std::lround(box.x + box.w * k / patches_per_side)), 0, width_);
-    ys[k] =
-        std::clamp(static_cast<int>(std::lround(box.y + box.h * k / patches_per_side)), 0, height_);
+  std::array<int, per_side + 1> xs{};
+  std::array<int, per_side + 1> ys{};
+  for (int k = 0; k <= per_side; ++k) {
+    xs[k] = std::clamp(static_cast<int>(std::lround(box.x + box.w * k / per_side)), 0, width_);
+    ys[k] = std::clamp(static_cast<int>(std::lround(box.y + box.h * k / per_side)), 0, height_);
   }
   constexpr int b = (channels + 1) * bins;
   constexpr int colour_bins = channels * bins;
   const int stride = (width_ + 1) * b;
   // Neighbouring patches share corners: the integral's differences along each of the 9 corner
   // rows first, then one difference of two of those per patch.
-  std::array<Eigen::Array<float, b, 1>, (patches_per_side + 1) * patches_per_side> along_row;
-  for (int r = 0; r <= patches_per_side; ++r) {
+  std::array<Eigen::Array<float, b, 1>, (per_side + 1) * per_side> along_row;
+  for (int r = 0; r <= per_side; ++r) {
     const float* corners = integral_.data() + ys[r] * stride;
-    for (int px = 0; px < patches_per_side; ++px) {
-      along_row[r * patches_per_side + px] =
+    for (int px = 0; px < per_side; ++px) {
+      along_row[r * per_side + px] =
           ConstBins<b>(corners + xs[px + 1] * b) - ConstBins<b>(corners + xs[px] * b);
     }
   }
-  for (int py = 0; py < patches_per_side; ++py) {
-    for (int px = 0; px < patches_per_side; ++px) {
-      Bins<b> patch(out + (py * patches_per_side + px) * b);
-      patch = along_row[(py + 1) * patches_per_side + px] - along_row[py * patches_per_side + px];
+  for (int py = 0; py < per_side; ++py) {
+    for (int px = 0; px < per_side; ++px) {
+      Bins<b> patch(out + (py * per_side + px) * b);
+      patch = along_row[(py + 1) * per_side + px] - along_row[py * per_side + px];
       const float area = static_cast<float>((xs[px + 1] - xs[px]) * (ys[py + 1] - ys[py]));
       patch.template head<colour_bins>() *= area > 0.0f ? 1.0f / area : 0.0f;
       const float gradient_mass = patch.template tail<bins>().sum();

@@ -46,6 +46,9 @@ class RegionFeatures {
   // The box's patch histograms, patch-major (patch 0 = top-left, row by row), each colour
   // channel's 8 bins summing to 1 and the gradient bins normalised by the patch's gradient mass.
   void describe(const RegionBox& box, float* out) const;
+  // The box's patches and the ring of background patches around it: a (8 + 2)² grid over the box
+  // grown by one patch on each side, patch-major, normalised as describe() does.
+  void describe_with_surround(const RegionBox& box, float* out) const;
 
  private:
   // Each step is compiled once per channel count, so the per-pixel loops over channels and
@@ -54,7 +57,7 @@ class RegionFeatures {
   void resample(const cv::Mat& frame, const RegionGeometry& geometry, double dx, double dy);
   template <int channels>
   double accumulate();
-  template <int channels>
+  template <int channels, int per_side>
   void describe_patches(const RegionBox& box, float* out) const;
 
   int colour_channels_;

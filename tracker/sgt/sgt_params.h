@@ -4,7 +4,10 @@
 namespace rgbt::sgt {
 
 inline constexpr int patches_per_side = 8;
-inline constexpr int patch_count = patches_per_side * patches_per_side;  // n in the paper
+inline constexpr int patch_count = patches_per_side * patches_per_side;  // the box's patches
+// The graph's nodes: the box's patches and one ring of background patches around the box.
+inline constexpr int surround_per_side = patches_per_side + 2;
+inline constexpr int node_count = surround_per_side * surround_per_side;
 inline constexpr int bins = 8;  // per colour channel and for gradient orientation
 
 // Every buffer is sized from these at construction; update() never grows anything.
@@ -29,6 +32,10 @@ struct SgtParams {
   double alpha = 10.0;  // smoothness of the patch weights s over A
   double beta = 0.15;   // fit of s to the seeds q
   double sigma = 37.0;  // ŝ = 1 / (1 + exp(−σ s))
+  // The seed q of the box's outer ring of patches, between the shrunk box (1) and the background
+  // ring outside the box (0): undecided, so that a cluster of ring patches the graph links to
+  // neither is not taken for background (docs/sgt.md).
+  double box_ring_seed = 0.5;
   int admm_iterations = 6;
   double admm_mu = 0.5;   // initial ADMM penalty
   double admm_rho = 1.5;  // penalty growth per iteration
@@ -36,7 +43,7 @@ struct SgtParams {
 
   // Eqs. (7)-(8): structured SVM.
   double nu = 0.67;             // weight of h_{t-1} against h_0
-  double theta = 0.35;          // update only above this confidence
+  double theta = 0.0;           // update only above this confidence
   double svm_c = 100.0;         // Struck's slack bound
   int svm_optimise_steps = 10;  // SMO steps over old patterns per update
   double sample_radius = 0.75;  // training samples reach this × the shorter scaled side
@@ -48,9 +55,22 @@ struct SgtParams {
   // occluded target's box shrinks away from the occluder frame after frame and learns the part.
   double scale_change_cost = 0.02;
 
+  // Modality weights: the mean squared distance between a clean band's unit patch histograms
+  // and its learned appearance of the target from one learning frame to the next; below it, a
+  // band's residual is noise and does not lower its weight.
+  double clean_residual = 0.05;
+  // Learning frames over which each band's usual residual is measured, then fixed (Γ).
+  int reliability_frames = 3;
+
   // A modality whose region has less grey-level spread than this (standard deviation) is
   // treated as blind: a covered lens, a flat-field pause, a saturated sensor.
   double blind_contrast = 4.0;
+
+  // The learned parts, each of which can be switched off to measure what it does (ablations):
+  // off, ŝ is the seeds q, r^m is 1, and the SVM and weights learn on every frame.
+  bool learned_patch_weights = true;
+  bool learned_modality_weights = true;
+  bool confidence_gate = true;
 
   // Known constant offset of the infrared image against the visible one (pixels, RGB frame).
   double infrared_dx = 0.0;

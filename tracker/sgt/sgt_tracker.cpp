@@ -35,6 +35,25 @@ RegionBox centred(const RegionBox& box, double cx, double cy) {
   return {cx - box.w / 2.0, cy - box.h / 2.0, box.w, box.h};
 }
 
+// The graph node of the box's patch i: node (x + 1, y + 1) of the grid grown by one patch.
+int node_of_patch(int i) {
+  return (i / patches_per_side + 1) * surround_per_side + i % patches_per_side + 1;
+}
+
+// The mean patch score s of the background ring, the nodes outside the box.
+double ring_mean(const NodeVector& s) {
+  double sum = 0.0;
+  int count = 0;
+  for (int n = 0; n < node_count; ++n) {
+    const int x = n % surround_per_side;
+    const int y = n / surround_per_side;
+    if (x > 0 && y > 0 && x < surround_per_side - 1 && y < surround_per_side - 1) continue;
+    sum += s(n);
+    ++count;
+  }
+  return sum / count;
+}
+
 }  // namespace
 
 SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
@@ -43,6 +62,7 @@ SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
       regions_{RegionFeatures(colour_channels[visible], capacity.region_side),
                RegionFeatures(colour_channels[infrared], capacity.region_side)},
       graph_(std::make_unique<GraphModel>(params)),
+      modality_(std::make_unique<ModalityWeights>(params)),
       raw_(),
       psi_(),
       samples_(),
@@ -57,11 +77,19 @@ SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
   psi_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   samples_.assign(static_cast<std::size_t>(dimensions_) * capacity.training_samples, 0.0f);
   svm_ = std::make_unique<StructuredSvm>(dimensions_, capacity, params);
-  // Seeds: 1 for the patches of the shrunk box (the inner 6 × 6), 0 for the ring around it.
-  for (int py = 0; py < patches_per_side; ++py) {
-    for (int px = 0; px < patches_per_side; ++px) {
-      const bool inner = px > 0 && py > 0 && px < patches_per_side - 1 && py < patches_per_side - 1;
-      seeds_(py * patches_per_side + px) = inner ? 1.0f : 0.0f;
+  surround_raw_.assign(
+      static_cast<std::size_t>(node_count) * RegionFeatures::max_bins * max_modalities, 0.0f);
+  // Seeds over the nodes: 1 for the shrunk box's patches (the box's inner 6 × 6), 0 for the
+  // background ring around the box, and the box's own ring in between (docs/sgt.md).
+  for (int py = 0; py < surround_per_side; ++py) {
+    for (int px = 0; px < surround_per_side; ++px) {
+      const bool shrunk =
+          px > 1 && py > 1 && px < surround_per_side - 2 && py < surround_per_side - 2;
+      const bool outside =
+          px == 0 || py == 0 || px == surround_per_side - 1 || py == surround_per_side - 1;
+      seeds_(py * surround_per_side + px) = shrunk    ? 1.0f
+                                            : outside ? 0.0f
+                                                      : static_cast<float>(params_.box_ring_seed);
     }
   }
 }
@@ -84,7 +112,7 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   std::fill(raw_.begin(), raw_.end(), 0.0f);
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   const RegionBox box = to_region(box_);
-  learn_weights(box);
+  learn_weights(box, true);
   svm_->reset();
   train(box);
   svm_->freeze_initial();
@@ -98,11 +126,16 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   weigh(raw_.data(), psi_.data());
   const float confidence = svm_->confidence(psi_.data());
   box_ = to_frame(best.box);
-  if (confidence > params_.theta) {
+  learned_last_frame_ = confidence > params_.theta || !params_.confidence_gate;
+  if (learned_last_frame_) {
     train(best.box);
-    learn_weights(best.box);
+    learn_weights(best.box, false);
   }
   return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence};
+}
+
+std::optional<LearnedWeights> SgtTracker::learned_weights() const {
+  return LearnedWeights{{effective_weight_[visible], effective_weight_[infrared]}, patch_weight_};
 }
 
 // The region is centred on the last position, scaled so the box's shorter side is 32 px (or
@@ -252,27 +285,54 @@ void SgtTracker::train(const RegionBox& box) {
   svm_->update(samples_.data(), losses_.data(), count);
 }
 
-// Eq. (5) on the box's patches; ŝ = 1 / (1 + exp(−σ s)).
-void SgtTracker::learn_weights(const RegionBox& box) {
-  describe(box, raw_.data());
-  std::array<FeatureMatrix, max_modalities> stacked;
+// Eq. (5) on the box's patches and the background ring around them, after r from how well each
+// band's learned appearance reconstructs the box; ŝ = 1 / (1 + exp(−σ s)) of the box's patches
+// (node (x + 1, y + 1) of the grown grid is the box's patch (x, y)).
+void SgtTracker::learn_weights(const RegionBox& box, bool first) {
+  std::array<FeatureMatrix, max_modalities> nodes;
+  std::array<BoxPatches, max_modalities> patches;
   std::array<std::size_t, max_modalities> which{};
   int count = 0;
   for (std::size_t m = 0; m < max_modalities; ++m) {
     if (!active_[m]) continue;
-    // The descriptor is patch-major, so it already is X^m column by column.
-    stacked[static_cast<std::size_t>(count)] = Eigen::Map<const FeatureMatrix>(
-        raw_.data() + offset_[m], regions_[m].bins_per_patch(), patch_count);
-    which[static_cast<std::size_t>(count++)] = m;
+    const auto k = static_cast<std::size_t>(count);
+    const int rows = regions_[m].bins_per_patch();
+    float* raw = surround_raw_.data() + m * node_count * RegionFeatures::max_bins;
+    regions_[m].describe_with_surround(box, raw);
+    // Node-major histograms already are X^m column by column.
+    nodes[k] = Eigen::Map<const FeatureMatrix>(raw, rows, node_count);
+    patches[k].resize(rows, patch_count);
+    for (int i = 0; i < patch_count; ++i) {
+      const Real norm = nodes[k].col(node_of_patch(i)).norm();
+      patches[k].col(i) = nodes[k].col(node_of_patch(i)) / std::max(norm, Real{1e-6f});
+    }
+    which[k] = m;
+    ++count;
   }
-  graph_->solve(count, stacked, seeds_);
-  for (int i = 0; i < patch_count; ++i) {
-    const double s = graph_->patch_weights()(i);
-    patch_weight_[static_cast<std::size_t>(i)] =
-        static_cast<float>(1.0 / (1.0 + std::exp(-params_.sigma * s)));
+  if (first) {
+    modality_->reset(count, patches);
+  } else {
+    modality_->learn(patches, patch_weight_);
   }
+  std::array<Real, max_modalities> r{};
   for (int k = 0; k < count; ++k) {
-    reconstruction_weight_[which[static_cast<std::size_t>(k)]] = graph_->modality_weight(k);
+    r[static_cast<std::size_t>(k)] = params_.learned_modality_weights ? modality_->weight(k) : 1;
+    reconstruction_weight_[which[static_cast<std::size_t>(k)]] = r[static_cast<std::size_t>(k)];
+  }
+  graph_->solve(count, nodes, seeds_, r);
+  // The graph's scores put known background (the ring outside the box) at 0.03–0.35 rather
+  // than at its seed 0, so the paper's sigmoid of s itself gives every patch of a real box over
+  // 0.99 and suppresses nothing. Centred on the ring's mean, a patch the graph cannot tell from
+  // the surround weighs ½ and one it ranks with the shrunk box weighs 1 (docs/sgt.md). Without
+  // the graph (an ablation) the seeds are the weights: 1 in the shrunk box, ½ on its ring.
+  const NodeVector& s = graph_->patch_weights();
+  const double background = ring_mean(s);
+  for (int i = 0; i < patch_count; ++i) {
+    const int node = node_of_patch(i);
+    patch_weight_[static_cast<std::size_t>(i)] =
+        params_.learned_patch_weights
+            ? static_cast<float>(1.0 / (1.0 + std::exp(-params_.sigma * (s(node) - background))))
+            : seeds_(node);
   }
   weigh_modalities();
 }

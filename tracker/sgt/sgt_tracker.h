@@ -7,12 +7,15 @@
 #include <vector>
 
 #include "tracker/sgt/graph_model.h"
+#include "tracker/sgt/modality_weights.h"
 #include "tracker/sgt/region_features.h"
 #include "tracker/sgt/sgt_params.h"
 #include "tracker/sgt/structured_svm.h"
 #include "tracker/tracker.h"
 
 namespace rgbt::sgt {
+
+static_assert(weight_grid_side == patches_per_side);
 
 class SgtTracker final : public Tracker {
  public:
@@ -22,10 +25,15 @@ class SgtTracker final : public Tracker {
   Modalities uses() const override { return {true, true}; }
   void init(const FrameSet& frames, const Box& target) override;
   TrackResult update(const FrameSet& frames) override;
+  std::optional<LearnedWeights> learned_weights() const override;
 
   // The weight Ψ gives each modality now (r^m times its reliability): 0 visible, 1 infrared.
   double modality_weight(int m) const { return effective_weight_[static_cast<std::size_t>(m)]; }
-  const std::array<float, patch_count>& patch_weights() const { return patch_weight_; }
+  const PatchWeights& patch_weights() const { return patch_weight_; }
+  const GraphModel& graph() const { return *graph_; }
+  // Whether the last update passed the confidence gate and learned.
+  bool learned_last_frame() const { return learned_last_frame_; }
+  const ModalityWeights& reconstruction() const { return *modality_; }
 
  private:
   struct Candidate {
@@ -42,7 +50,7 @@ class SgtTracker final : public Tracker {
   Candidate search_translation(const RegionBox& previous);
   Candidate search_scale(const Candidate& centre);
   void train(const RegionBox& box);
-  void learn_weights(const RegionBox& box);
+  void learn_weights(const RegionBox& box, bool first);
   Box to_frame(const RegionBox& box) const;
   RegionBox to_region(const Box& box) const;
 
@@ -53,15 +61,18 @@ class SgtTracker final : public Tracker {
   std::array<int, max_modalities> offset_{};  // where each modality's patches start in Ψ
   int dimensions_ = 0;
   RegionGeometry geometry_;
+  bool learned_last_frame_ = false;
   Box box_;                                                     // 0-based frame coordinates
-  std::array<float, patch_count> patch_weight_{};               // ŝ
+  PatchWeights patch_weight_{};                                 // ŝ
   std::array<double, max_modalities> reconstruction_weight_{};  // r^m from the graph model
   std::array<double, max_modalities> effective_weight_{};
   std::array<double, max_modalities> contrast_{};
   std::unique_ptr<GraphModel> graph_;
+  std::unique_ptr<ModalityWeights> modality_;
   std::unique_ptr<StructuredSvm> svm_;
-  PatchVector seeds_;
+  NodeVector seeds_;
   std::vector<float> raw_;           // one box's patch histograms, all modalities
+  std::vector<float> surround_raw_;  // the graph's nodes' histograms, all modalities
   std::vector<float> psi_;           // one box's weighted descriptor Ψ
   std::vector<float> entry_weight_;  // r^m ŝ_i for every entry of Ψ
   std::vector<float> folded_;        // the classifier times entry_weight_

@@ -202,18 +202,23 @@ void StructuredSvm::refresh_combined() {
   const std::vector<float>& h0 = frozen_ ? initial_ : w_;
   for (std::size_t d = 0; d < combined_.size(); ++d)
     combined_[d] = nu_ * w_[d] + (1.0f - nu_) * h0[d];
-}
-
-float StructuredSvm::confidence(const float* psi) const {
   float sum = 0.0f;
   int positives = 0;
   for (int k = 0; k < count_; ++k) {
     if (!positive_[static_cast<std::size_t>(k)] || beta_[static_cast<std::size_t>(k)] <= 0.0f)
       continue;
-    sum += dot(vector_of(k), psi);
+    sum += dot(vector_of(k), combined_.data());
     ++positives;
   }
-  return positives > 0 ? sum / static_cast<float>(positives) : 0.0f;
+  positive_score_ = positives > 0 ? sum / static_cast<float>(positives) : 0.0f;
+}
+
+// Every Ψ holds non-negative histograms, so the cosine of two unrelated boxes is far from 0 (0.47
+// to 0.95 on real sequences, lost frames included) and a threshold on it never closes. The score
+// has a zero: the classifier's β sum to 0 over each frame's sample, which cancels what all boxes
+// share, and only what tells the target from its surround is left.
+float StructuredSvm::confidence(const float* psi) const {
+  return positive_score_ > 0.0f ? dot(combined_.data(), psi) / positive_score_ : 0.0f;
 }
 
 }  // namespace rgbt::sgt

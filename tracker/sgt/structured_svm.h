@@ -25,7 +25,8 @@ class StructuredSvm {
   // ν h_{t−1} + (1 − ν) h_0: Ψ's score is its dot product with this.
   const float* classifier() const { return combined_.data(); }
 
-  // Mean similarity of Ψ to the positive support vectors (0 when there are none).
+  // Ψ's score as a fraction of the positive support vectors' mean score: about 1 for a box like
+  // the target the model learned, about 0 or below for one like any other (0 with no model).
   float confidence(const float* psi) const;
 
   int support_vectors() const { return count_; }
@@ -56,8 +57,9 @@ class StructuredSvm {
   int next_pattern_ = 0;
   int round_robin_ = 0;
   bool frozen_ = false;
-  std::vector<float> vectors_;  // slots × dimensions
-  std::vector<float> gram_;     // slots × slots kernel cache
+  float positive_score_ = 0.0f;  // the positive support vectors' mean score
+  std::vector<float> vectors_;   // slots × dimensions
+  std::vector<float> gram_;      // slots × slots kernel cache
   std::vector<float> beta_;
   std::vector<float> gradient_;  // −loss − wᵀΦ
   std::vector<float> loss_;

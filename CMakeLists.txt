@@ -12,7 +12,7 @@ option(RGBT_BUILD_TESTS "Build the unit tests and benchmarks" ON)
 option(RGBT_COUNT_ALLOCATIONS "Build the test that replaces the allocator to count allocations" ON)
 # OFF builds what has no device or application dependencies (rt, calibration, SGT) and their tests:
 # what CI cross-builds for the boards and runs under qemu-user.
-option(RGBT_BUILD_RIG "Build the drivers, the tracker and rgbt-rig (V4L2, libgpiod, yaml-cpp, CLI11)" ON)
+option(RGBT_BUILD_RIG "Build base, the drivers, the tracker, the benchmark and rgbt-rig (V4L2, libgpiod, yaml-cpp, CLI11, nlohmann-json)" ON)
 
 include(cmake/rgbt_target.cmake)
 
@@ -23,6 +23,7 @@ if(RGBT_BUILD_RIG)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
 else()
   include(cmake/opencv_modules.cmake)
   rgbt_find_opencv_modules(core imgproc)
@@ -34,8 +35,11 @@ if(NOT RGBT_BUILD_RIG)
   add_subdirectory(tracker/sgt)
 endif()
 if(RGBT_BUILD_RIG)
+  # base is below every folder; the board core (rt, calibration, SGT) does not use it yet.
+  add_subdirectory(base)
   add_subdirectory(drivers)
   add_subdirectory(tracker)
+  add_subdirectory(eval)
   add_subdirectory(app)
   include(cmake/packaging.cmake)
 endif()

@@ -9,11 +9,11 @@
 #include "app/hardware_rig.h"
 #include "app/rig_alignment.h"
 #include "app/simulated_rig.h"
+#include "base/atomic_file.h"
+#include "base/image_folder.h"
+#include "base/json.h"
 #include "calibration/alignment_estimator.h"
 #include "calibration/collimator_target.h"
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/json.h"
-#include "tracker/eval/sequence_images.h"
 
 namespace rgbt::app {
 namespace {
@@ -56,8 +56,8 @@ calibration::TargetDetection detect_in(const fs::path& file, const cv::Mat& imag
 // target position (a sequence held at one angle); each run is averaged into one point.
 calibration::Calibration calibrate_offline(const CalibrateOptions& o,
                                            const CalibrationSettings& settings) {
-  const std::vector<fs::path> visible = eval::image_files_in(o.visible_dir);
-  const std::vector<fs::path> infrared = eval::image_files_in(o.infrared_dir);
+  const std::vector<fs::path> visible = base::image_files_in(o.visible_dir);
+  const std::vector<fs::path> infrared = base::image_files_in(o.infrared_dir);
   if (visible.empty()) throw std::runtime_error(o.visible_dir + ": no images");
   if (visible.size() != infrared.size())
     throw std::runtime_error(o.visible_dir + " holds " + std::to_string(visible.size()) +
@@ -141,7 +141,7 @@ void calibrate(const CalibrateOptions& o) {
                                          ? calibrate_live(config, o.virtual_clock)
                                          : calibrate_offline(o, config.calibration);
   save_calibration(o.out, c);
-  if (!o.json.empty()) eval::write_file_atomically(o.json, calibration_json(c));
+  if (!o.json.empty()) base::write_file_atomically(o.json, calibration_json(c));
   print_calibration(c, o.out);
 }
 
@@ -173,10 +173,10 @@ void align(const AlignOptions& o) {
   std::printf("dx %+.3f px, dy %+.3f px (maps infrared onto visible), confidence %.2f\n", shift.dx,
               shift.dy, shift.confidence);
   if (!o.json.empty())
-    eval::write_file_atomically(
-        o.json, "{\"dx\":" + eval::json_number(shift.dx) +
-                    ",\"dy\":" + eval::json_number(shift.dy) +
-                    ",\"confidence\":" + eval::json_number(shift.confidence) + "}\n");
+    base::write_file_atomically(
+        o.json, "{\"dx\":" + base::json_number(shift.dx) +
+                    ",\"dy\":" + base::json_number(shift.dy) +
+                    ",\"confidence\":" + base::json_number(shift.confidence) + "}\n");
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "app/yaml_reader.h"
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/json.h"
+#include "base/atomic_file.h"
+#include "base/json.h"
 
 namespace rgbt::app {
 namespace {
@@ -43,7 +43,7 @@ std::string number(double v) {
   return text;
 }
 
-std::string quoted(const std::string& text) { return eval::json_string(text); }
+std::string quoted(const std::string& text) { return base::json_string(text); }
 
 // A point as [x, y].
 std::function<void(const YAML::Node&)> point_value(Reader& r, Eigen::Vector2d& out) {
@@ -145,7 +145,7 @@ void save_calibration(const std::filesystem::path& file, const calibration::Cali
       << ", visible: " << pair_text(p.pair.visible) << ", residual_px: " << number(p.residual_px)
       << ", frames: " << p.frames << ", spread_px: " << number(p.spread_px)
       << ", table_deg: " << number(p.table_deg) << "}\n";
-  eval::write_file_atomically(file, y.str());
+  base::write_file_atomically(file, y.str());
 }
 
 calibration::Calibration load_calibration(const std::filesystem::path& file) {
@@ -161,19 +161,19 @@ std::string calibration_json(const calibration::Calibration& c) {
   const auto& m = c.model.matrix;
   std::ostringstream j;
   j << "{\"model\":" << quoted(std::string(calibration::to_string(c.model.kind)))
-    << ",\"dx\":" << eval::json_number(c.model.dx())
-    << ",\"dy\":" << eval::json_number(c.model.dy()) << ",\"matrix\":[["
-    << eval::json_number(m(0, 0)) << "," << eval::json_number(m(0, 1)) << ","
-    << eval::json_number(m(0, 2)) << "],[" << eval::json_number(m(1, 0)) << ","
-    << eval::json_number(m(1, 1)) << "," << eval::json_number(m(1, 2))
-    << "]],\"rms_px\":" << eval::json_number(c.rms_px) << ",\"points\":[";
+    << ",\"dx\":" << base::json_number(c.model.dx())
+    << ",\"dy\":" << base::json_number(c.model.dy()) << ",\"matrix\":[["
+    << base::json_number(m(0, 0)) << "," << base::json_number(m(0, 1)) << ","
+    << base::json_number(m(0, 2)) << "],[" << base::json_number(m(1, 0)) << ","
+    << base::json_number(m(1, 1)) << "," << base::json_number(m(1, 2))
+    << "]],\"rms_px\":" << base::json_number(c.rms_px) << ",\"points\":[";
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const calibration::CalibrationPoint& p = c.points[i];
-    j << (i ? "," : "") << "{\"infrared\":[" << eval::json_number(p.pair.infrared.x()) << ","
-      << eval::json_number(p.pair.infrared.y()) << "],\"visible\":["
-      << eval::json_number(p.pair.visible.x()) << "," << eval::json_number(p.pair.visible.y())
-      << "],\"residual_px\":" << eval::json_number(p.residual_px) << ",\"frames\":" << p.frames
-      << ",\"spread_px\":" << eval::json_number(p.spread_px) << "}";
+    j << (i ? "," : "") << "{\"infrared\":[" << base::json_number(p.pair.infrared.x()) << ","
+      << base::json_number(p.pair.infrared.y()) << "],\"visible\":["
+      << base::json_number(p.pair.visible.x()) << "," << base::json_number(p.pair.visible.y())
+      << "],\"residual_px\":" << base::json_number(p.residual_px) << ",\"frames\":" << p.frames
+      << ",\"spread_px\":" << base::json_number(p.spread_px) << "}";
   }
   j << "]}\n";
   return j.str();

@@ -8,11 +8,11 @@
 
 #include "app/commands.h"
 #include "app/tracking_job.h"
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/plots.h"
-#include "tracker/eval/report.h"
-#include "tracker/eval/sequence_images.h"
-#include "tracker/eval/synthetic_sequence.h"
+#include "base/atomic_file.h"
+#include "eval/plots.h"
+#include "eval/report.h"
+#include "eval/sequence_images.h"
+#include "eval/synthetic_sequence.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
@@ -56,7 +56,7 @@ std::vector<SequenceGroup> demo_groups(const DemoOptions& options) {
 
 void write_scores(const fs::path& out, eval::Protocol protocol,
                   const std::vector<eval::TrackerReport>& reports) {
-  eval::write_file_atomically(out / "scores.json", eval::to_json(protocol, reports));
+  base::write_file_atomically(out / "scores.json", eval::to_json(protocol, reports));
   const auto plots = eval::write_plots(out / "plots", protocol, reports);
   std::cout << "scores: " << (out / "scores.json").string() << ", plots: " << plots.size()
             << " PNG files in " << (out / "plots").string() << "\n";

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/plots.h"
-#include "tracker/eval/report.h"
+#include "base/atomic_file.h"
+#include "eval/plots.h"
+#include "eval/report.h"
 
 namespace rgbt::app {
 namespace {
@@ -45,7 +45,7 @@ void run_eval(const EvalOptions& options) {
             << " sequences in " << options.dataset << "\n";
   eval::print_table(std::cout, dataset.protocol, reports);
   if (!options.json.empty())
-    eval::write_file_atomically(options.json, eval::to_json(dataset.protocol, reports));
+    base::write_file_atomically(options.json, eval::to_json(dataset.protocol, reports));
   if (!options.plots.empty()) {
     const auto written = eval::write_plots(options.plots, dataset.protocol, reports);
     std::cout << "plots: " << written.size() << " PNG files in " << options.plots << "\n";

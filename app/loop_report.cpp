@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/json.h"
+#include "base/atomic_file.h"
+#include "base/json.h"
 
 namespace rgbt::app {
 namespace {
@@ -120,7 +120,7 @@ std::string summary_text(const LoopFigures& f) {
 }
 
 void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
-  using eval::json_number;
+  using base::json_number;
   const auto count = [](std::uint64_t n) { return json_number(static_cast<double>(n)); };
   const auto three = [](const double(&v)[3]) {
     return "{\"p50\":" + json_number(v[0]) + ",\"p99\":" + json_number(v[1]) +
@@ -140,7 +140,7 @@ void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
             ",\"dy\":" + json_number(f.drift.dy) + ",\"estimates\":" + count(f.drift.estimates) +
             ",\"deferred\":" + count(f.drift.deferred) +
             ",\"exceeded\":" + (f.drift.exceeded ? "true" : "false") + "}";
-  eval::write_file_atomically(file, json + "}\n");
+  base::write_file_atomically(file, json + "}\n");
 }
 
 }  // namespace rgbt::app

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "app/commands.h"
-#include "tracker/eval/synthetic_sequence.h"
+#include "eval/synthetic_sequence.h"
 
 namespace rgbt::app {
 namespace {

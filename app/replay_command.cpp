@@ -8,10 +8,10 @@
 
 #include "app/commands.h"
 #include "app/loop_runner.h"
+#include "base/atomic_file.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/sim/sim_rig.h"
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/dataset.h"
+#include "eval/dataset.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
@@ -122,8 +122,8 @@ void replay(const ReplayOptions& options) {
                 static_cast<double>(figures.tracked) / wall_s);
   if (!options.out.empty()) {
     fs::create_directories(options.out);
-    eval::write_file_atomically(fs::path(options.out) / "boxes.txt", out.boxes);
-    eval::write_file_atomically(fs::path(options.out) / "turntable.txt", out.angles);
+    base::write_file_atomically(fs::path(options.out) / "boxes.txt", out.boxes);
+    base::write_file_atomically(fs::path(options.out) / "turntable.txt", out.angles);
     drivers::write_gpio_edges(fs::path(options.out) / "gpio-trace.txt", rig.gpio().edges());
     if (rig.gpio().edges_not_kept() > 0)
       std::cout << "note: gpio-trace.txt stops short: " << rig.gpio().edges_not_kept()

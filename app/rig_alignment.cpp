@@ -8,9 +8,9 @@
 #include <stdexcept>
 
 #include "app/calibration_file.h"
+#include "base/json.h"
 #include "calibration/collimator_target.h"
 #include "drivers/camera/frame_conversion.h"
-#include "tracker/eval/json.h"
 
 namespace rgbt::app {
 namespace {
@@ -79,14 +79,14 @@ std::string session_block(const RigConfig& config, const calibration::AlignmentM
   std::snprintf(matrix, sizeof matrix, "[[%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g]]", m(0, 0), m(0, 1),
                 m(0, 2), m(1, 0), m(1, 1), m(1, 2));
   std::string y = "calibration:\n";
-  y += "  file: " + eval::json_string(config.calibration.file) + "\n";
+  y += "  file: " + base::json_string(config.calibration.file) + "\n";
   y += "  model: " + std::string(calibration::to_string(model.kind)) + "\n";
   y += "  matrix: " + matrix_text(model) + "\n";
   y += "  measured_at_start: " + std::string(measured ? "true" : "false") + "\n";
   y += "  forced: " + std::string(forced ? "true" : "false") + "\n";
   y += "  problems: [";
   for (std::size_t i = 0; i < problems.size(); ++i)
-    y += (i ? ", " : "") + eval::json_string(problems[i]);
+    y += (i ? ", " : "") + base::json_string(problems[i]);
   return y + "]\n";
 }
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "eval/metrics.h"
 #include "rt/monotonic_clock.h"
-#include "tracker/eval/metrics.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::app {

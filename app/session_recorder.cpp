@@ -11,9 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "base/atomic_file.h"
 #include "drivers/camera/recorded_frames.h"
 #include "rt/monotonic_clock.h"
-#include "tracker/eval/atomic_file.h"
 
 namespace rgbt::app {
 namespace fs = std::filesystem;
@@ -36,7 +36,7 @@ void keep_lines(const fs::path& file, std::size_t lines) {
   std::string line;
   for (std::size_t k = 0; k < lines && std::getline(in, line); ++k) kept += line + "\n";
   in.close();
-  eval::write_file_atomically(file, kept);
+  base::write_file_atomically(file, kept);
 }
 
 std::string utc_now() {
@@ -212,7 +212,7 @@ void SessionRecorder::write_metadata() {
     yaml += "  " + line + "\n";
     start = end == std::string::npos ? options_.configuration.size() : end + 1;
   }
-  eval::write_file_atomically(options_.folder / "session.yaml", yaml);
+  base::write_file_atomically(options_.folder / "session.yaml", yaml);
 }
 
 void SessionRecorder::finish() {

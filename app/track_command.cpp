@@ -9,9 +9,9 @@
 
 #include "app/commands.h"
 #include "app/tracking_job.h"
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/json.h"
-#include "tracker/eval/results.h"
+#include "base/atomic_file.h"
+#include "base/json.h"
+#include "eval/results.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
@@ -47,16 +47,16 @@ TrackingJob job_for(const TrackOptions& options, const fs::path& sequence, bool 
 void track_one(const TrackOptions& options) {
   const TrackingOutcome outcome = run_tracking_job(job_for(options, options.sequence, true));
   if (!options.out.empty()) eval::write_result_rows(options.out, outcome.run.rows);
-  std::string json = "{\"tracker\":" + eval::json_string(options.tracker) +
-                     ",\"sequence\":" + eval::json_string(outcome.sequence) +
+  std::string json = "{\"tracker\":" + base::json_string(options.tracker) +
+                     ",\"sequence\":" + base::json_string(outcome.sequence) +
                      ",\"frames\":" + std::to_string(outcome.run.rows.size()) +
-                     ",\"fps\":" + eval::json_number(outcome.timing.fps) +
-                     ",\"mean_ms\":" + eval::json_number(outcome.timing.mean_ms) +
-                     ",\"p99_ms\":" + eval::json_number(outcome.timing.p99_ms);
+                     ",\"fps\":" + base::json_number(outcome.timing.fps) +
+                     ",\"mean_ms\":" + base::json_number(outcome.timing.mean_ms) +
+                     ",\"p99_ms\":" + base::json_number(outcome.timing.p99_ms);
   const std::string scores = score_members_json(outcome);
   json += (scores.empty() ? "" : "," + scores) + "}\n";
   std::cout << json;
-  if (!options.json.empty()) eval::write_file_atomically(options.json, json);
+  if (!options.json.empty()) base::write_file_atomically(options.json, json);
 }
 
 // "K/N" with 1 <= K <= N: this run takes every N-th sequence, starting at the K-th.

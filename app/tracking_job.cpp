@@ -4,11 +4,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tracker/eval/json.h"
-#include "tracker/eval/metrics.h"
-#include "tracker/eval/report.h"
-#include "tracker/eval/reset_metrics.h"
-#include "tracker/eval/sequence_images.h"
+#include "base/json.h"
+#include "eval/metrics.h"
+#include "eval/report.h"
+#include "eval/reset_metrics.h"
+#include "eval/sequence_images.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
@@ -68,9 +68,9 @@ std::string score_members_json(const TrackingOutcome& outcome) {
   if (!outcome.truth) return "";
   if (eval::is_trajectory(outcome.run.rows)) {
     const eval::ResetScore score = eval::score_reset_runs({&*outcome.truth}, {&outcome.run.rows});
-    return "\"accuracy\":" + eval::json_number(score.accuracy) +
+    return "\"accuracy\":" + base::json_number(score.accuracy) +
            ",\"failures\":" + std::to_string(score.failures) +
-           ",\"eao\":" + eval::json_number(score.eao);
+           ",\"eao\":" + base::json_number(score.eao);
   }
   std::vector<Box> boxes;
   for (const eval::ResultRow& row : outcome.run.rows) boxes.push_back(row.box);

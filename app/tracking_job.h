@@ -5,9 +5,9 @@
 #include <optional>
 #include <string>
 
+#include "eval/dataset.h"
+#include "eval/sequence_run.h"
 #include "tracker/baselines/opencv_trackers.h"
-#include "tracker/eval/dataset.h"
-#include "tracker/eval/sequence_run.h"
 
 namespace rgbt::app {
 

@@ -29,5 +29,5 @@ add_library(rgbt_drivers
   turntable/visual_servo.cpp
 )
 target_include_directories(rgbt_drivers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rgbt_drivers PUBLIC opencv_core rgbt_rt PRIVATE opencv_imgcodecs opencv_imgproc PkgConfig::GPIOD)
+target_link_libraries(rgbt_drivers PUBLIC opencv_core rgbt_rt PRIVATE rgbt_base opencv_imgcodecs opencv_imgproc PkgConfig::GPIOD)
 rgbt_target_defaults(rgbt_drivers)

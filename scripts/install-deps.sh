@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config ninja-build clang-format
   libeigen3-dev libopencv-dev libopencv-contrib-dev
   libgpiod-dev linux-libc-dev
-  libyaml-cpp-dev libcli11-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   qemu-system-x86 busybox-static libelf1 xz-utils  # scripts/kernel-rig.sh: the kernel's drivers
 )

@@ -36,6 +36,7 @@ if(NOT RGBT_BUILD_RIG)
 endif()
 
 rgbt_test_program(rgbt_unit_tests GTest::gtest_main rgbt_app
+  unit/base_test.cpp
   unit/box_file_test.cpp
   unit/closed_loop_test.cpp
   unit/frame_conversion_test.cpp
@@ -104,8 +105,10 @@ find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.h
+       ${PROJECT_SOURCE_DIR}/base/*.cpp ${PROJECT_SOURCE_DIR}/base/*.h
        ${PROJECT_SOURCE_DIR}/calibration/*.cpp ${PROJECT_SOURCE_DIR}/calibration/*.h
        ${PROJECT_SOURCE_DIR}/drivers/*.cpp ${PROJECT_SOURCE_DIR}/drivers/*.h
+       ${PROJECT_SOURCE_DIR}/eval/*.cpp ${PROJECT_SOURCE_DIR}/eval/*.h
        ${PROJECT_SOURCE_DIR}/rt/*.cpp ${PROJECT_SOURCE_DIR}/rt/*.h
        ${PROJECT_SOURCE_DIR}/tracker/*.cpp ${PROJECT_SOURCE_DIR}/tracker/*.h
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)

@@ -1,8 +1,6 @@
 // Decoding an image folder (and its timestamps) into memory; choosing folder or container.
 #include "drivers/camera/recorded_frames.h"
 
-#include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -10,29 +8,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/image_folder.h"
+
 namespace rgbt::drivers {
 namespace fs = std::filesystem;
 namespace {
 
-bool is_image(const fs::path& file) {
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension == ".png" || extension == ".jpg" || extension == ".jpeg" ||
-         extension == ".tif" || extension == ".tiff" || extension == ".bmp";
-}
-
 std::vector<fs::path> images_in(const fs::path& folder) {
-  if (!fs::is_directory(folder))
-    throw std::runtime_error(folder.string() + ": image folder not found");
-  std::vector<fs::path> images;
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-    // Hidden names are a writer's temporary files, never frames.
-    if (entry.is_regular_file() && is_image(entry.path()) &&
-        entry.path().filename().string()[0] != '.')
-      images.push_back(entry.path());
-  }
-  std::sort(images.begin(), images.end());
+  std::vector<fs::path> images = base::image_files_in(folder);
   if (images.empty()) throw std::runtime_error(folder.string() + ": no images");
   return images;
 }

@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "tracker/eval/report.h"
+#include "eval/report.h"
 
 namespace rgbt::eval {
 namespace {

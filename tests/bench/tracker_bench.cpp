@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "tracker/eval/dataset.h"
-#include "tracker/eval/sequence_images.h"
-#include "tracker/eval/synthetic_sequence.h"
+#include "eval/dataset.h"
+#include "eval/sequence_images.h"
+#include "eval/synthetic_sequence.h"
 #include "tracker/registry.h"
 
 namespace rgbt::eval {

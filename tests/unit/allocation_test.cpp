@@ -15,10 +15,10 @@
 #include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/v4l2_camera.h"
+#include "eval/dataset.h"
+#include "eval/sequence_images.h"
 #include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
-#include "tracker/eval/dataset.h"
-#include "tracker/eval/sequence_images.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 extern "C" {

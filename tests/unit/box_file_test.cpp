@@ -1,12 +1,12 @@
 // Reading and writing box files: separators, corners, VOT codes, and errors that name the line.
-#include "tracker/eval/box_file.h"
+#include "eval/box_file.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "base/input_error.h"
 #include "tests/unit/test_data.h"
-#include "tracker/eval/input_error.h"
 
 namespace rgbt::eval {
 namespace {
@@ -20,7 +20,7 @@ std::filesystem::path write_text(const std::string& name, const std::string& tex
 std::string error_of(const std::filesystem::path& file) {
   try {
     read_result_rows(file);
-  } catch (const InputError& error) {
+  } catch (const base::InputError& error) {
     return error.what();
   }
   return "";
@@ -66,7 +66,7 @@ TEST(BoxFile, VotCodesMakeATrajectory) {
   EXPECT_EQ(rows[0].kind, ResultRow::Kind::initialised);
   EXPECT_EQ(rows[2].kind, ResultRow::Kind::failure);
   EXPECT_EQ(rows[3].kind, ResultRow::Kind::skipped);
-  EXPECT_THROW(read_boxes(file), InputError);
+  EXPECT_THROW(read_boxes(file), base::InputError);
 }
 
 TEST(BoxFile, AnUnparseableRowIsNamedWithFileAndLine) {

@@ -11,8 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "drivers/camera/frame_pairing.h"
+#include "eval/synthetic_sequence.h"
 #include "tests/unit/test_data.h"
-#include "tracker/eval/synthetic_sequence.h"
 
 namespace rgbt::drivers {
 namespace {

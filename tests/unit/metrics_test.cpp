@@ -1,5 +1,5 @@
 // Each scoring convention of the toolkits, checked on boxes small enough to work out by hand.
-#include "tracker/eval/metrics.h"
+#include "eval/metrics.h"
 
 #include <gtest/gtest.h>
 

@@ -3,9 +3,9 @@
 
 #include <fstream>
 
+#include "base/input_error.h"
+#include "eval/report.h"
 #include "tests/unit/test_data.h"
-#include "tracker/eval/input_error.h"
-#include "tracker/eval/report.h"
 
 namespace rgbt::eval {
 namespace {
@@ -82,7 +82,7 @@ TEST(ReferenceScores, MissingAndShortResultsAreNamedOrSkippedWhenAllowed) {
   try {
     load_tracker_results("x", folder, dataset, false);
     FAIL() << "a missing result must be an error";
-  } catch (const InputError& error) {
+  } catch (const base::InputError& error) {
     EXPECT_NE(std::string(error.what()).find("BlackCar"), std::string::npos) << error.what();
   }
   const TrackerResults partial = load_tracker_results("x", folder, dataset, true);
@@ -116,7 +116,7 @@ TEST(ReferenceScores, LayoutsAreDetected) {
   try {
     load_dataset(data, options);
     FAIL() << "LasHeR files were read as GTOT";
-  } catch (const InputError& error) {
+  } catch (const base::InputError& error) {
     EXPECT_NE(std::string(error.what()).find("groundTruth_v.txt"), std::string::npos)
         << error.what();
   }

@@ -1,5 +1,5 @@
 // Accuracy, Robustness and EAO on trajectories small enough to score by hand.
-#include "tracker/eval/reset_metrics.h"
+#include "eval/reset_metrics.h"
 
 #include <gtest/gtest.h>
 

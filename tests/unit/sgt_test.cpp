@@ -5,10 +5,10 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "eval/metrics.h"
+#include "eval/sequence_images.h"
+#include "eval/synthetic_sequence.h"
 #include "tests/unit/test_data.h"
-#include "tracker/eval/metrics.h"
-#include "tracker/eval/sequence_images.h"
-#include "tracker/eval/synthetic_sequence.h"
 #include "tracker/sgt/graph_model.h"
 #include "tracker/sgt/region_features.h"
 #include "tracker/sgt/sgt_tracker.h"

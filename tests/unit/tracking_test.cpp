@@ -6,11 +6,11 @@
 #include <iterator>
 
 #include "app/tracking_job.h"
+#include "eval/metrics.h"
+#include "eval/sequence_images.h"
+#include "eval/sequence_run.h"
+#include "eval/synthetic_sequence.h"
 #include "tests/unit/test_data.h"
-#include "tracker/eval/metrics.h"
-#include "tracker/eval/sequence_images.h"
-#include "tracker/eval/sequence_run.h"
-#include "tracker/eval/synthetic_sequence.h"
 
 namespace rgbt::eval {
 namespace {

@@ -1,39 +1,30 @@
 // Lists and decodes a sequence's visible and infrared image files.
-#include "tracker/eval/sequence_images.h"
+#include "eval/sequence_images.h"
 
 #include <algorithm>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <set>
 #include <string>
 
-#include "tracker/eval/input_error.h"
+#include "base/image_folder.h"
+#include "base/input_error.h"
 
 namespace rgbt::eval {
 namespace fs = std::filesystem;
 namespace {
 
-bool is_image(const fs::path& file) {
-  static const std::set<std::string> extensions = {".jpg", ".jpeg", ".png", ".bmp",
-                                                   ".tif", ".tiff", ".pgm", ".ppm"};
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extensions.count(extension) > 0;
-}
-
 std::vector<fs::path> images_in(const fs::path& directory,
                                 std::initializer_list<const char*> names) {
   for (const char* name : names) {
     const fs::path folder = directory / name;
-    if (fs::is_directory(folder)) return image_files_in(folder);
+    if (fs::is_directory(folder)) return base::image_files_in(folder);
   }
   return {};
 }
 
 cv::Mat decode(const fs::path& file, int flags) {
   cv::Mat image = cv::imread(file.string(), flags);
-  if (image.empty()) throw InputError(file, 0, "cannot decode image");
+  if (image.empty()) throw base::InputError(file, 0, "cannot decode image");
   return image;
 }
 
@@ -48,18 +39,6 @@ cv::Mat infrared_8bit(const fs::path& file) {
 
 }  // namespace
 
-std::vector<fs::path> image_files_in(const fs::path& folder) {
-  std::vector<fs::path> images;
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-    // Hidden names are a writer's temporary files (an interrupted capture), never frames.
-    if (entry.is_regular_file() && is_image(entry.path()) &&
-        entry.path().filename().string()[0] != '.')
-      images.push_back(entry.path());
-  }
-  std::sort(images.begin(), images.end());
-  return images;
-}
-
 std::size_t SequenceFiles::frames() const {
   if (visible.empty()) return infrared.size();
   if (infrared.empty()) return visible.size();
@@ -67,11 +46,13 @@ std::size_t SequenceFiles::frames() const {
 }
 
 SequenceFiles find_sequence_files(const fs::path& directory) {
-  if (!fs::is_directory(directory)) throw InputError(directory, 0, "sequence folder not found");
+  if (!fs::is_directory(directory))
+    throw base::InputError(directory, 0, "sequence folder not found");
   SequenceFiles files{directory, images_in(directory, {"visible", "v"}),
                       images_in(directory, {"infrared", "i"})};
   if (files.visible.empty() && files.infrared.empty()) {
-    throw InputError(directory, 0, "no images: expected visible/ or infrared/ (GTOT: v/, i/)");
+    throw base::InputError(directory, 0,
+                           "no images: expected visible/ or infrared/ (GTOT: v/, i/)");
   }
   return files;
 }
@@ -82,7 +63,7 @@ FrameSet decode_frame(const SequenceFiles& files, std::size_t index) {
   if (!files.infrared.empty()) frames.infrared = infrared_8bit(files.infrared[index]);
   if (!frames.visible.empty() && !frames.infrared.empty() &&
       frames.visible.size() != frames.infrared.size()) {
-    throw InputError(
+    throw base::InputError(
         files.infrared[index], 0,
         "infrared frame size differs from the visible frame " + files.visible[index].string());
   }

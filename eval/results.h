@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "tracker/eval/box_file.h"
-#include "tracker/eval/dataset.h"
+#include "eval/box_file.h"
+#include "eval/dataset.h"
 
 namespace rgbt::eval {
 

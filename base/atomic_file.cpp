@@ -1,5 +1,5 @@
 // Temp-file-and-rename writing, so an interrupted run never leaves a half-written result.
-#include "tracker/eval/atomic_file.h"
+#include "base/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace rgbt::eval {
+namespace rgbt::base {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& file, const char* what) {
@@ -37,4 +37,4 @@ void write_file_atomically(const std::filesystem::path& file, std::string_view c
   if (std::rename(temporary.c_str(), file.c_str()) != 0) fail(file, "cannot rename into place");
 }
 
-}  // namespace rgbt::eval
+}  // namespace rgbt::base

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/dataset.h"
 #include "tracker/box.h"
-#include "tracker/eval/dataset.h"
 
 namespace rgbt::eval {
 

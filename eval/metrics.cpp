@@ -1,6 +1,6 @@
 // Per-frame errors and curves with each toolkit's conventions, reproduced to their published
 // digits.
-#include "tracker/eval/metrics.h"
+#include "eval/metrics.h"
 
 #include <algorithm>
 #include <cmath>

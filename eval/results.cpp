@@ -1,7 +1,7 @@
 // Finds and reads result files for each sequence of a dataset, refusing short or missing ones.
-#include "tracker/eval/results.h"
+#include "eval/results.h"
 
-#include "tracker/eval/input_error.h"
+#include "base/input_error.h"
 
 namespace rgbt::eval {
 namespace fs = std::filesystem;
@@ -13,9 +13,9 @@ constexpr std::size_t tolerated_missing_rows = 1;
 
 void check_length(const fs::path& file, std::size_t rows, std::size_t frames) {
   if (rows + tolerated_missing_rows < frames) {
-    throw InputError(file, 0,
-                     "too few rows: " + std::to_string(rows) + " for " + std::to_string(frames) +
-                         " ground-truth frames");
+    throw base::InputError(file, 0,
+                           "too few rows: " + std::to_string(rows) + " for " +
+                               std::to_string(frames) + " ground-truth frames");
   }
 }
 
@@ -49,7 +49,7 @@ std::pair<std::string, fs::path> parse_results_argument(const std::string& argum
 
 TrackerResults load_tracker_results(const std::string& name, const fs::path& directory,
                                     const Dataset& dataset, bool allow_missing) {
-  if (!fs::is_directory(directory)) throw InputError(directory, 0, "result folder not found");
+  if (!fs::is_directory(directory)) throw base::InputError(directory, 0, "result folder not found");
   TrackerResults results{name, directory, {}, {}, {}};
   const fs::path reset = directory / "reset";
   for (const SequenceTruth& truth : dataset.sequences) {
@@ -58,9 +58,9 @@ TrackerResults load_tracker_results(const std::string& name, const fs::path& dir
       const fs::path reset_file =
           fs::is_directory(reset) ? find_result_file(reset, truth.name) : fs::path();
       if (file.empty() && reset_file.empty()) {
-        throw InputError(directory, 0,
-                         "no result for sequence " + truth.name + " (expected " + truth.name +
-                             ".txt or *_" + truth.name + ".txt)");
+        throw base::InputError(directory, 0,
+                               "no result for sequence " + truth.name + " (expected " + truth.name +
+                                   ".txt or *_" + truth.name + ".txt)");
       }
       for (const fs::path& path : {file, reset_file}) {
         if (path.empty()) continue;
@@ -73,7 +73,7 @@ TrackerResults load_tracker_results(const std::string& name, const fs::path& dir
           for (const ResultRow& row : rows) boxes.push_back(row.box);
         }
       }
-    } catch (const InputError& error) {
+    } catch (const base::InputError& error) {
       if (!allow_missing) throw;
       results.skipped.push_back({truth.name, error.what()});
     }

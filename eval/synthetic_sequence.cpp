@@ -1,5 +1,5 @@
 // Renders a scripted RGB-T sequence whose ground truth is known exactly, for testing the toolkit.
-#include "tracker/eval/synthetic_sequence.h"
+#include "eval/synthetic_sequence.h"
 
 #include <algorithm>
 #include <climits>
@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/eval/box_file.h"
+#include "eval/box_file.h"
 
 namespace rgbt::eval {
 namespace fs = std::filesystem;

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <string_view>
 
-namespace rgbt::eval {
+namespace rgbt::base {
 
 // Writes to "<file>.tmp", flushes it to disk, then renames it over the file.
 void write_file_atomically(const std::filesystem::path& file, std::string_view content);
 
-}  // namespace rgbt::eval
+}  // namespace rgbt::base

@@ -1,5 +1,5 @@
 // Reads and writes the benchmarks' box files, with errors that name the file and the line.
-#include "tracker/eval/box_file.h"
+#include "eval/box_file.h"
 
 #include <algorithm>
 #include <array>
@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/input_error.h"
+#include "base/atomic_file.h"
+#include "base/input_error.h"
 
 namespace rgbt::eval {
 namespace {
@@ -30,7 +30,8 @@ std::vector<double> parse_numbers(const std::filesystem::path& file, int line_nu
     char* end = nullptr;
     const double value = std::strtod(cursor, &end);
     if (end == cursor) {
-      throw InputError(file, line_number, "unparseable row \"" + line + "\": expected numbers");
+      throw base::InputError(file, line_number,
+                             "unparseable row \"" + line + "\": expected numbers");
     }
     numbers.push_back(value);
     cursor = end;
@@ -56,14 +57,15 @@ ResultRow row_from_numbers(const std::filesystem::path& file, int line_number,
       if (n[0] == 0.0) return {ResultRow::Kind::skipped, {}};
       if (n[0] == 1.0) return {ResultRow::Kind::initialised, {}};
       if (n[0] == 2.0) return {ResultRow::Kind::failure, {}};
-      throw InputError(file, line_number,
-                       "a single number must be a VOT code 0, 1 or 2, got " + std::to_string(n[0]));
+      throw base::InputError(
+          file, line_number,
+          "a single number must be a VOT code 0, 1 or 2, got " + std::to_string(n[0]));
     case 4:
       return {ResultRow::Kind::box, Box{n[0], n[1], n[2], n[3]}};
     case 8:
       return {ResultRow::Kind::box, box_from_corners(n)};
     default:
-      throw InputError(
+      throw base::InputError(
           file, line_number,
           "expected 4 numbers (x,y,w,h) or 8 (corners), got " + std::to_string(n.size()));
   }
@@ -95,7 +97,7 @@ std::string format_row(const ResultRow& row) {
 
 std::vector<ResultRow> read_result_rows(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw InputError(file, 0, "cannot open file");
+  if (!in) throw base::InputError(file, 0, "cannot open file");
   std::vector<ResultRow> rows;
   std::string line;
   int line_number = 0;
@@ -107,7 +109,7 @@ std::vector<ResultRow> read_result_rows(const std::filesystem::path& file) {
       continue;
     }
     if (first_blank != 0) {
-      throw InputError(file, first_blank, "blank row before the end of the file");
+      throw base::InputError(file, first_blank, "blank row before the end of the file");
     }
     rows.push_back(row_from_numbers(file, line_number, parse_numbers(file, line_number, line)));
   }
@@ -120,7 +122,7 @@ std::vector<Box> read_boxes(const std::filesystem::path& file) {
   boxes.reserve(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].kind != ResultRow::Kind::box) {
-      throw InputError(file, static_cast<int>(i + 1), "expected a box, got a VOT code");
+      throw base::InputError(file, static_cast<int>(i + 1), "expected a box, got a VOT code");
     }
     boxes.push_back(rows[i].box);
   }
@@ -141,7 +143,7 @@ bool is_trajectory(const std::vector<ResultRow>& rows) {
 void write_result_rows(const std::filesystem::path& file, const std::vector<ResultRow>& rows) {
   std::ostringstream text;
   for (const ResultRow& row : rows) text << format_row(row) << '\n';
-  write_file_atomically(file, text.str());
+  base::write_file_atomically(file, text.str());
 }
 
 void write_boxes(const std::filesystem::path& file, const std::vector<Box>& boxes) {

@@ -1,12 +1,12 @@
 // Turns result folders into scores and writes them as a ranked table and as JSON.
-#include "tracker/eval/report.h"
+#include "eval/report.h"
 
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
-#include "tracker/eval/json.h"
+#include "base/json.h"
 
 namespace rgbt::eval {
 namespace {
@@ -30,26 +30,27 @@ std::vector<MetricKey> metric_keys(Protocol protocol) {
 
 std::string json_curve(const std::vector<double>& curve) {
   std::string out = "[";
-  for (std::size_t i = 0; i < curve.size(); ++i) out += (i ? "," : "") + json_number(curve[i]);
+  for (std::size_t i = 0; i < curve.size(); ++i)
+    out += (i ? "," : "") + base::json_number(curve[i]);
   return out + "]";
 }
 
 std::string tracker_json(Protocol protocol, const TrackerReport& r) {
   std::ostringstream out;
-  out << "{\"name\":" << json_string(r.name) << ",\"sequences\":" << r.sequences;
+  out << "{\"name\":" << base::json_string(r.name) << ",\"sequences\":" << r.sequences;
   if (r.overall) {
     out << ",\"frames\":" << r.overall->frames << "," << score_members_json(protocol, *r.overall)
         << ",\"precision_curve\":" << json_curve(r.overall->curves.precision)
         << ",\"success_curve\":" << json_curve(r.overall->curves.success);
     out << ",\"per_sequence\":{";
     for (std::size_t i = 0; i < r.per_sequence.size(); ++i) {
-      out << (i ? "," : "") << json_string(r.per_sequence[i].first) << ":{"
+      out << (i ? "," : "") << base::json_string(r.per_sequence[i].first) << ":{"
           << score_members_json(protocol, r.per_sequence[i].second) << "}";
     }
     out << "},\"attributes\":{";
     bool first = true;
     for (const auto& [attribute, entry] : r.attributes) {
-      out << (first ? "" : ",") << json_string(attribute) << ":{"
+      out << (first ? "" : ",") << base::json_string(attribute) << ":{"
           << score_members_json(protocol, entry.score) << ",\"sequences\":" << entry.sequences
           << "}";
       first = false;
@@ -57,18 +58,18 @@ std::string tracker_json(Protocol protocol, const TrackerReport& r) {
     out << "}";
   }
   if (r.reset) {
-    out << ",\"accuracy\":" << json_number(r.reset->accuracy)
-        << ",\"robustness\":" << json_number(r.reset->robustness)
+    out << ",\"accuracy\":" << base::json_number(r.reset->accuracy)
+        << ",\"robustness\":" << base::json_number(r.reset->robustness)
         << ",\"failures\":" << r.reset->failures
-        << ",\"failures_per_100_frames\":" << json_number(r.reset->failures_per_100_frames)
-        << ",\"eao\":" << json_number(r.reset->eao) << ",\"eao_interval\":["
+        << ",\"failures_per_100_frames\":" << base::json_number(r.reset->failures_per_100_frames)
+        << ",\"eao\":" << base::json_number(r.reset->eao) << ",\"eao_interval\":["
         << r.reset->interval.low << "," << r.reset->interval.high << "]";
   }
   if (!r.skipped.empty()) {
     out << ",\"skipped\":[";
     for (std::size_t i = 0; i < r.skipped.size(); ++i) {
-      out << (i ? "," : "") << "{\"sequence\":" << json_string(r.skipped[i].sequence)
-          << ",\"reason\":" << json_string(r.skipped[i].reason) << "}";
+      out << (i ? "," : "") << "{\"sequence\":" << base::json_string(r.skipped[i].sequence)
+          << ",\"reason\":" << base::json_string(r.skipped[i].reason) << "}";
     }
     out << "]";
   }
@@ -87,7 +88,7 @@ std::string score_members_json(Protocol protocol, const Score& score) {
   std::string out;
   for (const MetricKey& key : metric_keys(protocol)) {
     if (!out.empty()) out += ",";
-    out += json_string(key.name) + ":" + json_number(score.*key.field);
+    out += base::json_string(key.name) + ":" + base::json_number(score.*key.field);
   }
   return out;
 }
@@ -167,7 +168,7 @@ void print_table(std::ostream& out, Protocol protocol, const std::vector<Tracker
 }
 
 std::string to_json(Protocol protocol, const std::vector<TrackerReport>& reports) {
-  std::string out = "{\"protocol\":" + json_string(to_string(protocol)) + ",\"trackers\":[";
+  std::string out = "{\"protocol\":" + base::json_string(to_string(protocol)) + ",\"trackers\":[";
   for (std::size_t i = 0; i < reports.size(); ++i)
     out += (i ? "," : "") + tracker_json(protocol, reports[i]);
   return out + "]}\n";

@@ -5,8 +5,8 @@
 #include <optional>
 #include <vector>
 
-#include "tracker/eval/box_file.h"
-#include "tracker/eval/dataset.h"
+#include "eval/box_file.h"
+#include "eval/dataset.h"
 #include "tracker/tracker.h"
 
 namespace rgbt::eval {

@@ -8,10 +8,10 @@
 #include <utility>
 #include <vector>
 
-#include "tracker/eval/dataset.h"
-#include "tracker/eval/metrics.h"
-#include "tracker/eval/reset_metrics.h"
-#include "tracker/eval/results.h"
+#include "eval/dataset.h"
+#include "eval/metrics.h"
+#include "eval/reset_metrics.h"
+#include "eval/results.h"
 
 namespace rgbt::eval {
 

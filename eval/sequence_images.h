@@ -19,8 +19,6 @@ struct SequenceFiles {
 };
 
 SequenceFiles find_sequence_files(const std::filesystem::path& directory);
-// The image files of one folder, sorted by name, hidden ones left out.
-std::vector<std::filesystem::path> image_files_in(const std::filesystem::path& folder);
 
 // Decodes frame `index`: visible as 8-bit BGR, infrared as 8-bit grey (16-bit thermal is
 // stretched over its own range). Throws naming the file when it cannot be decoded.

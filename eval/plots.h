@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/eval/report.h"
+#include "eval/report.h"
 
 namespace rgbt::eval {
 

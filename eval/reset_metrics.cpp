@@ -1,12 +1,12 @@
 // Accuracy, Robustness and EAO from VOT trajectories, following the VOT challenge's definitions.
-#include "tracker/eval/reset_metrics.h"
+#include "eval/reset_metrics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 
-#include "tracker/eval/metrics.h"
+#include "eval/metrics.h"
 
 namespace rgbt::eval {
 namespace {

@@ -1,13 +1,13 @@
 // The dataset runner's inner loop: feed frames, collect boxes, apply the reset protocol, time
 // steps.
-#include "tracker/eval/sequence_run.h"
+#include "eval/sequence_run.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 
-#include "tracker/eval/metrics.h"
+#include "eval/metrics.h"
 
 namespace rgbt::eval {
 namespace {

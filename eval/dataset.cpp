@@ -1,11 +1,11 @@
 // Finds a dataset's sequences and reads their ground truth and attributes, naming what is wrong.
-#include "tracker/eval/dataset.h"
+#include "eval/dataset.h"
 
 #include <algorithm>
 #include <fstream>
 
-#include "tracker/eval/box_file.h"
-#include "tracker/eval/input_error.h"
+#include "base/input_error.h"
+#include "eval/box_file.h"
 
 namespace rgbt::eval {
 namespace fs = std::filesystem;
@@ -13,7 +13,7 @@ namespace {
 
 std::vector<std::string> read_names(const fs::path& file) {
   std::ifstream in(file);
-  if (!in) throw InputError(file, 0, "cannot open sequence list");
+  if (!in) throw base::InputError(file, 0, "cannot open sequence list");
   std::vector<std::string> names;
   std::string line;
   while (std::getline(in, line)) {
@@ -26,7 +26,8 @@ std::vector<std::string> read_names(const fs::path& file) {
 }
 
 fs::path annotations_root(const fs::path& directory) {
-  if (!fs::is_directory(directory)) throw InputError(directory, 0, "dataset folder not found");
+  if (!fs::is_directory(directory))
+    throw base::InputError(directory, 0, "dataset folder not found");
   return fs::is_directory(directory / "gt") ? directory / "gt" : directory;
 }
 
@@ -80,14 +81,16 @@ std::map<std::string, std::set<std::string>> load_attributes(const fs::path& dir
     const std::string attribute = entry.path().stem().string();
     const std::vector<std::string> flags = read_names(entry.path());
     if (flags.size() != names.size()) {
-      throw InputError(entry.path(), 0,
-                       "has " + std::to_string(flags.size()) + " rows but " + names_file.string() +
-                           " lists " + std::to_string(names.size()) + " sequences");
+      throw base::InputError(entry.path(), 0,
+                             "has " + std::to_string(flags.size()) + " rows but " +
+                                 names_file.string() + " lists " + std::to_string(names.size()) +
+                                 " sequences");
     }
     std::set<std::string>& with = attributes[attribute];
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (flags[i] != "0" && flags[i] != "1") {
-        throw InputError(entry.path(), static_cast<int>(i + 1), "expected 0 or 1, got " + flags[i]);
+        throw base::InputError(entry.path(), static_cast<int>(i + 1),
+                               "expected 0 or 1, got " + flags[i]);
       }
       if (flags[i] == "1") with.insert(names[i]);
     }
@@ -167,8 +170,8 @@ Box initial_box(const fs::path& directory, const std::optional<SequenceTruth>& t
                                  : truth                   ? truth->visible
                                                            : std::vector<Box>{};
   if (boxes.empty() || !is_valid(boxes.front())) {
-    throw InputError(fs::is_regular_file(init) ? init : directory, 1,
-                     "no valid first box to start from (init.txt or visible.txt)");
+    throw base::InputError(fs::is_regular_file(init) ? init : directory, 1,
+                           "no valid first box to start from (init.txt or visible.txt)");
   }
   return boxes.front();
 }
@@ -180,9 +183,9 @@ Dataset load_dataset(const fs::path& directory, const DatasetOptions& options) {
   const std::optional<Protocol> detected =
       options.protocol ? options.protocol : detect_protocol(annotations);
   if (!detected) {
-    throw InputError(directory, 0,
-                     "no sequences found: expected SEQ/visible.txt (RGBT234), "
-                     "SEQ/groundTruth_v.txt (GTOT) or SEQ.txt (LasHeR)");
+    throw base::InputError(directory, 0,
+                           "no sequences found: expected SEQ/visible.txt (RGBT234), "
+                           "SEQ/groundTruth_v.txt (GTOT) or SEQ.txt (LasHeR)");
   }
   dataset.protocol = *detected;
   for (const std::string& name :

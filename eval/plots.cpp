@@ -1,5 +1,5 @@
 // Draws the benchmarks' precision and success curves as PNG line plots with OpenCV.
-#include "tracker/eval/plots.h"
+#include "eval/plots.h"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@ install(TARGETS rgbt-rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES config/rig.yaml config/sim.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/rgbt-rig)
 install(FILES config/rgbt-rig.service DESTINATION lib/systemd/system)
 install(FILES config/60-rgbt-rig.rules DESTINATION lib/udev/rules.d)
-install(FILES README.md docs/calibration.md docs/sessions.md
+install(FILES README.md docs/calibration.md docs/rig.md docs/sessions.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(CPACK_GENERATOR DEB)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Prints the README's accuracy table: MPR/MSR and fps of SGT and the baselines on every sequence
+# Prints docs/figures.md's accuracy table: MPR/MSR and fps of SGT and the baselines on every sequence
 # of ../shared/data (Release build). Usage: scripts/accuracy-table.sh [DATA_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."

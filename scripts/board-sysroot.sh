@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes a board sysroot for cross-building the whole application (README: Building for the boards).
+# Makes a board sysroot for cross-building the whole application (docs/boards.md).
 # The board's -dev packages and their whole dependency closure come from Debian's archive through
 # apt with a private, empty package state, and are unpacked with dpkg-deb: nothing is installed on
 # the build machine, which keeps its own (amd64) OpenCV. Does nothing when the sysroot is complete.

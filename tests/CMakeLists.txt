@@ -115,6 +115,11 @@ if(CLANG_FORMAT)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})
 endif()
 
+# Each folder includes only the folders docs/architecture.md allows it, so no circle comes back.
+add_test(NAME include-rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh ${PROJECT_SOURCE_DIR})
+# Every relative link in README.md and docs/*.md names a file (and heading) that exists.
+add_test(NAME doc-links COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_links.py ${PROJECT_SOURCE_DIR})
+
 # The scheduler-trace report on a written trace of known causes, and a short run under the
 # kernel's trace (root and tracefs, else skipped).
 add_test(NAME scripts.loop-trace-report

@@ -1,4 +1,4 @@
-# Cross-building for the rig's 64-bit ARM boards (README: Building for the boards).
+# Cross-building for the rig's 64-bit ARM boards (docs/boards.md).
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
 set(rgbt_triplet aarch64-linux-gnu)
 set(rgbt_qemu aarch64)

@@ -1,4 +1,4 @@
-# Cross-building for the rig's 32-bit ARM boards, hard-float (README: Building for the boards).
+# Cross-building for the rig's 32-bit ARM boards, hard-float (docs/boards.md).
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(rgbt_triplet arm-linux-gnueabihf)
 set(rgbt_qemu arm)

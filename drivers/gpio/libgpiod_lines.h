@@ -14,7 +14,7 @@ class LibgpiodLines final : public GpioLines {
   // is held by another program.
   explicit LibgpiodLines(const GpioConfig& config);
   // Leaves the outputs safe and releases the lines. The kernel then lets them revert, which is
-  // why ENABLE needs a hardware pull to "disabled" (README).
+  // why ENABLE needs a hardware pull to "disabled" (docs/rig.md).
   ~LibgpiodLines() override;
   LibgpiodLines(const LibgpiodLines&) = delete;
   LibgpiodLines& operator=(const LibgpiodLines&) = delete;

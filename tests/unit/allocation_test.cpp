@@ -206,7 +206,7 @@ TEST(CameraAllocations, MjpegDecodingAllocationsAreMeasured) {
   const double per_frame = static_cast<double>(allocations.load()) / 50.0;
   RecordProperty("allocations_per_mjpeg_frame", std::to_string(per_frame));
   std::printf("MJPEG 640x480: %.1f allocations per decoded frame\n", per_frame);
-  EXPECT_GT(per_frame, 0.0);   // if OpenCV stops allocating, the README's caveat can go
+  EXPECT_GT(per_frame, 0.0);   // if OpenCV stops allocating, docs/commands.md's caveat can go
   EXPECT_LE(per_frame, 32.0);  // 16 measured with OpenCV 4.6
 }
 

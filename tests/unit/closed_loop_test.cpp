@@ -1,7 +1,7 @@
 // The turntable, the servo and a tracker closing the loop on the simulated rig, in virtual
 // time: a target crossing at 10°/s stays centred, a target that stops is held without hunting,
 // and at a soft limit the table stops and lets the target go. SGT and a ground-truth tracker
-// (the control loop on its own) both drive it. The figures are printed for the README.
+// (the control loop on its own) both drive it. The figures are printed for docs/rig.md.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -24,7 +24,7 @@ class RecordedFrames {
   virtual double nominal_fps() const = 0;  // 0 when the recording does not say
 };
 
-// The images of a folder sorted by name (PNG, JPEG, TIFF, BMP): colour as BGR24, 8-bit grey as
+// The images of a folder sorted by name (base::image_files_in): colour as BGR24, 8-bit grey as
 // GREY, 16-bit grey as Y16. The optional `timestamps.txt` beside them holds one capture time
 // in nanoseconds per line, one line per image.
 class ImageFolderFrames final : public RecordedFrames {

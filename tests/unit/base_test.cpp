@@ -46,6 +46,9 @@ TEST(Json, StringsAreEscapedAsTheReportsAlwaysWereThem) {
   EXPECT_EQ(json_string("a\"b\\c"), "\"a\\\"b\\\\c\"");
   EXPECT_EQ(json_string("line\nnext\ttab\rret"), "\"line\\nnext\\ttab\\rret\"");
   EXPECT_EQ(json_string(std::string("\x01\x1f", 2)), "\"\\u0001\\u001f\"");
+  // nlohmann's short escapes, where the hand-written writer had \u0008 and \u000c: the one
+  // change in the bytes, and both read back the same.
+  EXPECT_EQ(json_string("\b\f"), "\"\\b\\f\"");
   EXPECT_EQ(json_string("caf\xc3\xa9"), "\"caf\xc3\xa9\"");  // UTF-8 kept as it is
   EXPECT_EQ(json_string("bad\xff"), "\"bad\xef\xbf\xbd\"");  // invalid UTF-8: U+FFFD
   EXPECT_EQ(parse_json(json_string("a\"b\\c\n"), "s").get<std::string>(), "a\"b\\c\n");

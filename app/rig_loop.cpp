@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "eval/metrics.h"
 #include "rt/monotonic_clock.h"
-#include "tracker/eval/metrics.h"
 
 namespace rgbt::app {
 

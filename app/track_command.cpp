@@ -11,10 +11,10 @@
 #include "app/commands.h"
 #include "app/tracking_job.h"
 #include "app/weight_maps.h"
-#include "tracker/eval/atomic_file.h"
-#include "tracker/eval/json.h"
-#include "tracker/eval/results.h"
-#include "tracker/eval/sequence_images.h"
+#include "base/atomic_file.h"
+#include "base/json.h"
+#include "eval/results.h"
+#include "eval/sequence_images.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
@@ -52,8 +52,8 @@ TrackingJob job_for(const TrackOptions& options, const fs::path& sequence, bool 
 std::string modality_weights_json(const std::vector<LearnedWeights>& weights) {
   std::string json = "\"modality_weights\":[";
   for (std::size_t i = 0; i < weights.size(); ++i) {
-    json += (i > 0 ? ",[" : "[") + eval::json_number(weights[i].modalities[0]) + "," +
-            eval::json_number(weights[i].modalities[1]) + "]";
+    json += (i > 0 ? ",[" : "[") + base::json_number(weights[i].modalities[0]) + "," +
+            base::json_number(weights[i].modalities[1]) + "]";
   }
   return json + "]";
 }
@@ -76,19 +76,19 @@ void track_one(const TrackOptions& options) {
   const TrackingOutcome outcome = run_tracking_job(job_for(options, options.sequence, true));
   if (!options.out.empty()) eval::write_result_rows(options.out, outcome.run.rows);
   if (!options.weights.empty()) write_weight_maps(options, outcome);
-  std::string json = "{\"tracker\":" + eval::json_string(options.tracker) +
-                     ",\"sequence\":" + eval::json_string(outcome.sequence) +
+  std::string json = "{\"tracker\":" + base::json_string(options.tracker) +
+                     ",\"sequence\":" + base::json_string(outcome.sequence) +
                      ",\"frames\":" + std::to_string(outcome.run.rows.size()) +
-                     ",\"fps\":" + eval::json_number(outcome.timing.fps) +
-                     ",\"mean_ms\":" + eval::json_number(outcome.timing.mean_ms) +
-                     ",\"p99_ms\":" + eval::json_number(outcome.timing.p99_ms);
+                     ",\"fps\":" + base::json_number(outcome.timing.fps) +
+                     ",\"mean_ms\":" + base::json_number(outcome.timing.mean_ms) +
+                     ",\"p99_ms\":" + base::json_number(outcome.timing.p99_ms);
   const std::string scores = score_members_json(outcome);
   json += scores.empty() ? "" : "," + scores;
   std::cout << json << "}\n";
   // The per-frame weights go to the file only: a long sequence's would flood the terminal.
   if (!options.json.empty()) {
     const bool weighs = !outcome.run.weights.empty();
-    eval::write_file_atomically(
+    base::write_file_atomically(
         options.json,
         json + (weighs ? "," + modality_weights_json(outcome.run.weights) : "") + "}\n");
   }

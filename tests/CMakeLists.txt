@@ -37,6 +37,7 @@ if(NOT RGBT_BUILD_RIG)
 endif()
 
 rgbt_test_program(rgbt_unit_tests GTest::gtest_main rgbt_app
+  unit/base_test.cpp
   unit/box_file_test.cpp
   unit/closed_loop_test.cpp
   unit/frame_conversion_test.cpp
@@ -105,13 +106,20 @@ find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.h
+       ${PROJECT_SOURCE_DIR}/base/*.cpp ${PROJECT_SOURCE_DIR}/base/*.h
        ${PROJECT_SOURCE_DIR}/calibration/*.cpp ${PROJECT_SOURCE_DIR}/calibration/*.h
        ${PROJECT_SOURCE_DIR}/drivers/*.cpp ${PROJECT_SOURCE_DIR}/drivers/*.h
+       ${PROJECT_SOURCE_DIR}/eval/*.cpp ${PROJECT_SOURCE_DIR}/eval/*.h
        ${PROJECT_SOURCE_DIR}/rt/*.cpp ${PROJECT_SOURCE_DIR}/rt/*.h
        ${PROJECT_SOURCE_DIR}/tracker/*.cpp ${PROJECT_SOURCE_DIR}/tracker/*.h
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
   add_test(NAME format COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})
 endif()
+
+# Each folder includes only the folders docs/architecture.md allows it, so no circle comes back.
+add_test(NAME include-rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh ${PROJECT_SOURCE_DIR})
+# Every relative link in README.md and docs/*.md names a file (and heading) that exists.
+add_test(NAME doc-links COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_links.py ${PROJECT_SOURCE_DIR})
 
 # The scheduler-trace report on a written trace of known causes, and a short run under the
 # kernel's trace (root and tracefs, else skipped).

@@ -85,7 +85,7 @@ NodeVector shrunk_box_seeds() {
   return q;
 }
 
-TEST(GraphModel, ObjectiveDoesNotIncreaseAndConstraintsHold) {
+TEST(GraphModel, ObjectiveFallsAndConstraintsHold) {
   RGBT_REQUIRE_SHARED_DATA(tno, "tno");
   for (const char* name : {"tno_duine", "tno_tree"}) {
     const Sequence s = load(tno / name);

@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace rgbt::sgt {
@@ -11,20 +12,29 @@ namespace {
 
 constexpr Real tiny = 1e-6f;
 
-// Euclidean projection onto the probability simplex (sort, then one threshold).
-void project_onto_simplex(std::array<Real, node_count>& v, int size) {
-  std::array<Real, node_count> sorted = v;
-  std::sort(sorted.begin(), sorted.begin() + size, std::greater<>());
+// Euclidean projection of v onto the probability simplex, entry `excluded` held at 0 (a node is
+// not its own neighbour). The threshold needs only the entries that stay positive, about a
+// quarter of them on real patches: the largest come off a heap until the next cannot stay.
+NodeArray project_onto_simplex(const NodeArray& v, int excluded) {
+  std::array<Real, node_count> heap{};
+  int size = 0;
+  for (int i = 0; i < node_count; ++i) {
+    if (i != excluded) heap[static_cast<std::size_t>(size++)] = v(i);
+  }
+  std::make_heap(heap.begin(), heap.begin() + size);
   Real cumulative = 0;
   Real threshold = 0;
   for (int k = 0; k < size; ++k) {
-    cumulative += sorted[static_cast<std::size_t>(k)];
-    const Real candidate = (cumulative - 1) / static_cast<Real>(k + 1);
-    if (sorted[static_cast<std::size_t>(k)] - candidate > 0) threshold = candidate;
+    const Real largest = heap.front();
+    std::pop_heap(heap.begin(), heap.begin() + size - k);
+    const Real candidate = (cumulative + largest - 1) / static_cast<Real>(k + 1);
+    if (largest - candidate <= 0) break;
+    cumulative += largest;
+    threshold = candidate;
   }
-  for (int k = 0; k < size; ++k) {
-    v[static_cast<std::size_t>(k)] = std::max<Real>(0, v[static_cast<std::size_t>(k)] - threshold);
-  }
+  NodeArray a = (v - threshold).max(Real{0});
+  a(excluded) = 0;
+  return a;
 }
 
 // Σ_i ‖column_i‖: the l2,1 norm used for the noise E.
@@ -45,20 +55,27 @@ GraphModel::GraphModel(const SgtParams& params) : params_(params) {
 void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
                        const NodeVector& seeds,
                        const std::array<Real, max_modalities>& modality_weights) {
+  start(modalities, descriptors, seeds, modality_weights);
+  advance(iterations_);
+}
+
+void GraphModel::start(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
+                       const NodeVector& seeds,
+                       const std::array<Real, max_modalities>& modality_weights) {
   // Unit columns: a patch is represented by its pattern, not its gradient mass, and the
   // modalities' residuals are comparable.
-  std::array<FeatureMatrix, max_modalities> features;
   for (int m = 0; m < modalities; ++m) {
     const auto i = static_cast<std::size_t>(m);
-    features[i] = descriptors[i];
+    features_[i] = descriptors[i];
     for (int col = 0; col < node_count; ++col) {
-      const Real norm = features[i].col(col).norm();
-      if (norm > tiny) features[i].col(col) /= norm;
+      const Real norm = features_[i].col(col).norm();
+      if (norm > tiny) features_[i].col(col) /= norm;
     }
-    feature_gram_[i].noalias() = features[i] * features[i].transpose();
+    feature_gram_[i].noalias() = features_[i] * features_[i].transpose();
   }
   modalities_ = modalities;
   iterations_ = std::min(params_.admm_iterations, max_admm_iterations);
+  done_ = 0;
   q_ = seeds;
   s_ = seeds;
   mu_ = static_cast<Real>(params_.admm_mu);
@@ -73,31 +90,36 @@ void GraphModel::solve(int modalities, const std::array<FeatureMatrix, max_modal
     k_[i].setZero();
     y_sparse_[i].setZero();
     y_smooth_[i].setZero();
-    e_[i].setZero(features[i].rows(), node_count);
+    e_[i].setZero(features_[i].rows(), node_count);
     r_[i] = std::max(tiny, modality_weights[i]);
   }
   objective_.fill(0.0);
-  for (int it = 0; it < iterations_; ++it) {
-    for (int m = 0; m < modalities_; ++m) {
-      update_representation(m, features[static_cast<std::size_t>(m)]);
-      update_noise(m, features[static_cast<std::size_t>(m)]);
-    }
-    update_sparse_copy();
-    update_smooth_copy();
-    for (int m = 0; m < modalities_; ++m) {
-      const auto i = static_cast<std::size_t>(m);
-      y_sparse_[i] += mu_ * (z_[i] - j_[i]);
-      y_smooth_[i] += mu_ * (z_[i] - k_[i]);
-    }
-    // The first affinity comes from the representations alone: s still equals q then, and
-    // α(q_i − q_j)² would cut every edge between the seeds' classes, so that s = q stayed the
-    // fixed point whatever the patches look like.
-    update_affinity(it > 0);
-    update_patch_weights();
-    if (record_objective_) objective_[static_cast<std::size_t>(it)] = evaluate(features);
-    mu_ =
-        std::min(static_cast<Real>(params_.admm_mu_max), mu_ * static_cast<Real>(params_.admm_rho));
+}
+
+bool GraphModel::advance(int iterations) {
+  for (int k = 0; k < iterations && done_ < iterations_; ++k, ++done_) iterate(done_);
+  return done_ == iterations_;
+}
+
+void GraphModel::iterate(int it) {
+  for (int m = 0; m < modalities_; ++m) {
+    update_representation(m, features_[static_cast<std::size_t>(m)]);
+    update_noise(m, features_[static_cast<std::size_t>(m)]);
   }
+  update_sparse_copy();
+  update_smooth_copy();
+  for (int m = 0; m < modalities_; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    y_sparse_[i] += mu_ * (z_[i] - j_[i]);
+    y_smooth_[i] += mu_ * (z_[i] - k_[i]);
+  }
+  // The first affinity comes from the representations alone: s still equals q then, and
+  // α(q_i − q_j)² would cut every edge between the seeds' classes, so that s = q stayed the
+  // fixed point whatever the patches look like.
+  update_affinity(it > 0);
+  update_patch_weights();
+  if (record_objective_) objective_[static_cast<std::size_t>(it)] = evaluate(features_);
+  mu_ = std::min(static_cast<Real>(params_.admm_mu_max), mu_ * static_cast<Real>(params_.admm_rho));
 }
 
 // (r² XᵀX + 2μ I) Z = r² Xᵀ(X − E) + μ(J + K) − Y_J − Y_K, inverted through the d × d system of
@@ -171,29 +193,21 @@ void GraphModel::update_smooth_copy() {
 // Each column of A minimises Σ_i A_ij (δ‖Z_i − Z_j‖² + α(s_i − s_j)²) + ω/2 ‖A_j‖² on the simplex,
 // without self-loops.
 void GraphModel::update_affinity(bool with_patch_weights) {
-  // Σ_m Z_mᵀ Z_m is symmetric: only its lower triangle is computed, for half the products.
+  // Σ_m Z_mᵀ Z_m is symmetric: its lower triangle is computed, for half the products, then
+  // mirrored so that each column's distances are one vector expression.
   NodeMatrix gram = NodeMatrix::Zero();
   for (int m = 0; m < modalities_; ++m) {
     gram.selfadjointView<Eigen::Lower>().rankUpdate(z_[static_cast<std::size_t>(m)].transpose());
   }
+  gram.triangularView<Eigen::StrictlyUpper>() = gram.transpose();
+  const NodeArray norms = gram.diagonal().array();
   const Real delta = static_cast<Real>(params_.delta);
   const Real alpha = with_patch_weights ? static_cast<Real>(params_.alpha) : Real{0};
   const Real omega = static_cast<Real>(params_.omega);
   for (int col = 0; col < node_count; ++col) {
-    std::array<Real, node_count> v{};
-    int k = 0;
-    for (int row = 0; row < node_count; ++row) {
-      if (row == col) continue;
-      const Real cross = row > col ? gram(row, col) : gram(col, row);
-      const Real distance = std::max<Real>(0, gram(row, row) + gram(col, col) - 2 * cross);
-      const Real ds = s_(row) - s_(col);
-      v[static_cast<std::size_t>(k++)] = -(delta * distance + alpha * ds * ds) / omega;
-    }
-    project_onto_simplex(v, node_count - 1);
-    k = 0;
-    for (int row = 0; row < node_count; ++row) {
-      a_(row, col) = row == col ? 0 : v[static_cast<std::size_t>(k++)];
-    }
+    const NodeArray distance = (norms + norms(col) - 2 * gram.col(col).array()).max(Real{0});
+    NodeArray v = -(delta * distance + alpha * (s_.array() - s_(col)).square()) / omega;
+    a_.col(col) = project_onto_simplex(v, col);
   }
   // Columns sum to 1, so diag(Aᵀ1) = I.
   laplacian_ = -(a_ + a_.transpose());

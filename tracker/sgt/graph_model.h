@@ -17,6 +17,7 @@ inline constexpr int max_admm_iterations = 16;
 using Real = float;
 using NodeMatrix = Eigen::Matrix<Real, node_count, node_count>;
 using NodeVector = Eigen::Matrix<Real, node_count, 1>;
+using NodeArray = Eigen::Array<Real, node_count, 1>;
 // A modality's patch descriptors, one column per node (X^m, d × n).
 using FeatureMatrix =
     Eigen::Matrix<Real, Eigen::Dynamic, node_count, Eigen::ColMajor, max_feature_rows, node_count>;
@@ -36,6 +37,13 @@ class GraphModel {
   void solve(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
              const NodeVector& seeds, const std::array<Real, max_modalities>& modality_weights);
 
+  // The same solve in stages, for a frame loop that spreads it over several frames: start() sets
+  // it up, each advance() runs up to `iterations` more and says whether the solve is done.
+  void start(int modalities, const std::array<FeatureMatrix, max_modalities>& descriptors,
+             const NodeVector& seeds, const std::array<Real, max_modalities>& modality_weights);
+  bool advance(int iterations);
+  bool solving() const { return done_ < iterations_; }
+
   const NodeVector& patch_weights() const { return s_; }  // s, before the sigmoid
   const NodeMatrix& affinity() const { return a_; }
   int iterations() const { return iterations_; }
@@ -45,6 +53,7 @@ class GraphModel {
   const std::array<double, max_admm_iterations>& objective() const { return objective_; }
 
  private:
+  void iterate(int it);
   void update_representation(int m, const FeatureMatrix& x);
   void update_noise(int m, const FeatureMatrix& x);
   void update_sparse_copy();
@@ -56,11 +65,13 @@ class GraphModel {
   SgtParams params_;
   int modalities_ = 0;
   int iterations_ = 0;
+  int done_ = 0;  // iterations of the current solve run so far
   bool record_objective_ = false;
   Real mu_ = 0;
   // Per modality: Z (representation), J (its l2,1 copy), K (its graph copy), their multipliers,
   // and E (noise).
   std::array<NodeMatrix, max_modalities> z_, j_, k_, y_sparse_, y_smooth_;
+  std::array<FeatureMatrix, max_modalities> features_;  // X, unit columns, fixed during a solve
   std::array<FeatureMatrix, max_modalities> e_;
   // X Xᵀ: X is fixed during a solve, only the shift added to it changes.
   std::array<FeatureGram, max_modalities> feature_gram_;

@@ -37,6 +37,9 @@ struct SgtParams {
   // neither is not taken for background (docs/sgt.md).
   double box_ring_seed = 0.5;
   int admm_iterations = 6;
+  // After the first frame a solve runs this many iterations a frame, so that its cost is spread
+  // evenly over the frames that follow the learning frame that started it.
+  int admm_iterations_per_frame = 6;
   double admm_mu = 0.5;   // initial ADMM penalty
   double admm_rho = 1.5;  // penalty growth per iteration
   double admm_mu_max = 1e4;

@@ -112,13 +112,15 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   std::fill(raw_.begin(), raw_.end(), 0.0f);
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   const RegionBox box = to_region(box_);
-  learn_weights(box, true);
+  learn_weights(box, Learning::first_frame);
   svm_->reset();
   train(box);
   svm_->freeze_initial();
 }
 
 TrackResult SgtTracker::update(const FrameSet& frames) {
+  // A graph solve started on an earlier frame goes on by a fixed share of its iterations.
+  if (graph_->solving() && graph_->advance(params_.admm_iterations_per_frame)) take_patch_weights();
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   fold_classifier();
   const Candidate best = search_scale(search_translation(to_region(box_)));
@@ -129,7 +131,7 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   learned_last_frame_ = confidence > params_.theta || !params_.confidence_gate;
   if (learned_last_frame_) {
     train(best.box);
-    learn_weights(best.box, false);
+    learn_weights(best.box, graph_->solving() ? Learning::modalities_only : Learning::start_graph);
   }
   return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence};
 }
@@ -285,10 +287,10 @@ void SgtTracker::train(const RegionBox& box) {
   svm_->update(samples_.data(), losses_.data(), count);
 }
 
-// Eq. (5) on the box's patches and the background ring around them, after r from how well each
-// band's learned appearance reconstructs the box; ŝ = 1 / (1 + exp(−σ s)) of the box's patches
-// (node (x + 1, y + 1) of the grown grid is the box's patch (x, y)).
-void SgtTracker::learn_weights(const RegionBox& box, bool first) {
+// r from how well each band's learned appearance reconstructs the box, then eq. (5) on the box's
+// patches and the background ring around them: solved whole on the first frame; later started
+// here and run a share per frame (update), so that every frame does the same work.
+void SgtTracker::learn_weights(const RegionBox& box, Learning learning) {
   std::array<FeatureMatrix, max_modalities> nodes;
   std::array<BoxPatches, max_modalities> patches;
   std::array<std::size_t, max_modalities> which{};
@@ -309,7 +311,7 @@ void SgtTracker::learn_weights(const RegionBox& box, bool first) {
     which[k] = m;
     ++count;
   }
-  if (first) {
+  if (learning == Learning::first_frame) {
     modality_->reset(count, patches);
   } else {
     modality_->learn(patches, patch_weight_);
@@ -319,12 +321,22 @@ void SgtTracker::learn_weights(const RegionBox& box, bool first) {
     r[static_cast<std::size_t>(k)] = params_.learned_modality_weights ? modality_->weight(k) : 1;
     reconstruction_weight_[which[static_cast<std::size_t>(k)]] = r[static_cast<std::size_t>(k)];
   }
-  graph_->solve(count, nodes, seeds_, r);
-  // The graph's scores put known background (the ring outside the box) at 0.03–0.35 rather
-  // than at its seed 0, so the paper's sigmoid of s itself gives every patch of a real box over
-  // 0.99 and suppresses nothing. Centred on the ring's mean, a patch the graph cannot tell from
-  // the surround weighs ½ and one it ranks with the shrunk box weighs 1 (docs/sgt.md). Without
-  // the graph (an ablation) the seeds are the weights: 1 in the shrunk box, ½ on its ring.
+  if (learning == Learning::first_frame) {
+    graph_->solve(count, nodes, seeds_, r);
+    take_patch_weights();
+  } else if (learning == Learning::start_graph) {
+    graph_->start(count, nodes, seeds_, r);
+  }
+  weigh_modalities();
+}
+
+// ŝ from the finished solve's s. The graph's scores put known background (the ring outside the
+// box) at 0.03–0.35 rather than at its seed 0, so the paper's sigmoid of s itself gives every
+// patch of a real box over 0.99 and suppresses nothing. Centred on the ring's mean, a patch the
+// graph cannot tell from the surround weighs ½ and one it ranks with the shrunk box weighs 1
+// (docs/sgt.md). Without the graph (an ablation) the seeds are the weights: 1 in the shrunk box,
+// ½ on its ring.
+void SgtTracker::take_patch_weights() {
   const NodeVector& s = graph_->patch_weights();
   const double background = ring_mean(s);
   for (int i = 0; i < patch_count; ++i) {

@@ -50,7 +50,11 @@ class SgtTracker final : public Tracker {
   Candidate search_translation(const RegionBox& previous);
   Candidate search_scale(const Candidate& centre);
   void train(const RegionBox& box);
-  void learn_weights(const RegionBox& box, bool first);
+  // What a learning frame does with the weights: the first frame solves the graph whole; later
+  // ones start a solve that update() carries on, or only follow the bands while one runs.
+  enum class Learning { first_frame, start_graph, modalities_only };
+  void learn_weights(const RegionBox& box, Learning learning);
+  void take_patch_weights();
   Box to_frame(const RegionBox& box) const;
   RegionBox to_region(const Box& box) const;
 

@@ -1,23 +1,49 @@
 #!/usr/bin/env bash
-# Prints docs/figures.md's accuracy table: MPR/MSR and fps of SGT and the baselines on every sequence
-# of ../shared/data (Release build). Usage: scripts/accuracy-table.sh [DATA_DIR]
+# Prints the accuracy tables of docs/figures.md: MPR/MSR of SGT, its ablations and the CSRT
+# baselines on every real sequence of ../shared/data (Release build), then each tracker's mean.
+# Usage: scripts/accuracy-table.sh [DATA_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=${1:-../shared/data}
 rig=build/release/app/rgbt-rig
 [ -x "$rig" ] || { cmake --preset release >/dev/null && cmake --build --preset release >/dev/null; }
-trackers=(sgt csrt csrt-rgbt kcf kcf-rgbt)
-sequences=(sequences/vot15_car1 tno/tno_duine tno/tno_tree)
+trackers=(sgt sgt-seed-weights sgt-equal-bands sgt-no-gate csrt csrt-rgbt)
+sequences=(sequences/vot15_car1 tno/tno_duine tno/tno_tree sequences/tir_crowd
+  sequences/dtb70_surfing06 sequences/uav_wakeboard3 sequences/otb_human3
+  sequences/otb_bird2 sequences/uav_building5)
+# csrt runs as csrt-t on a thermal-only sequence.
+# SGT's own parameters were chosen on these (docs/sgt.md): their figures are in-sample.
+tuning=" otb_bird2 uav_building5 "
 
-field() { sed -n "s/.*\"$1\":\([0-9.eE+-]*\).*/\1/p"; }
+# The precision and success keys of the protocol the sequence is scored by (RGBT234: mpr, msr;
+# a thermal-only sequence is scored as LasHeR: pr, sr).
+field() { sed -n "s/.*\"m\\{0,1\\}$1\":\\([0-9.eE+-]*\\).*/\\1/p"; }
 
-echo "| sequence | tracker | MPR | MSR | fps |"
-echo "|---|---|---|---|---|"
+declare -A sum_p sum_s
+echo "| sequence | $(printf '%s | ' "${trackers[@]}")"
+echo "|---|$(printf -- '---|%.0s' "${trackers[@]}")"
 for sequence in "${sequences[@]}"; do
-  [ -d "$data/$sequence" ] || { echo "| $sequence | (absent from $data) | | | |"; continue; }
+  name=$(basename "$sequence")
+  [ -d "$data/$sequence" ] || { echo "| $name (absent from $data) |"; continue; }
+  label=$name
+  [[ $tuning == *" $name "* ]] && label="$name (in-sample)"
+  row="| $label |"
   for tracker in "${trackers[@]}"; do
-    json=$("$rig" track --tracker "$tracker" --sequence "$data/$sequence")
-    printf '| %s | %s | %.3f | %.3f | %.0f |\n' "$(basename "$sequence")" "$tracker" \
-      "$(field mpr <<<"$json")" "$(field msr <<<"$json")" "$(field fps <<<"$json")"
+    # A thermal-only sequence has no visible band for csrt: its thermal twin stands in.
+    run=$tracker
+    [ "$tracker" = csrt ] && [ ! -d "$data/$sequence/visible" ] && run=csrt-t
+    json=$("$rig" track --tracker "$run" --sequence "$data/$sequence")
+    p=$(field pr <<<"$json")
+    s=$(field sr <<<"$json")
+    row+=$(printf ' %.3f / %.3f |' "$p" "$s")
+    sum_p[$tracker]=$(echo "${sum_p[$tracker]:-0} + $p" | bc -l)
+    sum_s[$tracker]=$(echo "${sum_s[$tracker]:-0} + $s" | bc -l)
   done
+  echo "$row"
 done
+row="| mean of ${#sequences[@]} |"
+for tracker in "${trackers[@]}"; do
+  row+=$(printf ' %.3f / %.3f |' "$(echo "${sum_p[$tracker]} / ${#sequences[@]}" | bc -l)" \
+    "$(echo "${sum_s[$tracker]} / ${#sequences[@]}" | bc -l)")
+done
+echo "$row"

@@ -71,7 +71,7 @@ rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main rgbt_app
   bench/calibration_bench.cpp bench/camera_bench.cpp bench/eval_bench.cpp bench/tracker_bench.cpp)
 
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
-                 track-sequence track-unknown-tracker track-dataset-shards-and-resume
+                 track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume
                  track-reset-protocol cameras-none camera-test-fake convert-round-trip
                  convert-bad-input camera-test-recording run-sim-virtual run-sim-occlusion capture-session
                  capture-killed capture-disk-full replay-deterministic config-check

@@ -60,6 +60,33 @@ case "$case_name" in
       expect_in "$key" "$work/run.json"
     done
     ;;
+  track-sgt-weights)
+    # One modality-weight pair per frame in the JSON file (a single-band sequence's absent band
+    # weighs 0) and one patch-weight map per frame; a tracker without weights is refused.
+    "$rig" make-sequence --out "$work/seq" --frames 12 >/dev/null || fail "make-sequence"
+    "$rig" track --tracker sgt --sequence "$work/seq" --json "$work/run.json" \
+      --weights "$work/maps" >"$work/out.txt" || fail "track exited $?"
+    python3 - "$work/run.json" <<'PY' || fail "modality_weights"
+import json, sys
+w = json.load(open(sys.argv[1]))["modality_weights"]
+assert len(w) == 12 and all(len(p) == 2 for p in w), w
+assert w[0] == [1, 1] and all(0 < v <= 1 for p in w for v in p), w
+PY
+    [ "$(find "$work/maps" -name '*w.png' | wc -l)" -eq 12 ] || fail "expected 12 weight maps"
+    [ -s "$work/maps/00012w.png" ] || fail "empty weight map"
+    ! grep -q modality_weights "$work/out.txt" || fail "per-frame weights flood stdout"
+    rm -rf "$work/seq/infrared" "$work/seq/infrared.txt"
+    "$rig" track --tracker sgt --sequence "$work/seq" --json "$work/ccd.json" >/dev/null ||
+      fail "visible-only track exited $?"
+    python3 - "$work/ccd.json" <<'PY' || fail "visible-only modality_weights"
+import json, sys
+w = json.load(open(sys.argv[1]))["modality_weights"]
+assert all(p[1] == 0 and p[0] > 0 for p in w), w
+PY
+    "$rig" track --tracker csrt --sequence "$work/seq" --weights "$work/none" 2>"$work/err.txt" &&
+      fail "csrt wrote weight maps"
+    expect_in "learns no patch weights" "$work/err.txt"
+    ;;
   track-unknown-tracker)
     "$rig" track --tracker nosuch --sequence "$work" 2>"$work/err.txt" && fail "accepted"
     expect_in "nosuch" "$work/err.txt"

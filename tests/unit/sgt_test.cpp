@@ -10,6 +10,7 @@
 #include "eval/synthetic_sequence.h"
 #include "tests/unit/test_data.h"
 #include "tracker/sgt/graph_model.h"
+#include "tracker/sgt/modality_weights.h"
 #include "tracker/sgt/region_features.h"
 #include "tracker/sgt/sgt_tracker.h"
 
@@ -159,6 +160,59 @@ TEST(Sgt, DrivesASaturatedThermalCameraDown) {
   EXPECT_EQ(tracker.modality_weight(1), 0.0);
   EXPECT_GT(tracker.modality_weight(0), 0.1);
   EXPECT_GT(mean_overlap(boxes, s.truth, 88), 0.5);
+}
+
+// The box patches ModalityWeights sees, as unit columns, at the true box of frame i.
+std::array<BoxPatches, max_modalities> true_box_patches(const Sequence& s, std::size_t i) {
+  std::array<BoxPatches, max_modalities> patches;
+  const Box& b = s.truth.visible[i];
+  const double k = 32.0 / std::min(b.w, b.h);
+  const RegionGeometry g{b.x - 1.0 - b.w / 2, b.y - 1.0 - b.h / 2, k,
+                         std::min(320, static_cast<int>(2 * b.w * k)),
+                         std::min(320, static_cast<int>(2 * b.h * k))};
+  const std::array<const cv::Mat*, 2> images = {&s.frames[i].visible, &s.frames[i].infrared};
+  for (int m = 0; m < 2; ++m) {
+    RegionFeatures region(m == 0 ? 3 : 1, 320);
+    region.build(*images[static_cast<std::size_t>(m)], g, 0, 0);
+    std::vector<float> raw(static_cast<std::size_t>(region.descriptor_size()));
+    region.describe({b.w * k / 2, b.h * k / 2, b.w * k, b.h * k}, raw.data());
+    BoxPatches& p = patches[static_cast<std::size_t>(m)];
+    p = Eigen::Map<const BoxPatches>(raw.data(), region.bins_per_patch(), patch_count);
+    for (int c = 0; c < patch_count; ++c) p.col(c) /= std::max(p.col(c).norm(), 1e-6f);
+  }
+  return patches;
+}
+
+// The real TNO pairs, the CCD band replaced by noise from frame 6, weighed at the true box (so
+// that the track's own drift plays no part; sgt_weights_test.cpp tracks rendered frames end to
+// end): on every frame of the fault the noisy band weighs less than the thermal one and under ¾
+// of its own weight before the fault. TNO's thermal band with noise is not caught: its small,
+// blurred target already changes as much from frame to frame (docs/sgt.md, open).
+TEST(ModalityWeights, ANoisyCcdBandOfARealPairLosesWeight) {
+  RGBT_REQUIRE_SHARED_DATA(tno, "tno");
+  PatchWeights all{};
+  all.fill(1.0f);
+  constexpr std::size_t fault = 5;
+  for (const char* name : {"tno_duine", "tno_tree"}) {
+    Sequence s = load(tno / name);
+    for (std::size_t i = fault; i < s.frames.size(); ++i)
+      cv::RNG(static_cast<std::uint64_t>(i)).fill(s.frames[i].visible, cv::RNG::UNIFORM, 0, 256);
+    ModalityWeights weights{SgtParams{}};
+    weights.reset(2, true_box_patches(s, 0));
+    Real before = 0;
+    for (std::size_t i = 1; i < s.frames.size(); ++i) {
+      const std::array<BoxPatches, max_modalities> patches = true_box_patches(s, i);
+      weights.weigh(patches, all);
+      weights.learn(patches);
+      const Real ccd = weights.weight(0);
+      if (i < fault) {
+        before += ccd / static_cast<Real>(fault - 1);
+        continue;
+      }
+      EXPECT_LT(ccd, weights.weight(1)) << name << " frame " << i + 1;
+      EXPECT_LT(ccd, 0.75f * before) << name << " frame " << i + 1;
+    }
+  }
 }
 
 TEST(Sgt, RunsOnOneModality) {

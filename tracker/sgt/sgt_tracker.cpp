@@ -112,7 +112,12 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   std::fill(raw_.begin(), raw_.end(), 0.0f);
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   const RegionBox box = to_region(box_);
-  learn_weights(box, Learning::first_frame);
+  describe(box, raw_.data());
+  modality_->reset(active_count(), box_patches(raw_.data()));
+  take_modality_weights();
+  start_graph(box);
+  graph_->advance(params_.admm_iterations);
+  take_patch_weights();
   svm_->reset();
   train(box);
   svm_->freeze_initial();
@@ -124,14 +129,20 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   fold_classifier();
   const Candidate best = search_scale(search_translation(to_region(box_)));
+  // Each band is judged on every frame, learning or not: a band that fails makes the score fail
+  // too, and the gate would then keep its weight from ever falling.
   describe(best.box, raw_.data());
+  const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
+  modality_->weigh(patches, patch_weight_);
+  take_modality_weights();
   weigh(raw_.data(), psi_.data());
   const float confidence = svm_->confidence(psi_.data());
   box_ = to_frame(best.box);
   learned_last_frame_ = confidence > params_.theta || !params_.confidence_gate;
   if (learned_last_frame_) {
     train(best.box);
-    learn_weights(best.box, graph_->solving() ? Learning::modalities_only : Learning::start_graph);
+    modality_->learn(patches);
+    if (!graph_->solving()) start_graph(best.box);
   }
   return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence};
 }
@@ -287,47 +298,50 @@ void SgtTracker::train(const RegionBox& box) {
   svm_->update(samples_.data(), losses_.data(), count);
 }
 
-// r from how well each band's learned appearance reconstructs the box, then eq. (5) on the box's
-// patches and the background ring around them: solved whole on the first frame; later started
-// here and run a share per frame (update), so that every frame does the same work.
-void SgtTracker::learn_weights(const RegionBox& box, Learning learning) {
-  std::array<FeatureMatrix, max_modalities> nodes;
+int SgtTracker::active_count() const {
+  return static_cast<int>(std::count(active_.begin(), active_.end(), true));
+}
+
+// The active bands' 64 box patches from a box's descriptor, as unit columns.
+std::array<BoxPatches, max_modalities> SgtTracker::box_patches(const float* raw) const {
   std::array<BoxPatches, max_modalities> patches;
-  std::array<std::size_t, max_modalities> which{};
+  int k = 0;
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    if (!active_[m]) continue;
+    BoxPatches& p = patches[static_cast<std::size_t>(k++)];
+    p = Eigen::Map<const BoxPatches>(raw + offset_[m], regions_[m].bins_per_patch(), patch_count);
+    for (int i = 0; i < patch_count; ++i) p.col(i) /= std::max(p.col(i).norm(), Real{1e-6f});
+  }
+  return patches;
+}
+
+// r^m as the modality weights give it, or 1 in the ablation without them.
+void SgtTracker::take_modality_weights() {
+  int k = 0;
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    if (!active_[m]) continue;
+    reconstruction_weight_[m] = params_.learned_modality_weights ? modality_->weight(k) : 1.0;
+    ++k;
+  }
+  weigh_modalities();
+}
+
+// Eq. (5) on the box's patches and the background ring around them, each band's fit weighted by
+// its r: solved whole on the first frame, later run a share per frame by update().
+void SgtTracker::start_graph(const RegionBox& box) {
+  std::array<FeatureMatrix, max_modalities> nodes;
+  std::array<Real, max_modalities> r{};
   int count = 0;
   for (std::size_t m = 0; m < max_modalities; ++m) {
     if (!active_[m]) continue;
-    const auto k = static_cast<std::size_t>(count);
-    const int rows = regions_[m].bins_per_patch();
+    const auto k = static_cast<std::size_t>(count++);
     float* raw = surround_raw_.data() + m * node_count * RegionFeatures::max_bins;
     regions_[m].describe_with_surround(box, raw);
     // Node-major histograms already are X^m column by column.
-    nodes[k] = Eigen::Map<const FeatureMatrix>(raw, rows, node_count);
-    patches[k].resize(rows, patch_count);
-    for (int i = 0; i < patch_count; ++i) {
-      const Real norm = nodes[k].col(node_of_patch(i)).norm();
-      patches[k].col(i) = nodes[k].col(node_of_patch(i)) / std::max(norm, Real{1e-6f});
-    }
-    which[k] = m;
-    ++count;
+    nodes[k] = Eigen::Map<const FeatureMatrix>(raw, regions_[m].bins_per_patch(), node_count);
+    r[k] = static_cast<Real>(reconstruction_weight_[m]);
   }
-  if (learning == Learning::first_frame) {
-    modality_->reset(count, patches);
-  } else {
-    modality_->learn(patches, patch_weight_);
-  }
-  std::array<Real, max_modalities> r{};
-  for (int k = 0; k < count; ++k) {
-    r[static_cast<std::size_t>(k)] = params_.learned_modality_weights ? modality_->weight(k) : 1;
-    reconstruction_weight_[which[static_cast<std::size_t>(k)]] = r[static_cast<std::size_t>(k)];
-  }
-  if (learning == Learning::first_frame) {
-    graph_->solve(count, nodes, seeds_, r);
-    take_patch_weights();
-  } else if (learning == Learning::start_graph) {
-    graph_->start(count, nodes, seeds_, r);
-  }
-  weigh_modalities();
+  graph_->start(count, nodes, seeds_, r);
 }
 
 // ŝ from the finished solve's s. The graph's scores put known background (the ring outside the

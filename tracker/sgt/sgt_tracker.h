@@ -50,10 +50,10 @@ class SgtTracker final : public Tracker {
   Candidate search_translation(const RegionBox& previous);
   Candidate search_scale(const Candidate& centre);
   void train(const RegionBox& box);
-  // What a learning frame does with the weights: the first frame solves the graph whole; later
-  // ones start a solve that update() carries on, or only follow the bands while one runs.
-  enum class Learning { first_frame, start_graph, modalities_only };
-  void learn_weights(const RegionBox& box, Learning learning);
+  int active_count() const;
+  std::array<BoxPatches, max_modalities> box_patches(const float* raw) const;
+  void take_modality_weights();
+  void start_graph(const RegionBox& box);
   void take_patch_weights();
   Box to_frame(const RegionBox& box) const;
   RegionBox to_region(const Box& box) const;

@@ -30,6 +30,10 @@ void add_make_sequence_command(CLI::App& app) {
       ->capture_default_str();
   make->add_option("--infrared-dy", options->spec.infrared_dy, "Thermal offset, pixels down")
       ->capture_default_str();
+  make->add_option("--zoom", options->spec.zoom,
+                   "Per frame, the target's size is multiplied by this (1.01: grows 1%/frame)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   make->callback([options] {
     eval::write_synthetic_sequence(options->out, options->spec);
     std::cout << "wrote " << options->spec.frames << " frame pairs to " << options->out << "\n";

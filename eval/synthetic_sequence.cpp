@@ -87,6 +87,9 @@ class Random {
 
 void check_spec(const SyntheticSequenceSpec& spec) {
   if (spec.frames < 2) throw std::invalid_argument("a synthetic sequence needs at least 2 frames");
+  if (!(spec.zoom > 0.0) || !std::isfinite(spec.zoom)) {
+    throw std::invalid_argument("a synthetic sequence's zoom must be a positive factor");
+  }
   if (spec.width < smallest_side || spec.height < smallest_side) {
     throw std::invalid_argument("a synthetic sequence needs images of at least 96x96 pixels");
   }
@@ -187,22 +190,30 @@ double progress(int frame, int frames) { return frame / static_cast<double>(fram
 // The path's shape before it is fitted to the image: one sweep across while bobbing once.
 cv::Point2d unit_path(double t) { return {-std::cos(pi * t), std::sin(2.0 * pi * t)}; }
 
-double scale_at(double t) { return 1.0 + scale_swing * std::sin(2.0 * pi * t); }
+double scale_at(double t, int frame, double zoom) {
+  return (1.0 + scale_swing * std::sin(2.0 * pi * t)) * std::pow(zoom, frame);
+}
+
+// The largest the swing and the zoom make the target, as a multiple of its first size.
+double largest_scale(const SyntheticSequenceSpec& spec) {
+  return (1.0 + scale_swing) * std::max(1.0, std::pow(spec.zoom, spec.frames - 1));
+}
 
 // Half the room the path may swing through on one axis: the largest target, its infrared
 // shift and a pixel of rounding either side must stay inside the image.
-double swing_room(int side, double target_side, int infrared_shift) {
-  const double room =
-      side / 2.0 - (target_side * (1.0 + scale_swing) / 2.0 + std::abs(infrared_shift) + 2.0);
+double swing_room(int side, double target_side, double largest, int infrared_shift) {
+  const double room = side / 2.0 - (target_side * largest / 2.0 + std::abs(infrared_shift) + 2.0);
   if (room < 0.0) {
-    throw std::invalid_argument("the infrared offset leaves the synthetic target no room");
+    throw std::invalid_argument(
+        "the infrared offset or the zoom leaves the synthetic target no room");
   }
   return room;
 }
 
 std::vector<Pose> plan_poses(const SyntheticSequenceSpec& spec) {
-  const double room_x = swing_room(spec.width, target_width, spec.infrared_dx);
-  const double room_y = swing_room(spec.height, target_height, spec.infrared_dy);
+  const double largest = largest_scale(spec);
+  const double room_x = swing_room(spec.width, target_width, largest, spec.infrared_dx);
+  const double room_y = swing_room(spec.height, target_height, largest, spec.infrared_dy);
   double longest_step = 0.0;
   for (int frame = 1; frame < spec.frames; ++frame) {
     const cv::Point2d step =
@@ -215,7 +226,7 @@ std::vector<Pose> plan_poses(const SyntheticSequenceSpec& spec) {
     const double t = progress(frame, spec.frames);
     const cv::Point2d unit = unit_path(t);
     poses.push_back({spec.width / 2.0 + swing * room_x * unit.x,
-                     spec.height / 2.0 + swing * room_y * unit.y, scale_at(t)});
+                     spec.height / 2.0 + swing * room_y * unit.y, scale_at(t, frame, spec.zoom)});
   }
   return poses;
 }

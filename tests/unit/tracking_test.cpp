@@ -2,10 +2,12 @@
 // data.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 
 #include "app/tracking_job.h"
+#include "eval/box_file.h"
 #include "eval/metrics.h"
 #include "eval/sequence_images.h"
 #include "eval/sequence_run.h"
@@ -61,6 +63,34 @@ TEST(SyntheticSequence, IsByteIdenticalForTheSameSpec) {
   // The seed varies the scene and the noise; the path follows from the size and the length.
   EXPECT_NE(bytes_of(files.visible[0]),
             bytes_of(synthetic("c", 2) / "visible" / files.visible[0].filename()));
+}
+
+// --zoom grows (or shrinks) the target geometrically on top of the gentle swing: over 40 frames
+// at 1.5%/frame the box is 1.015^39 = 1.79 times the swing-only box, whatever the swing.
+TEST(SyntheticSequence, ZoomScalesTheTargetGeometrically) {
+  SyntheticSequenceSpec spec;
+  spec.frames = 40;
+  spec.width = 640;
+  spec.height = 480;
+  const std::filesystem::path plain = test::scratch_folder() / "zoom-1";
+  write_synthetic_sequence(plain, spec);
+  for (const double zoom : {1.015, 0.985}) {
+    spec.zoom = zoom;
+    const std::filesystem::path zoomed = test::scratch_folder() / ("zoom-" + std::to_string(zoom));
+    write_synthetic_sequence(zoomed, spec);
+    const std::vector<Box> a = read_boxes(plain / "visible.txt");
+    const std::vector<Box> b = read_boxes(zoomed / "visible.txt");
+    ASSERT_EQ(a.size(), 40u);
+    ASSERT_EQ(b.size(), 40u);
+    EXPECT_NEAR(b[0].w, a[0].w, 1.0);
+    const double expected = std::pow(zoom, 39);
+    // Whole-pixel silhouettes: a pixel either side of the box.
+    EXPECT_NEAR(b[39].w / a[39].w, expected, 2.0 / a[39].w) << zoom;
+    EXPECT_NEAR(b[39].h / a[39].h, expected, 2.0 / a[39].h) << zoom;
+  }
+  spec.zoom = 0.0;
+  EXPECT_THROW(write_synthetic_sequence(test::scratch_folder() / "zoom-0", spec),
+               std::invalid_argument);
 }
 
 TEST(SyntheticSequence, BoxesLieInsideTheFrameAndInfraredIsOffset) {

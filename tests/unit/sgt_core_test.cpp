@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "tests/unit/rendered_scene.h"
@@ -57,6 +58,56 @@ TEST(SgtCore, GivesIdenticalBoxesRunToRun) {
     EXPECT_EQ(first[i].w, second[i].w) << "frame " << i + 1;
   }
 }
+
+// A target that grows (zoom > 1) or shrinks by a known factor per frame about a fixed centre,
+// its stripes scaled with it so that it looks the same at every size, only nearer.
+Box zoomed_at(int k, double zoom) {
+  const double w = 36.0 * std::pow(zoom, k);
+  const double h = 54.0 * std::pow(zoom, k);
+  return {160.0 + 0.5 * k - w / 2.0, 120.0 - h / 2.0, w, h};
+}
+
+FrameSet render_zoomed(int k, double zoom) {
+  FrameSet f = test::render_background(static_cast<std::uint64_t>(300 + k), {width, height});
+  const Box b = zoomed_at(k, zoom);
+  const int x0 = static_cast<int>(std::lround(b.x - 1.0));
+  const int y0 = static_cast<int>(std::lround(b.y - 1.0));
+  const int x1 = static_cast<int>(std::lround(b.x - 1.0 + b.w));
+  const int y1 = static_cast<int>(std::lround(b.y - 1.0 + b.h));
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const bool stripe = static_cast<int>(10.0 * (y - y0) / (y1 - y0)) % 2 == 0;
+      const bool core = std::abs(x - (x0 + x1) / 2.0) < (x1 - x0) / 6.0;
+      f.visible.at<cv::Vec3b>(y, x) = core     ? cv::Vec3b(40, 200, 60)
+                                      : stripe ? cv::Vec3b(30, 40, 200)
+                                               : cv::Vec3b(220, 200, 40);
+      f.infrared.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(stripe ? 200 : 180);
+    }
+  return f;
+}
+
+// With the scale filter on (gain 0.4), the box's size follows a steady zoom: 1.5%/frame over 40
+// frames is 1.79× (or 0.56×), and the box ends within 10% of it. The default pyramid, a cost of
+// 0.02 per 3% step and no filter, lags: its box ends at 0.73× the growing target. The filter is
+// off by default because it costs MSR on real sequences whose size hardly changes (docs/sgt.md).
+void expect_size_follows(double zoom) {
+  constexpr int frames = 40;
+  SgtParams params;
+  params.scale_rate_gain = 0.4;
+  SgtTracker tracker(params);
+  tracker.init(render_zoomed(0, zoom), zoomed_at(0, zoom));
+  Box box;
+  for (int k = 1; k < frames; ++k) box = tracker.update(render_zoomed(k, zoom)).box;
+  const Box truth = zoomed_at(frames - 1, zoom);
+  const double ratio = std::sqrt(box.w * box.h / (truth.w * truth.h));
+  EXPECT_NEAR(ratio, 1.0, 0.10) << "zoom " << zoom << ": box " << box.w << "x" << box.h
+                                << ", target " << truth.w << "x" << truth.h;
+  EXPECT_GT(overlap(box, truth), 0.6) << "zoom " << zoom;
+}
+
+TEST(SgtCore, ScaleFilterFollowsAGrowingTarget) { expect_size_follows(1.015); }
+
+TEST(SgtCore, ScaleFilterFollowsAShrinkingTarget) { expect_size_follows(1.0 / 1.015); }
 
 }  // namespace
 }  // namespace rgbt::sgt

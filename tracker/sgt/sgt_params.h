@@ -54,6 +54,11 @@ struct SgtParams {
   // What a^n gives up in score per step |n|: the size changes slowly. Without it a partly
   // occluded target's box shrinks away from the occluder frame after frame and learns the part.
   double scale_change_cost = 0.02;
+  // The one-dimensional scale filter: the pyramid is centred on the size the box's smoothed
+  // rate of change predicts, the rate updated by this gain each frame. 0 (off) by default: in
+  // the sweep every gain that followed a zoom lost MSR on the in-sample real sequences, whose
+  // size hardly changes (docs/sgt.md, "Scale: the sweep").
+  double scale_rate_gain = 0.0;
 
   // Modality weights: the mean squared distance between a clean band's unit patch histograms
   // and its learned appearance of the target from one learning frame to the next; below it, a

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -105,6 +106,7 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
     throw std::invalid_argument("sgt: infrared frames must be 8-bit grey");
   if (!is_valid(target))
     throw std::invalid_argument("sgt: the initial box must be finite and not empty");
+  scale_rate_ = 0.0;
   box_ = Box{target.x - 1.0, target.y - 1.0, std::max(target.w, minimum_side),
              std::max(target.h, minimum_side)};
   patch_weight_.fill(1.0f);
@@ -244,22 +246,31 @@ SgtTracker::Candidate SgtTracker::search_translation(const RegionBox& previous) 
   return best;
 }
 
-// The pyramid b = a^n, n = −(N−1)/2 … (N−1)/2, around the new centre; a new size must beat the
-// same size by the change's cost, and the same size wins ties.
+// The pyramid b = p a^n, n = −(N−1)/2 … (N−1)/2, around the new centre; a size must beat the
+// predicted size p by the change's cost, and p wins ties. p = e^v continues the box's smoothed
+// rate of size change v (a one-dimensional scale filter, `scale_rate_gain`); with the gain 0,
+// as by default, p = 1 and this is the paper's pyramid with the cost (docs/sgt.md).
 SgtTracker::Candidate SgtTracker::search_scale(const Candidate& centre) {
-  Candidate best = centre;
   const auto change_cost = static_cast<float>(params_.scale_change_cost);
   const double cx = centre.box.x + centre.box.w / 2.0;
   const double cy = centre.box.y + centre.box.h / 2.0;
-  for (int n = -(params_.scales - 1) / 2; n <= (params_.scales - 1) / 2; ++n) {
-    if (n == 0) continue;
-    const double b = std::pow(params_.scale_step, n);
+  const int half = (params_.scales - 1) / 2;
+  const double predicted = std::exp(scale_rate_);
+  Candidate best{centre.box, -std::numeric_limits<float>::infinity()};
+  for (int n = -half; n <= half; ++n) {
+    if (n == 0 && scale_rate_ == 0.0) {  // the centre itself, already scored
+      if (centre.score >= best.score) best = centre;
+      continue;
+    }
+    const double b = predicted * std::pow(params_.scale_step, n);
     const RegionBox scaled = centred({0, 0, centre.box.w * b, centre.box.h * b}, cx, cy);
     if (scaled.w / geometry_.scale < minimum_side || scaled.h / geometry_.scale < minimum_side)
       continue;
     const float s = score(scaled) - change_cost * static_cast<float>(std::abs(n));
-    if (s > best.score) best = {scaled, s};
+    if (s > best.score || (s == best.score && n == 0)) best = {scaled, s};
   }
+  const double change = std::log(best.box.w / centre.box.w);
+  scale_rate_ = (1.0 - params_.scale_rate_gain) * scale_rate_ + params_.scale_rate_gain * change;
   return best;
 }
 

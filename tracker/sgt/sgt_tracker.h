@@ -79,6 +79,7 @@ class SgtTracker final : public Tracker {
   std::vector<float> samples_;       // training Ψs
   std::vector<float> losses_;
   std::vector<Candidate> candidates_;
+  double scale_rate_ = 0.0;  // the box's smoothed log-size change per frame
 };
 
 }  // namespace rgbt::sgt

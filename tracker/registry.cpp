@@ -6,7 +6,8 @@
 namespace rgbt {
 namespace {
 
-// SGT and its ablations: each switches one learned part off, to measure what that part does.
+// SGT and its variants: each ablation switches one learned part off, to measure what that part
+// does; the last switches the scale filter on.
 struct SgtVariant {
   const char* name;
   void (*configure)(sgt::SgtParams&);
@@ -17,6 +18,8 @@ constexpr SgtVariant sgt_variants[] = {
     {"sgt-seed-weights", [](sgt::SgtParams& p) { p.learned_patch_weights = false; }},
     {"sgt-equal-bands", [](sgt::SgtParams& p) { p.learned_modality_weights = false; }},
     {"sgt-no-gate", [](sgt::SgtParams& p) { p.confidence_gate = false; }},
+    // The scale filter that follows zooms (docs/sgt.md, "Scale: the sweep"), at the sweep's gain.
+    {"sgt-scale-filter", [](sgt::SgtParams& p) { p.scale_rate_gain = 0.4; }},
 };
 
 }  // namespace

@@ -131,19 +131,22 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   fold_classifier();
   const Candidate best = search_scale(search_translation(to_region(box_)));
-  // Each band is judged on every frame, learning or not: a band that fails makes the score fail
-  // too, and the gate would then keep its weight from ever falling.
   describe(best.box, raw_.data());
-  const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
-  modality_->weigh(patches, patch_weight_);
-  take_modality_weights();
   weigh(raw_.data(), psi_.data());
   const float confidence = svm_->confidence(psi_.data());
   box_ = to_frame(best.box);
   learned_last_frame_ = confidence > params_.theta || !params_.confidence_gate;
   if (learned_last_frame_) {
+    const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
+    // The SVM learns from Ψs weighted as the search's were (the paper's r_{t−1}, ŝ_{t−1}), and
+    // then the bands are judged. Judged first, the SVM trained with this frame's r and a growing
+    // target's box lost its size under the scale filter (0.73× the target instead of 1×).
+    // Judged on every frame, not only learning ones, the tuning set's MSR fell from 0.825 to
+    // 0.801 (in-sample, docs/sgt.md).
     train(best.box);
+    modality_->weigh(patches, patch_weight_);
     modality_->learn(patches);
+    take_modality_weights();
     if (!graph_->solving()) start_graph(best.box);
   }
   return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence};

@@ -18,8 +18,14 @@ constexpr SgtVariant sgt_variants[] = {
     {"sgt-seed-weights", [](sgt::SgtParams& p) { p.learned_patch_weights = false; }},
     {"sgt-equal-bands", [](sgt::SgtParams& p) { p.learned_modality_weights = false; }},
     {"sgt-no-gate", [](sgt::SgtParams& p) { p.confidence_gate = false; }},
-    // The scale filter that follows zooms (docs/sgt.md, "Scale: the sweep"), at the sweep's gain.
-    {"sgt-scale-filter", [](sgt::SgtParams& p) { p.scale_rate_gain = 0.4; }},
+    // The scale filter that follows zooms (docs/sgt.md, "Scale: the sweep"), at the sweep's gain,
+    // with each graph solve whole on the next frame: spread over two, the patch weights lag and
+    // the filter's zoom tests end at 0.79x and 0.75x the target's size.
+    {"sgt-scale-filter",
+     [](sgt::SgtParams& p) {
+       p.scale_rate_gain = 0.4;
+       p.admm_iterations_per_frame = p.admm_iterations;
+     }},
 };
 
 }  // namespace

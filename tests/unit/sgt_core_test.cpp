@@ -93,7 +93,8 @@ FrameSet render_zoomed(int k, double zoom) {
 void expect_size_follows(double zoom) {
   constexpr int frames = 40;
   SgtParams params;
-  params.scale_rate_gain = 0.4;
+  params.scale_rate_gain = 0.4;  // as `sgt-scale-filter` runs it (tracker/registry.cpp)
+  params.admm_iterations_per_frame = params.admm_iterations;
   SgtTracker tracker(params);
   tracker.init(render_zoomed(0, zoom), zoomed_at(0, zoom));
   Box box;

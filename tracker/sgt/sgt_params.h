@@ -37,9 +37,11 @@ struct SgtParams {
   // neither is not taken for background (docs/sgt.md).
   double box_ring_seed = 0.5;
   int admm_iterations = 6;
-  // After the first frame a solve runs this many iterations a frame, so that its cost is spread
-  // evenly over the frames that follow the learning frame that started it.
-  int admm_iterations_per_frame = 6;
+  // After the first frame a solve runs this many iterations a frame, from the frame after the
+  // learning frame that started it: 3 spreads it over two frames. Run whole on the next frame (6),
+  // the rig loop's compute p99 was 12.4 ms on the simulated rig (60 s at 640×480, virtual clock),
+  // over the 10 ms the loop allows; with 3 it is 9.6 ms (docs/sgt.md).
+  int admm_iterations_per_frame = 3;
   double admm_mu = 0.5;   // initial ADMM penalty
   double admm_rho = 1.5;  // penalty growth per iteration
   double admm_mu_max = 1e4;

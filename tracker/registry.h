@@ -10,8 +10,8 @@
 
 namespace rgbt {
 
-// "sgt", its ablations ("sgt-seed-weights", "sgt-equal-bands", "sgt-no-gate") and its scale
-// filter ("sgt-scale-filter"), then the baselines' names.
+// "sgt", its ablations ("sgt-seed-weights", "sgt-equal-bands", "sgt-no-gate"), whole graph
+// solves ("sgt-whole-solves") and its scale filter ("sgt-scale-filter"), then the baselines'.
 const std::vector<std::string>& tracker_names();
 
 // Throws std::invalid_argument naming the known trackers for an unknown name.

@@ -202,8 +202,7 @@ TEST(ModalityWeights, ANoisyCcdBandOfARealPairLosesWeight) {
     Real before = 0;
     for (std::size_t i = 1; i < s.frames.size(); ++i) {
       const std::array<BoxPatches, max_modalities> patches = true_box_patches(s, i);
-      weights.weigh(patches, all);
-      weights.learn(patches);
+      weights.learn(patches, all);
       const Real ccd = weights.weight(0);
       if (i < fault) {
         before += ccd / static_cast<Real>(fault - 1);

@@ -22,26 +22,21 @@ class ModalityWeights {
   // weight 1 − ν, as h_0 is in the classifier; r starts at 1.
   void reset(int modalities, const std::array<BoxPatches, max_modalities>& patches);
 
-  // Every frame: R_m against ν × the last learned appearance + (1 − ν) × the first, each patch
-  // weighted by ŝ, then r from R.
-  void weigh(const std::array<BoxPatches, max_modalities>& patches,
+  // A learning frame: R_m against ν × the last learned appearance + (1 − ν) × the first, each
+  // patch weighted by ŝ, then r from R, and the appearance learned from the bands that are not
+  // faulty now.
+  void learn(const std::array<BoxPatches, max_modalities>& patches,
              const PatchWeights& patch_weights);
 
-  // A learning frame: the appearance learned from the bands that are not faulty now.
-  void learn(const std::array<BoxPatches, max_modalities>& patches);
-
   Real weight(int m) const { return r_[static_cast<std::size_t>(m)]; }
-  Real residual(int m) const { return residual_[static_cast<std::size_t>(m)]; }
-  const std::array<Real, max_modalities>& weights() const { return r_; }
 
  private:
   SgtParams params_;
   int modalities_ = 0;
-  int weighed_ = 0;  // frames weighed since reset
+  int learned_ = 0;  // learning frames since reset
   std::array<BoxPatches, max_modalities> first_;
   std::array<BoxPatches, max_modalities> last_;
-  std::array<Real, max_modalities> residual_{};
-  std::array<Real, max_modalities> usual_{};  // mean residual over the first frames
+  std::array<Real, max_modalities> usual_{};  // mean residual over the first learning frames
   std::array<Real, max_modalities> r_{};
 };
 

@@ -69,7 +69,7 @@ struct SgtParams {
   // and its learned appearance of the target from one learning frame to the next; below it, a
   // band's residual is noise and does not lower its weight.
   double clean_residual = 0.05;
-  // Frames after the first over which each band's usual residual is measured, then fixed (Γ).
+  // Learning frames over which each band's usual residual is measured, then fixed (Γ).
   int reliability_frames = 3;
 
   // A modality whose region has less grey-level spread than this (standard deviation) is

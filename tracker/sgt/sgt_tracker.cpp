@@ -144,8 +144,7 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
     // Judged on every frame, not only learning ones, the tuning set's MSR fell from 0.825 to
     // 0.801 (in-sample, docs/sgt.md).
     train(best.box);
-    modality_->weigh(patches, patch_weight_);
-    modality_->learn(patches);
+    modality_->learn(patches, patch_weight_);
     take_modality_weights();
     if (!graph_->solving()) start_graph(best.box);
   }

@@ -30,10 +30,8 @@ class SgtTracker final : public Tracker {
   // The weight Ψ gives each modality now (r^m times its reliability): 0 visible, 1 infrared.
   double modality_weight(int m) const { return effective_weight_[static_cast<std::size_t>(m)]; }
   const PatchWeights& patch_weights() const { return patch_weight_; }
-  const GraphModel& graph() const { return *graph_; }
   // Whether the last update passed the confidence gate and learned.
   bool learned_last_frame() const { return learned_last_frame_; }
-  const ModalityWeights& reconstruction() const { return *modality_; }
 
  private:
   struct Candidate {

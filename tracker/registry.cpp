@@ -18,17 +18,21 @@ constexpr SgtVariant sgt_variants[] = {
     {"sgt-seed-weights", [](sgt::SgtParams& p) { p.learned_patch_weights = false; }},
     {"sgt-equal-bands", [](sgt::SgtParams& p) { p.learned_modality_weights = false; }},
     {"sgt-no-gate", [](sgt::SgtParams& p) { p.confidence_gate = false; }},
+    // The window centred on the last position, as the paper's search is (docs/sgt.md, Search).
+    {"sgt-no-motion", [](sgt::SgtParams& p) { p.motion_prediction = 0.0; }},
     // Each graph solve whole on the frame after its learning frame (the paper's ŝ_{t-1}): better
     // patch weights, but over the rig loop's 10 ms compute budget (docs/sgt.md).
     {"sgt-whole-solves",
      [](sgt::SgtParams& p) { p.admm_iterations_per_frame = p.admm_iterations; }},
     // The scale filter that follows zooms (docs/sgt.md, "Scale: the sweep"), at the sweep's gain,
-    // with each graph solve whole on the next frame: spread over two, the patch weights lag and
-    // the filter's zoom tests end at 0.79x and 0.75x the target's size.
+    // with each graph solve whole on the next frame and the window on the last position, as the
+    // sweep ran it: spread over two, the patch weights lag and the filter's zoom tests end at 0.79x
+    // and 0.75x the target's size; with the window ahead, at 0.77x.
     {"sgt-scale-filter",
      [](sgt::SgtParams& p) {
        p.scale_rate_gain = 0.4;
        p.admm_iterations_per_frame = p.admm_iterations;
+       p.motion_prediction = 0.0;
      }},
 };
 

@@ -59,6 +59,22 @@ TEST(SgtCore, GivesIdenticalBoxesRunToRun) {
   }
 }
 
+// A target that moves 30 px a frame, 1.2 times the search window's half side (√(wh) = 24.5 px):
+// centred on the last position the window never holds it; half the last displacement ahead, it
+// does (SgtParams::motion_prediction).
+TEST(SgtCore, KeepsATargetThatMovesFurtherThanItsWindowEachFrame) {
+  constexpr int frames = 18;
+  const auto fast_at = [](int k) { return Box{40.0 + 30.0 * k, 100.0 + 2.0 * k, 20.0, 30.0}; };
+  const auto render_fast = [&](int k) {
+    return test::render_scene(fast_at(k), static_cast<std::uint64_t>(200 + k), {640, height});
+  };
+  SgtTracker tracker;
+  tracker.init(render_fast(0), fast_at(0));
+  double sum = 0.0;
+  for (int k = 1; k < frames; ++k) sum += overlap(tracker.update(render_fast(k)).box, fast_at(k));
+  EXPECT_GT(sum / (frames - 1), 0.6);
+}
+
 // A target that grows (zoom > 1) or shrinks by a known factor per frame about a fixed centre,
 // its stripes scaled with it so that it looks the same at every size, only nearer.
 Box zoomed_at(int k, double zoom) {
@@ -95,6 +111,7 @@ void expect_size_follows(double zoom) {
   SgtParams params;
   params.scale_rate_gain = 0.4;  // as `sgt-scale-filter` runs it (tracker/registry.cpp)
   params.admm_iterations_per_frame = params.admm_iterations;
+  params.motion_prediction = 0.0;
   SgtTracker tracker(params);
   tracker.init(render_zoomed(0, zoom), zoomed_at(0, zoom));
   Box box;

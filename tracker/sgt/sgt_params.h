@@ -53,6 +53,12 @@ struct SgtParams {
   int svm_optimise_steps = 10;  // SMO steps over old patterns per update
   double sample_radius = 0.75;  // training samples reach this × the shorter scaled side
 
+  // The search is centred this share of the box's last displacement ahead of it; 0 centres it on
+  // the last position, as the paper does. A target that moves by more than the window's half
+  // side between frames is otherwise lost (uav_wakeboard3 at frame 52); the whole displacement
+  // (1) overshoots a target that turns. 0.5 from the tuning set's sweep (docs/sgt.md).
+  double motion_prediction = 0.5;
+
   // Scale: N scales a^n around the new centre.
   int scales = 5;
   double scale_step = 1.03;

@@ -107,6 +107,7 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   if (!is_valid(target))
     throw std::invalid_argument("sgt: the initial box must be finite and not empty");
   scale_rate_ = 0.0;
+  velocity_x_ = velocity_y_ = 0.0;
   box_ = Box{target.x - 1.0, target.y - 1.0, std::max(target.w, minimum_side),
              std::max(target.h, minimum_side)};
   patch_weight_.fill(1.0f);
@@ -128,14 +129,21 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
 TrackResult SgtTracker::update(const FrameSet& frames) {
   // A graph solve started on an earlier frame goes on by a fixed share of its iterations.
   if (graph_->solving() && graph_->advance(params_.admm_iterations_per_frame)) take_patch_weights();
-  build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
+  const Box previous = box_;
+  const Box predicted{box_.x + params_.motion_prediction * velocity_x_,
+                      box_.y + params_.motion_prediction * velocity_y_, box_.w, box_.h};
+  build_regions(frames, predicted.x + predicted.w / 2.0, predicted.y + predicted.h / 2.0);
   fold_classifier();
-  const Candidate best = search_scale(search_translation(to_region(box_)));
+  const Candidate best = search_scale(search_translation(to_region(predicted)));
   describe(best.box, raw_.data());
   weigh(raw_.data(), psi_.data());
   const float confidence = svm_->confidence(psi_.data());
   box_ = to_frame(best.box);
   learned_last_frame_ = confidence > params_.theta || !params_.confidence_gate;
+  // A displacement found on a frame the model did not trust is not the target's motion.
+  const bool trusted = learned_last_frame_;
+  velocity_x_ = trusted ? (box_.x + box_.w / 2.0) - (previous.x + previous.w / 2.0) : 0.0;
+  velocity_y_ = trusted ? (box_.y + box_.h / 2.0) - (previous.y + previous.h / 2.0) : 0.0;
   if (learned_last_frame_) {
     const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
     // The SVM learns from Ψs weighted as the search's were (the paper's r_{t−1}, ŝ_{t−1}), and

@@ -82,6 +82,8 @@ class SgtTracker final : public Tracker {
   std::vector<float> losses_;
   std::vector<Candidate> candidates_;
   double scale_rate_ = 0.0;  // the box's smoothed log-size change per frame
+  double velocity_x_ = 0.0;  // the box centre's last displacement on a learning frame, frame px
+  double velocity_y_ = 0.0;
 };
 
 }  // namespace rgbt::sgt

@@ -16,6 +16,8 @@ add_library(rgbt_app STATIC
   rig_config.cpp
   rig_loop.cpp
   run_command.cpp
+  session_command.cpp
+  session_folder.cpp
   session_recorder.cpp
   simulated_rig.cpp
   track_command.cpp

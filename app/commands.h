@@ -14,5 +14,6 @@ void add_demo_command(CLI::App& app);
 void add_make_sequence_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
+void add_session_command(CLI::App& app);
 
 }  // namespace rgbt::app

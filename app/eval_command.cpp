@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/session_folder.h"
 #include "base/atomic_file.h"
 #include "eval/plots.h"
 #include "eval/report.h"
@@ -32,7 +33,10 @@ void run_eval(const EvalOptions& options) {
     dataset_options.protocol = eval::protocol_from_string(options.protocol);
   if (!options.attributes.empty()) dataset_options.attributes = options.attributes;
   if (!options.sequences.empty()) dataset_options.sequences = options.sequences;
-  const eval::Dataset dataset = eval::load_dataset(options.dataset, dataset_options);
+  eval::Dataset dataset = eval::load_dataset(options.dataset, dataset_options);
+  for (eval::SequenceTruth& sequence : dataset.sequences)
+    if (is_session(sequence.directory))
+      keep_first_frames(sequence, complete_frames(sequence.directory, "eval"));
 
   std::vector<eval::TrackerReport> reports;
   for (const std::string& argument : options.results) {

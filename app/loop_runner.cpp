@@ -52,7 +52,8 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
                       drivers::Turntable& table, rt::Clock& clock, const LoopRun& run) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  std::signal(SIGXFSZ, SIG_IGN);  // a file-size limit is a failed write, not the rig's death
+  std::signal(SIGHUP, on_stop_signal);  // a closed terminal stops the rig as cleanly as SIGTERM
+  std::signal(SIGXFSZ, SIG_IGN);        // a file-size limit is a failed write, not the rig's death
   loop.pump_cameras_in_loop(run.virtual_clock);
   loop.tap(run.recorder);
   if (!run.virtual_clock) {

@@ -1,6 +1,6 @@
 // Drives a RigLoop to its end the same way for `run`, `capture` and `replay`: RT set-up, the
 // capture threads (real time) or cameras pumped in the loop (virtual clock), the watchdog, the
-// status line, SIGINT/SIGTERM, and the turntable disabled at the end.
+// status line, SIGINT/SIGTERM/SIGHUP, and the turntable disabled at the end.
 #pragma once
 
 #include <cstdint>

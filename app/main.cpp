@@ -1,5 +1,6 @@
 // The rgbt-rig executable: parses the command line and runs one subcommand.
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "app/commands.h"
@@ -17,10 +18,15 @@ int main(int argc, char** argv) {
   rgbt::app::add_camera_commands(app);
   rgbt::app::add_calibration_commands(app);
   rgbt::app::add_convert_command(app);
+  rgbt::app::add_session_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     return app.exit(error);
+  } catch (const std::filesystem::filesystem_error& error) {
+    // The library's own text ("filesystem error: status: …") buries the path the user gave.
+    std::cerr << "rgbt-rig: " << error.path1().string() << ": " << error.code().message() << "\n";
+    return 1;
   } catch (const std::exception& error) {
     std::cerr << "rgbt-rig: " << error.what() << "\n";
     return 1;

@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "app/loop_runner.h"
+#include "app/session_folder.h"
 #include "base/atomic_file.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/sim/sim_rig.h"
@@ -29,21 +30,6 @@ struct ReplayOptions {
   std::string tracker = "sgt";
 };
 
-// A session cut short by a crash holds images past its last complete frame.
-void refuse_interrupted(const fs::path& folder) {
-  if (!fs::exists(folder / "session.yaml")) return;
-  const std::size_t complete = complete_frames(folder);
-  std::size_t images = 0;
-  for (const auto& entry : fs::directory_iterator(folder / "visible"))
-    images += entry.path().extension() == ".png" && entry.path().filename().string()[0] != '.';
-  if (images != complete) {
-    throw std::runtime_error(folder.string() + ": " + std::to_string(complete) +
-                             " complete frames but " + std::to_string(images) +
-                             " images: the session was interrupted; `rgbt-rig capture --out " +
-                             folder.string() + " --append --cycles 1` trims it");
-  }
-}
-
 // What a replay wrote, one line per tracked frame: the frame, the box, the table's angle.
 struct ReplayOutput {
   std::string boxes;
@@ -55,7 +41,11 @@ void replay(const ReplayOptions& options) {
   if (!fs::is_directory(folder / "visible") || !fs::is_directory(folder / "infrared"))
     throw std::runtime_error(folder.string() +
                              ": not a session or sequence (visible/ and infrared/)");
-  refuse_interrupted(folder);
+  // A session's complete frames only; a benchmark sequence's every frame.
+  const bool session = is_session(folder);
+  const std::size_t frames = session ? complete_frames(folder, "replay") : 0;
+  if (session && frames == 0)
+    throw std::runtime_error(folder.string() + ": the session holds no complete frame");
   eval::Protocol protocol = eval::Protocol::rgbt234;
   const Box start = eval::initial_box(folder, eval::load_sequence_truth(folder, protocol));
   const bool virtual_time = !options.realtime;
@@ -74,6 +64,7 @@ void replay(const ReplayOptions& options) {
   drivers::home_and_wait(table, rig, 30'000'000'000);
   drivers::FileCameraOptions paced;
   paced.fps = options.fps;
+  paced.first_frames = frames;
   drivers::FileCamera ccd(paced, rig);
   drivers::FileCamera ir(paced, rig);
   drivers::CameraConfig source;

@@ -116,6 +116,9 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   if (table.state() == drivers::TurntableState::fault)
     std::cout << "turntable stopped: " << table.stop_reason() << " (latched until reset)\n";
   if (!options.stats.empty()) write_stats_json(options.stats, figures);
+  if (recorder && !recorder->failure().empty())
+    throw std::runtime_error("the session is short of the run: recording stopped: " +
+                             recorder->failure());
 }
 
 void run(const RunOptions& options, bool recording) {

@@ -5,13 +5,17 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "base/atomic_file.h"
+#include "base/input_error.h"
+#include "base/json.h"
 #include "drivers/camera/recorded_frames.h"
 #include "rt/monotonic_clock.h"
 
@@ -19,24 +23,49 @@ namespace rgbt::app {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* text_files[] = {"visible/timestamps.txt", "infrared/timestamps.txt",
-                                      "turntable.txt", "visible.txt", "infrared.txt"};
-
-std::size_t lines_in(const fs::path& file) {
-  std::ifstream in(file);
-  std::size_t lines = 0;
-  for (std::string line; std::getline(in, line);) lines += line.empty() ? 0 : 1;
-  return lines;
+// How a frame's pixels are kept, in words: "320x240 16-bit grey".
+std::string frame_kind(const cv::Mat& image) {
+  const char* kind = image.type() == CV_8UC3    ? "8-bit colour"
+                     : image.type() == CV_16UC1 ? "16-bit grey"
+                                                : "8-bit grey";
+  return std::to_string(image.cols) + "x" + std::to_string(image.rows) + " " + kind;
 }
 
-// Keeps the first `lines` lines of a file: what an interrupted session's complete frames own.
-void keep_lines(const fs::path& file, std::size_t lines) {
-  std::ifstream in(file);
-  std::string kept;
-  std::string line;
-  for (std::size_t k = 0; k < lines && std::getline(in, line); ++k) kept += line + "\n";
-  in.close();
-  base::write_file_atomically(file, kept);
+// The session's first frame of a band must be kept as this run's slots keep theirs: readers take
+// a band's frames as one size and type.
+void check_same_frames(const fs::path& image, const cv::Mat& slot) {
+  const cv::Mat first = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
+  if (first.empty()) throw base::InputError(image, 0, "cannot decode; nothing was written");
+  if (first.size() != slot.size() || first.type() != slot.type())
+    throw base::InputError(image, 0,
+                           "the session's frames are " + frame_kind(first) + ", this capture's " +
+                               frame_kind(slot) +
+                               ": --append keeps one size and type (a new --out folder takes "
+                               "these); nothing was written");
+}
+
+// A YAML mapping as one item of a block list, two spaces in.
+std::string as_list_item(const std::string& mapping) {
+  std::string item;
+  std::size_t start = 0;
+  for (std::size_t end = 0; start < mapping.size(); start = end + 1) {
+    end = mapping.find('\n', start);
+    if (end == std::string::npos) end = mapping.size();
+    const std::string line = mapping.substr(start, end - start);
+    item += (start == 0 ? "  - " : line.empty() ? "" : "    ") + line + "\n";
+  }
+  return item;
+}
+
+// The segments a session.yaml holds, as written. One from before segments were kept is one
+// segment: its top-level keys were its only run's.
+std::string segments_in(const fs::path& session_yaml) {
+  std::ifstream in(session_yaml);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string marker = "\nsegments:\n";
+  const std::size_t segments = text.find(marker);
+  if (segments != std::string::npos) return text.substr(segments + marker.size());
+  return as_list_item(text.substr(text.find('\n') + 1));
 }
 
 std::string utc_now() {
@@ -55,41 +84,9 @@ std::FILE* open_for_append(const fs::path& file) {
 
 }  // namespace
 
-std::size_t complete_frames(const fs::path& session) {
-  std::size_t frames = lines_in(session / text_files[0]);
-  for (const char* name : text_files) frames = std::min(frames, lines_in(session / name));
-  for (std::size_t k = 1; k <= frames; ++k) {
-    for (const auto& [folder, band] : {std::pair{"visible", "v"}, std::pair{"infrared", "i"}}) {
-      const fs::path image = session / folder / drivers::rgbt234_image_name(k, band);
-      if (!fs::exists(image))
-        throw std::runtime_error(image.string() + ": missing, though frame " + std::to_string(k) +
-                                 " has its lines");
-    }
-  }
-  return frames;
-}
-
 SessionRecorder::SessionRecorder(const SessionOptions& options, const CaptureThread& visible,
                                  const CaptureThread& infrared)
     : options_(options), started_(utc_now()) {
-  const fs::path& folder = options_.folder;
-  if (fs::exists(folder) && !options_.append)
-    throw std::runtime_error(folder.string() + ": the session already exists; --append adds to it");
-  if (options_.append && fs::exists(folder)) {
-    const std::size_t frames = complete_frames(folder);
-    for (const char* name : text_files) keep_lines(folder / name, frames);
-    next_number_ = frames + 1;
-    std::ifstream stamps(folder / text_files[0]);
-    for (std::string line; std::getline(stamps, line);)
-      if (!line.empty()) last_stamp_ns_ = std::stoll(line);
-  }
-  fs::create_directories(folder / "visible");
-  fs::create_directories(folder / "infrared");
-  visible_stamps_ = open_for_append(folder / text_files[0]);
-  infrared_stamps_ = open_for_append(folder / text_files[1]);
-  angles_ = open_for_append(folder / text_files[2]);
-  visible_boxes_ = open_for_append(folder / text_files[3]);
-  infrared_boxes_ = open_for_append(folder / text_files[4]);
   const drivers::CameraConfig& v = visible.camera().granted();
   const drivers::CameraConfig& ir = infrared.camera().granted();
   const bool counts = ir.format == drivers::PixelFormat::y16;
@@ -99,8 +96,56 @@ SessionRecorder::SessionRecorder(const SessionOptions& options, const CaptureThr
     s.infrared.create(ir.height, ir.width, counts ? CV_16UC1 : CV_8UC1);
     free_.push(k);
   }
+  const fs::path& folder = options_.folder;
+  if (options_.append && fs::exists(folder)) {
+    continue_session();
+  } else {
+    if (folder.has_parent_path()) fs::create_directories(folder.parent_path());
+    // Created here or refused: of two captures racing to one new folder, one is refused.
+    if (!fs::create_directory(folder))
+      throw std::runtime_error(folder.string() +
+                               ": the session already exists; --append adds to it");
+    lock_.emplace(folder);
+  }
+  fs::create_directories(folder / "visible");
+  fs::create_directories(folder / "infrared");
+  for (std::size_t i = 0; i < files_.size(); ++i)
+    files_[i] = open_for_append(folder / session_text_files[i]);
   write_metadata();
   thread_ = std::thread([this] { run(); });
+}
+
+// Every check before the first write: a refused append leaves the folder as it was.
+void SessionRecorder::continue_session() {
+  const fs::path& folder = options_.folder;
+  if (!is_session(folder))
+    throw base::InputError(folder / "session.yaml", 0,
+                           "not a capture session of rgbt-rig (none, or not written by it): "
+                           "--append adds only to those; nothing was written");
+  lock_.emplace(folder);
+  const SessionContents contents = read_session(folder);
+  if (contents.interrupted())
+    throw std::runtime_error(folder.string() + ": interrupted: " + contents.left_out() +
+                             " lie past its " + std::to_string(contents.complete) +
+                             " complete frames; `rgbt-rig session repair " + folder.string() +
+                             "` removes them; nothing was written");
+  if (contents.complete > 0) {
+    check_same_frames(folder / "visible" / drivers::rgbt234_image_name(1, "v"), slots_[0].visible);
+    check_same_frames(folder / "infrared" / drivers::rgbt234_image_name(1, "i"),
+                      slots_[0].infrared);
+  }
+  next_number_ = contents.complete + 1;
+  std::ifstream stamps(folder / session_text_files[0]);
+  int number = 0;
+  for (std::string line; std::getline(stamps, line);) {
+    ++number;
+    const auto [end, error] =
+        std::from_chars(line.data(), line.data() + line.size(), last_stamp_ns_);
+    if (error != std::errc{} || end != line.data() + line.size())
+      throw base::InputError(folder / session_text_files[0], number,
+                             "\"" + line + "\" is not a timestamp in nanoseconds");
+  }
+  earlier_segments_ = segments_in(folder / "session.yaml");
 }
 
 SessionRecorder::~SessionRecorder() { finish(); }
@@ -155,17 +200,16 @@ void SessionRecorder::write(const Slot& slot) {
   char box[128];
   std::snprintf(box, sizeof box, "%.2f,%.2f,%.2f,%.2f\n", slot.box.x, slot.box.y, slot.box.w,
                 slot.box.h);
-  append_line(visible_stamps_, std::to_string(slot.visible_ns + stamp_shift_ns_) + "\n");
-  append_line(infrared_stamps_, std::to_string(slot.infrared_ns + stamp_shift_ns_) + "\n");
   char angle[32];
   std::snprintf(angle, sizeof angle, "%.4f\n", slot.table_deg);
-  append_line(angles_, angle);
-  append_line(visible_boxes_, box);
-  append_line(infrared_boxes_, box);
+  // In session_text_files' order.
+  append_line(files_[0], std::to_string(slot.visible_ns + stamp_shift_ns_) + "\n");
+  append_line(files_[1], std::to_string(slot.infrared_ns + stamp_shift_ns_) + "\n");
+  append_line(files_[2], angle);
+  append_line(files_[3], box);
+  append_line(files_[4], box);
   if (options_.fsync_every > 0 && n % static_cast<std::uint64_t>(options_.fsync_every) == 0) {
-    for (std::FILE* f :
-         {visible_stamps_, infrared_stamps_, angles_, visible_boxes_, infrared_boxes_})
-      ::fsync(::fileno(f));
+    for (std::FILE* f : files_) ::fsync(::fileno(f));
   }
   ++next_number_;
   written_.fetch_add(1, std::memory_order_acq_rel);
@@ -196,22 +240,25 @@ std::string SessionRecorder::failure() const {
 }
 
 void SessionRecorder::write_metadata() {
-  std::string yaml = "# rgbt-rig capture session (RGBT234 layout; docs/sessions.md)\n";
-  yaml += "software_version: " RGBT_VERSION "\n";
-  yaml += "started: " + started_ + "\n";
-  yaml += "frames: " + std::to_string(next_number_ - 1) + "\n";
-  yaml += "dropped_by_recorder: " + std::to_string(dropped()) + "\n";
-  yaml += "annotations: tracker output, first stage, not reviewed (visible.txt, infrared.txt)\n";
-  if (failed_.load()) yaml += "recording_stopped: \"" + failure_ + "\"\n";
-  yaml += options_.calibration;
-  yaml += "configuration: |\n";
-  std::string line;
+  std::string segment = "started: " + started_ + "\n";
+  segment += "software_version: " RGBT_VERSION "\n";
+  segment += "first_frame: " + std::to_string(next_number_ - written()) + "\n";
+  segment += "frames: " + std::to_string(written()) + "\n";
+  segment += "dropped_by_recorder: " + std::to_string(dropped()) + "\n";
+  if (failed_.load()) segment += "recording_stopped: " + base::json_string(failure_) + "\n";
+  segment += options_.calibration;
+  segment += "configuration: |\n";
   for (std::size_t start = 0; start < options_.configuration.size();) {
     const std::size_t end = options_.configuration.find('\n', start);
-    line = options_.configuration.substr(start, end == std::string::npos ? end : end - start);
-    yaml += "  " + line + "\n";
+    segment += "  " + options_.configuration.substr(start, end - start) + "\n";
     start = end == std::string::npos ? options_.configuration.size() : end + 1;
   }
+  std::string yaml = std::string(session_yaml_header) + "\n";
+  yaml += "frames: " + std::to_string(next_number_ - 1) + "\n";
+  yaml += "visible_frames: " + frame_kind(slots_[0].visible) + "\n";
+  yaml += "infrared_frames: " + frame_kind(slots_[0].infrared) + "\n";
+  yaml += "annotations: tracker output, first stage, not reviewed (visible.txt, infrared.txt)\n";
+  yaml += "segments:\n" + earlier_segments_ + as_list_item(segment);
   base::write_file_atomically(options_.folder / "session.yaml", yaml);
 }
 
@@ -219,8 +266,7 @@ void SessionRecorder::finish() {
   if (!thread_.joinable()) return;
   running_.store(false, std::memory_order_release);
   thread_.join();
-  for (std::FILE* f :
-       {visible_stamps_, infrared_stamps_, angles_, visible_boxes_, infrared_boxes_}) {
+  for (std::FILE* f : files_) {
     ::fsync(::fileno(f));
     std::fclose(f);
   }

@@ -14,23 +14,29 @@
 // appended to each text file; a frame is complete when its line is in all of them. Text files
 // are flushed every frame and fsync'ed every `fsync_every` frames and at the end, so a power
 // loss costs at most that many frames' lines and never a torn image (docs/sessions.md).
+//
+// One writer at a time holds the session's lock. An append continues only a session this
+// software recorded, complete (never trimmed on the way), with the same frame sizes and pixel
+// types; each run is one segment of session.yaml with its own start, configuration and counts.
 #pragma once
 
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "app/capture_thread.h"
 #include "app/rig_loop.h"
+#include "app/session_folder.h"
 #include "rt/spsc_ring.h"
 
 namespace rgbt::app {
 
 struct SessionOptions {
   std::filesystem::path folder;
-  bool append = false;  // continue a session already there, numbering on
+  bool append = false;  // continue a session already there, numbering on, as a new segment
   int fsync_every = 30;
   // On a virtual clock nothing is live to keep up with: offer() waits for the disk instead of
   // dropping, so the session holds every cycle's pair whatever the machine's load.
@@ -43,8 +49,9 @@ class SessionRecorder final : public PairTap {
  public:
   static constexpr int slots = 16;
 
-  // Creates the folder, or refuses an existing one without `append`. Slots are sized from the
-  // two captures' frames.
+  // Creates the folder, or refuses an existing one without `append`; with `append`, refuses
+  // (before writing anything) a folder that is not a session, an interrupted one, one whose
+  // frames differ from the two captures', and one another writer holds.
   SessionRecorder(const SessionOptions& options, const CaptureThread& visible,
                   const CaptureThread& infrared);
   ~SessionRecorder() override;  // finishes writing what was offered, then the metadata
@@ -71,6 +78,7 @@ class SessionRecorder final : public PairTap {
     Box box;
     double table_deg = 0.0;
   };
+  void continue_session();
   void write(const Slot& slot);
   void write_metadata();
   void append_line(std::FILE* file, const std::string& line);
@@ -80,15 +88,13 @@ class SessionRecorder final : public PairTap {
   std::array<Slot, slots> slots_;
   rt::SpscRing<int, 32> ready_;
   rt::SpscRing<int, 32> free_;
-  std::FILE* visible_stamps_ = nullptr;
-  std::FILE* infrared_stamps_ = nullptr;
-  std::FILE* angles_ = nullptr;
-  std::FILE* visible_boxes_ = nullptr;
-  std::FILE* infrared_boxes_ = nullptr;
+  std::array<std::FILE*, session_text_files.size()> files_{};  // in session_text_files' order
   std::uint64_t next_number_ = 1;
   std::int64_t last_stamp_ns_ = 0;  // the session's last timestamp, when appending
   std::int64_t stamp_shift_ns_ = 0;
   std::string started_;
+  std::string earlier_segments_;  // session.yaml's segments before this run's, verbatim
+  std::optional<SessionLock> lock_;
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<bool> failed_{false};
@@ -96,10 +102,5 @@ class SessionRecorder final : public PairTap {
   std::atomic<bool> running_{true};
   std::thread thread_;
 };
-
-// The number of complete frames of a session: images present and a line in every text file.
-// Throws std::runtime_error naming the file when the session's files disagree beyond what a
-// crash can leave (a missing image for a complete line).
-std::size_t complete_frames(const std::filesystem::path& session);
 
 }  // namespace rgbt::app

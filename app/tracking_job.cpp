@@ -1,9 +1,11 @@
 // Runs one tracking job and scores its output against the sequence's own ground truth.
 #include "app/tracking_job.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
+#include "app/session_folder.h"
 #include "base/json.h"
 #include "eval/metrics.h"
 #include "eval/report.h"
@@ -33,13 +35,17 @@ TrackingOutcome run_tracking_job(const TrackingJob& job) {
   TrackingOutcome outcome;
   outcome.sequence = job.sequence.filename().string();
   const eval::SequenceFiles files = eval::find_sequence_files(job.sequence);
+  // An interrupted session's complete frames, before its ground truth is read.
+  const bool session = is_session(job.sequence);
+  const std::size_t available =
+      session ? std::min(files.frames(), complete_frames(job.sequence, "track")) : files.frames();
   outcome.truth = eval::load_sequence_truth(job.sequence, outcome.protocol);
+  if (session && outcome.truth) keep_first_frames(*outcome.truth, available);
   const Box start = eval::initial_box(job.sequence, outcome.truth);
   const std::unique_ptr<Tracker> tracker = make_tracker(job.tracker, job.options);
   check_inputs(job.tracker, tracker->uses(), files);
 
-  const std::size_t count =
-      job.max_frames > 0 ? std::min(job.max_frames, files.frames()) : files.frames();
+  const std::size_t count = job.max_frames > 0 ? std::min(job.max_frames, available) : available;
   std::vector<FrameSet> decoded;
   FrameSet current;
   if (job.preload) {

@@ -8,6 +8,7 @@ packages=(
   libgpiod-dev linux-libc-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-yaml  # tests/cli: session.yaml read back as YAML
   qemu-system-x86 busybox-static libelf1 xz-utils  # scripts/kernel-rig.sh: the kernel's drivers
 )
 

@@ -67,7 +67,7 @@ FileCamera::FileCamera(FileCameraOptions options, rt::Clock& clock)
     : options_(options), clock_(clock) {}
 
 void FileCamera::configure(const CameraConfig& config) {
-  recording_ = open_recording(config.device);
+  recording_ = open_recording(config.device, options_.first_frames);
   const RecordedFrames& r = *recording_;
   const FrameLayout& layout = r.layout();
   fps_ = options_.fps > 0 ? options_.fps : (r.nominal_fps() > 0 ? r.nominal_fps() : 30.0);

@@ -39,8 +39,9 @@ enum class Pacing {
 
 struct FileCameraOptions {
   Pacing pacing = Pacing::recorded;
-  double fps = 0.0;   // 0: the recording's own rate, else 30
-  bool loop = false;  // at the end: start again, or report `lost` from then on
+  double fps = 0.0;              // 0: the recording's own rate, else 30
+  bool loop = false;             // at the end: start again, or report `lost` from then on
+  std::size_t first_frames = 0;  // nonzero: only the first frames of an image folder
   FileCameraFaults faults;
 };
 

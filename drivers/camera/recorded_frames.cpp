@@ -30,12 +30,15 @@ PixelFormat format_of(const cv::Mat& image, const fs::path& file) {
 
 std::string frame_text(std::size_t k) { return "frame " + std::to_string(k + 1); }
 
-std::vector<std::int64_t> read_timestamps(const fs::path& file, std::size_t frames) {
+// With `only_first`, the lines past `frames` are not read.
+std::vector<std::int64_t> read_timestamps(const fs::path& file, std::size_t frames,
+                                          bool only_first) {
   std::vector<std::int64_t> stamps;
   std::ifstream in(file);
   if (!in) return stamps;
   std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
+  for (std::size_t number = 1; !(only_first && stamps.size() == frames) && std::getline(in, line);
+       ++number) {
     if (line.empty()) continue;
     std::int64_t value = 0;
     const auto [end, error] = std::from_chars(line.data(), line.data() + line.size(), value);
@@ -55,7 +58,9 @@ std::vector<std::int64_t> read_timestamps(const fs::path& file, std::size_t fram
 
 }  // namespace
 
-ImageFolderFrames::ImageFolderFrames(const fs::path& folder) : images_(images_in(folder)) {
+ImageFolderFrames::ImageFolderFrames(const fs::path& folder, std::size_t first_frames)
+    : images_(images_in(folder)) {
+  if (first_frames > 0 && first_frames < images_.size()) images_.resize(first_frames);
   for (std::size_t k = 0; k < images_.size(); ++k) {
     const cv::Mat image = cv::imread(images_[k].string(), cv::IMREAD_UNCHANGED);
     if (image.empty())
@@ -78,7 +83,7 @@ ImageFolderFrames::ImageFolderFrames(const fs::path& folder) : images_(images_in
       pixels_.insert(pixels_.end(), line, line + layout_.stride);
     }
   }
-  timestamps_ = read_timestamps(folder / timestamps_file_name, images_.size());
+  timestamps_ = read_timestamps(folder / timestamps_file_name, images_.size(), first_frames > 0);
 }
 
 CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k) {
@@ -101,8 +106,8 @@ std::string rgbt234_image_name(std::uint64_t number, std::string_view suffix) {
   return std::string(digits) + std::string(suffix) + ".png";
 }
 
-std::unique_ptr<RecordedFrames> open_recording(const fs::path& path) {
-  if (fs::is_directory(path)) return std::make_unique<ImageFolderFrames>(path);
+std::unique_ptr<RecordedFrames> open_recording(const fs::path& path, std::size_t first_frames) {
+  if (fs::is_directory(path)) return std::make_unique<ImageFolderFrames>(path, first_frames);
   return std::make_unique<RawContainerFrames>(path);
 }
 

@@ -30,8 +30,10 @@ class RecordedFrames {
 class ImageFolderFrames final : public RecordedFrames {
  public:
   // Throws std::runtime_error naming the file and frame for an unreadable image, one whose size
-  // or type differs from the first, and a malformed or mis-counted timestamps file.
-  explicit ImageFolderFrames(const std::filesystem::path& folder);
+  // or type differs from the first, and a malformed or mis-counted timestamps file. A nonzero
+  // `first_frames` takes only that many images and timestamps: an interrupted session's
+  // complete frames, whatever lies past them.
+  explicit ImageFolderFrames(const std::filesystem::path& folder, std::size_t first_frames = 0);
 
   const FrameLayout& layout() const override { return layout_; }
   std::size_t frames() const override { return images_.size(); }
@@ -66,8 +68,10 @@ class RawContainerFrames final : public RecordedFrames {
 // Frame k as a camera delivers it, before timestamp and sequence are set.
 CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k);
 
-// A folder opens as images, anything else as a raw container.
-std::unique_ptr<RecordedFrames> open_recording(const std::filesystem::path& path);
+// A folder opens as images (only its first `first_frames`, when nonzero), anything else as a raw
+// container.
+std::unique_ptr<RecordedFrames> open_recording(const std::filesystem::path& path,
+                                               std::size_t first_frames = 0);
 
 // A frame's image name in the RGBT234 layout: 00001v.png for frame 1 with suffix "v".
 std::string rgbt234_image_name(std::uint64_t number, std::string_view suffix);

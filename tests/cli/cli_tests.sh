@@ -21,6 +21,21 @@ make_dataset() {
   done
 }
 
+
+# The bytes of a session's first N frames: both images and each text file's first N lines.
+frames_sum() {
+  local k
+  for k in $(seq 1 "$2"); do
+    cat "$1/visible/$(printf %05dv.png "$k")" "$1/infrared/$(printf %05di.png "$k")"
+  done | sha256sum
+  for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+    head -n "$2" "$1/$f" | sha256sum
+  done
+}
+# Every file of a folder and its bytes, the writers' lock aside.
+tree_sum() { (cd "$1" && find . -type f ! -name .capture.lock | sort | xargs -r sha256sum); }
+capture_sim() { "$rig" capture --virtual-clock --width 320 --height 240 "$@"; }
+
 case "$case_name" in
   eval-rgbt234)
     need_data rgbt234
@@ -242,12 +257,21 @@ PY
     # Every complete image decodes: convert reads them all and names any it cannot.
     "$rig" convert "$work/s/visible" "$work/v.rgbtraw" >/dev/null 2>"$work/err.txt" ||
       grep -q "timestamps for" "$work/err.txt" || fail "a torn image: $(cat "$work/err.txt")"
-    "$rig" capture --out "$work/s" --append --virtual-clock --seconds 1 --width 320 --height 240 \
-      >/dev/null 2>&1 || fail "append after the kill exited $?"
+    complete=$(wc -l <"$work/s/visible.txt")
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+      [ "$(wc -l <"$work/s/$f")" -lt "$complete" ] && complete=$(wc -l <"$work/s/$f")
+    done
+    before=$(frames_sum "$work/s" "$complete")
+    "$rig" session repair "$work/s" >"$work/repair.txt" || fail "repair exited $?"
+    expect_in "$complete complete frames" "$work/repair.txt"
+    capture_sim --out "$work/s" --append --seconds 1 >/dev/null 2>&1 ||
+      fail "append after the repair exited $?"
     m=$(wc -l <"$work/s/visible.txt")
+    [ "$m" -eq $((complete + 30)) ] || fail "$m lines after appending 30 to $complete"
     for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
       [ "$(wc -l <"$work/s/$f")" -eq "$m" ] || fail "$f disagrees after the repair"
     done
+    [ "$(frames_sum "$work/s" "$complete")" = "$before" ] || fail "the repair changed kept frames"
     "$rig" convert "$work/s/visible" "$work/v2.rgbtraw" >/dev/null || fail "unreadable after append"
     ;;
   capture-disk-full)
@@ -260,12 +284,14 @@ PY
     else
       limit=90
     fi
+    capture_sim --out "$work/disk/s" --cycles 5 >/dev/null 2>&1 || fail "first capture exited $?"
+    before=$(frames_sum "$work/disk/s" 5)
     (
       ulimit -f "$limit"
-      "$rig" capture --out "$work/disk/s" --virtual-clock --seconds 2 --width 320 --height 240 \
-        >"$work/out.txt" 2>"$work/err.txt"
-    ) || fail "capture exited $? on a full disk"
+      capture_sim --out "$work/disk/s" --append --seconds 2 >"$work/out.txt" 2>"$work/err.txt"
+    ) && fail "capture exited 0 on a full disk"
     expect_in "recording stopped, tracking goes on:" "$work/err.txt"
+    expect_in "rgbt-rig: the session is short of the run: recording stopped:" "$work/err.txt"
     grep -qE "No space left on device|File too large" "$work/err.txt" || fail "no reason given"
     expect_in "cycles 60 in 2.0 s" "$work/out.txt"  # the loop ran to the end
     expect_in "recording stopped:" "$work/out.txt"
@@ -273,7 +299,159 @@ PY
     for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
       [ "$(wc -l <"$work/disk/s/$f")" -eq "$n" ] || fail "$f disagrees with visible.txt"
     done
-    [ "$n" -eq 0 ] || [ -f "$work/disk/s/infrared/$(printf %05d "$n")i.png" ] || fail "frame $n"
+    [ -f "$work/disk/s/infrared/$(printf %05d "$n")i.png" ] || fail "frame $n"
+    [ "$(frames_sum "$work/disk/s" 5)" = "$before" ] || fail "the full disk cost earlier frames"
+    expect_in "recording_stopped:" "$work/disk/s/session.yaml"
+    ;;
+  capture-append-refused)
+    # Onto what is not a session, or a session of other frames: refused, not a byte written.
+    "$rig" make-sequence --out "$work/seq" --frames 20 >/dev/null || fail "make-sequence"
+    before=$(tree_sum "$work/seq")
+    capture_sim --out "$work/seq" --append --seconds 1 >/dev/null 2>"$work/err.txt" &&
+      fail "appended to a make-sequence output"
+    expect_in "$work/seq/session.yaml: not a capture session of rgbt-rig" "$work/err.txt"
+    [ "$(tree_sum "$work/seq")" = "$before" ] || fail "the refused append changed the sequence"
+    [ -e "$work/seq/.capture.lock" ] && fail "the refused append left a lock file"
+    echo "frames: 20" >"$work/seq/session.yaml"
+    capture_sim --out "$work/seq" --append --seconds 1 >/dev/null 2>"$work/err.txt" &&
+      fail "appended under a session.yaml this software did not write"
+    capture_sim --out "$work/s" --seconds 1 >/dev/null 2>&1 || fail "capture exited $?"
+    before=$(tree_sum "$work/s")
+    "$rig" capture --out "$work/s" --append --virtual-clock --seconds 1 --width 160 --height 120 \
+      >/dev/null 2>"$work/err.txt" && fail "appended frames of another size"
+    expect_in "00001v.png: the session's frames are 320x240 8-bit colour, this capture's 160x120 8-bit colour" "$work/err.txt"
+    [ "$(tree_sum "$work/s")" = "$before" ] || fail "the refused append changed the session"
+    ;;
+  capture-lock)
+    "$rig" capture --out "$work/s" --seconds 30 --width 320 --height 240 >/dev/null 2>&1 &
+    pid=$!
+    for _ in $(seq 50); do [ -f "$work/s/visible/00010v.png" ] && break; sleep 0.2; done
+    capture_sim --out "$work/s" --append --seconds 1 >/dev/null 2>"$work/err.txt" &&
+      fail "a second writer was let in"
+    expect_in "$work/s: another rgbt-rig (pid $pid) is writing this session" "$work/err.txt"
+    "$rig" session repair "$work/s" 2>"$work/err.txt" && fail "repaired a session being written"
+    expect_in "another rgbt-rig (pid $pid)" "$work/err.txt"
+    kill -INT "$pid"
+    wait "$pid" || fail "the first capture exited $?"
+    n=$(wc -l <"$work/s/visible.txt")
+    [ "$(ls "$work/s/visible" | grep -c 'v.png$')" -eq "$n" ] || fail "images and lines disagree"
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+      [ "$(wc -l <"$work/s/$f")" -eq "$n" ] || fail "$f disagrees: two writers interleaved"
+    done
+    ;;
+  capture-segments)
+    capture_sim --out "$work/s" --seconds 1 >/dev/null 2>&1 || fail "capture exited $?"
+    sed -n '/^segments:/,$p' "$work/s/session.yaml" >"$work/first.yaml"
+    before=$(frames_sum "$work/s" 30)
+    printf '# the second segment\nrig: sim\n' >"$work/second.yaml"
+    capture_sim --out "$work/s" --append --config "$work/second.yaml" --cycles 10 \
+      >/dev/null 2>&1 || fail "append exited $?"
+    sed -n '/^segments:/,$p' "$work/s/session.yaml" >"$work/both.yaml"
+    head -c "$(wc -c <"$work/first.yaml")" "$work/both.yaml" | cmp -s - "$work/first.yaml" ||
+      fail "the first segment's record changed"
+    [ "$(grep -c '^  - started:' "$work/both.yaml")" -eq 2 ] || fail "not two segments"
+    expect_in "    first_frame: 31" "$work/both.yaml"
+    expect_in "      # the embedded defaults (rig: sim)" "$work/both.yaml"
+    expect_in "      # the second segment" "$work/both.yaml"
+    expect_in "frames: 40" "$work/s/session.yaml"
+    expect_in "infrared_frames: 320x240 16-bit grey" "$work/s/session.yaml"
+    [ "$(frames_sum "$work/s" 30)" = "$before" ] || fail "the append changed earlier frames"
+    python3 - "$work/s/session.yaml" <<'PY' || fail "session.yaml is not YAML with two segments"
+import sys, yaml
+first, second = yaml.safe_load(open(sys.argv[1]))["segments"]
+assert (first["first_frame"], first["frames"], second["first_frame"], second["frames"]) == (1, 30, 31, 10)
+assert second["configuration"].startswith("# the second segment"), second
+PY
+    ;;
+  session-interrupted)
+    # A power loss took the last 3 lines of four files, the frame in flight left an image and a
+    # temporary, a write was cut short: 57 frames are complete.
+    capture_sim --out "$work/d/s" --seconds 2 >/dev/null 2>&1 || fail "capture exited $?"
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+      head -n 57 "$work/d/s/$f" >"$work/cut" && cat "$work/cut" >"$work/d/s/$f"
+    done
+    printf '12.3' >>"$work/d/s/turntable.txt"
+    cp "$work/d/s/visible/00001v.png" "$work/d/s/visible/.partial-00061v.png"
+    before=$(tree_sum "$work/d/s")
+    kept=$(frames_sum "$work/d/s" 57)
+    "$rig" replay "$work/d/s" --out "$work/r" >"$work/out.txt" 2>"$work/err.txt" ||
+      fail "replay exited $?"
+    expect_in "replayed $work/d/s (57 frames" "$work/out.txt"
+    expect_in "replay takes its 57 complete frames and leaves out a torn line of turntable.txt, 3 lines of visible.txt, visible/00058v.png" "$work/err.txt"
+    [ "$(wc -l <"$work/r/boxes.txt")" -eq 57 ] || fail "replay did not track the 57 frames"
+    "$rig" track --tracker csrt-rgbt --sequence "$work/d/s" --out "$work/res/s.txt" \
+      >"$work/out.txt" 2>"$work/err.txt" || fail "track exited $?"
+    expect_in '"frames":57' "$work/out.txt"
+    expect_in "track takes its 57 complete frames" "$work/err.txt"
+    "$rig" eval --dataset "$work/d" --results "$work/res" >"$work/out.txt" 2>"$work/err.txt" ||
+      { cat "$work/err.txt" >&2; fail "eval exited $?"; }
+    expect_in "eval takes its 57 complete frames" "$work/err.txt"
+    expect_in "1 sequences in $work/d" "$work/out.txt"
+    capture_sim --out "$work/d/s" --append --seconds 1 >/dev/null 2>"$work/err.txt" &&
+      fail "appended to an interrupted session"
+    expect_in "interrupted: a torn line of turntable.txt, 3 lines of visible.txt" "$work/err.txt"
+    expect_in "\`rgbt-rig session repair $work/d/s\` removes them; nothing was written" "$work/err.txt"
+    [ "$(tree_sum "$work/d/s")" = "$before" ] || fail "a reader or the refused append wrote"
+    "$rig" session repair "$work/d/s" >"$work/out.txt" || fail "repair exited $?"
+    expect_in "kept 57 complete frames; removed a torn line of turntable.txt, 3 lines of visible.txt" "$work/out.txt"
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+      [ "$(wc -l <"$work/d/s/$f")" -eq 57 ] && [ -z "$(tail -c 1 "$work/d/s/$f")" ] ||
+        fail "$f is not 57 whole lines"
+    done
+    [ "$(ls -A "$work/d/s/visible" | grep -c png)" -eq 57 ] || fail "images past frame 57 kept"
+    [ "$(frames_sum "$work/d/s" 57)" = "$kept" ] || fail "the repair changed kept frames"
+    "$rig" session repair "$work/d/s" >"$work/out.txt" || fail "second repair exited $?"
+    expect_in "57 complete frames, nothing to repair" "$work/out.txt"
+    capture_sim --out "$work/d/s" --append --cycles 3 >/dev/null 2>&1 || fail "append exited $?"
+    [ -f "$work/d/s/visible/00060v.png" ] && [ "$(wc -l <"$work/d/s/turntable.txt")" -eq 60 ] ||
+      fail "the append did not number on from 57"
+    ;;
+  session-repair-refuses)
+    # What a crash cannot leave is refused, the session untouched: CRLF, a lost timestamps file.
+    capture_sim --out "$work/s" --seconds 1 >/dev/null 2>&1 || fail "capture exited $?"
+    cp "$work/s/visible/00030v.png" "$work/s/visible/00031v.png"
+    sed -i 's/$/\r/' "$work/s/visible.txt" "$work/s/infrared.txt"
+    before=$(tree_sum "$work/s")
+    "$rig" session repair "$work/s" 2>"$work/err.txt" && fail "repaired CRLF text"
+    expect_in "$work/s/visible.txt:1: CRLF line ending" "$work/err.txt"
+    [ "$(tree_sum "$work/s")" = "$before" ] || fail "the refused repair changed the session"
+    capture_sim --out "$work/s" --append --seconds 1 >/dev/null 2>"$work/err.txt" &&
+      fail "appended to CRLF text"
+    [ "$(tree_sum "$work/s")" = "$before" ] || fail "the refused append changed the session"
+    sed -i 's/\r$//' "$work/s/visible.txt" "$work/s/infrared.txt"
+    mv "$work/s/infrared/timestamps.txt" "$work/stamps"
+    before=$(tree_sum "$work/s")
+    "$rig" session repair "$work/s" 2>"$work/err.txt" && fail "repaired without timestamps"
+    expect_in "$work/s/infrared/timestamps.txt: missing" "$work/err.txt"
+    [ "$(tree_sum "$work/s")" = "$before" ] || fail "the refused repair changed the session"
+    "$rig" replay "$work/s" >/dev/null 2>"$work/err.txt" && fail "replayed without timestamps"
+    expect_in "$work/s/infrared/timestamps.txt: missing" "$work/err.txt"
+    mv "$work/stamps" "$work/s/infrared/timestamps.txt"
+    "$rig" session repair "$work/s" >"$work/out.txt" || fail "repair exited $?"
+    expect_in "kept 30 complete frames; removed visible/00031v.png" "$work/out.txt"
+    "$rig" make-sequence --out "$work/seq" --frames 5 >/dev/null || fail "make-sequence"
+    "$rig" session repair "$work/seq" 2>"$work/err.txt" && fail "repaired a non-session"
+    expect_in "not a capture session of rgbt-rig" "$work/err.txt"
+    ;;
+  run-sighup)
+    # A closed terminal (or `systemctl reload` mistaken) stops the rig as SIGTERM does.
+    "$rig" run --seconds 60 --width 320 --height 240 >"$work/out.txt" 2>"$work/err.txt" &
+    pid=$!
+    for _ in $(seq 100); do grep -q " fps " "$work/err.txt" && break; sleep 0.2; done  # looping
+    kill -HUP "$pid"
+    wait "$pid" || fail "run exited $? after SIGHUP"
+    expect_in "simulated rig, sgt, 320x240, real time" "$work/out.txt"
+    expect_in "loop lateness p50" "$work/out.txt"
+    ;;
+  symlink-loop)
+    ln -s loop "$work/loop"
+    capture_sim --out "$work/loop/s" --seconds 1 >/dev/null 2>"$work/err.txt" &&
+      fail "captured into a symlink loop"
+    expect_in "rgbt-rig: $work/loop" "$work/err.txt"
+    expect_in "Too many levels of symbolic links" "$work/err.txt"
+    grep -q "filesystem error" "$work/err.txt" && fail "the library's raw text: $(cat "$work/err.txt")"
+    "$rig" replay "$work/loop" 2>"$work/err.txt" && fail "replayed a symlink loop"
+    grep -q "filesystem error" "$work/err.txt" && fail "the library's raw text: $(cat "$work/err.txt")"
     ;;
   replay-deterministic)
     "$rig" capture --out "$work/s" --virtual-clock --seconds 3 --width 320 --height 240 \
@@ -292,8 +470,9 @@ PY
     "$rig" replay "$work/seq" --out "$work/seqout" >/dev/null 2>&1 || fail "replay of a sequence"
     [ "$(wc -l <"$work/seqout/boxes.txt")" -eq 40 ] || fail "sequence frames not all tracked"
     head -n 60 "$work/s/visible.txt" >"$work/cut" && mv "$work/cut" "$work/s/visible.txt"
-    "$rig" replay "$work/s" 2>"$work/err.txt" && fail "replayed an interrupted session"
-    expect_in "60 complete frames but 90 images: the session was interrupted" "$work/err.txt"
+    "$rig" replay "$work/s" >"$work/out.txt" 2>"$work/err.txt" || fail "replay of an interrupted session"
+    expect_in "replayed $work/s (60 frames" "$work/out.txt"
+    expect_in "replay takes its 60 complete frames and leaves out 30 lines of" "$work/err.txt"
     "$rig" replay "$work/nowhere" 2>"$work/err.txt" && fail "replayed nothing"
     expect_in "not a session or sequence" "$work/err.txt"
     ;;

@@ -1,0 +1,70 @@
+// A capture session's folder as its readers and writers judge it: whether this software wrote
+// it, which frames are complete, what an interruption left past them, the writers' lock, and the
+// explicit repair (docs/sessions.md).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "eval/dataset.h"
+
+namespace rgbt::app {
+
+// The five text files that hold one line per frame; a frame is complete when its line is in
+// all of them and both its images are in place.
+inline constexpr std::array<const char*, 5> session_text_files = {
+    "visible/timestamps.txt", "infrared/timestamps.txt", "turntable.txt", "visible.txt",
+    "infrared.txt"};
+
+// The first line of every session.yaml this software writes: what marks a folder as a session.
+inline constexpr const char* session_yaml_header =
+    "# rgbt-rig capture session (RGBT234 layout; docs/sessions.md)";
+
+// session.yaml is there and opens with the header above.
+bool is_session(const std::filesystem::path& folder);
+
+struct SessionContents {
+  std::size_t complete = 0;
+  std::array<std::size_t, 5> whole_lines{};        // per session_text_files
+  std::array<bool, 5> torn{};                      // a last line without its newline
+  std::vector<std::filesystem::path> past_images;  // images and temporaries past `complete`
+
+  bool interrupted() const;
+  // What lies past the complete frames, in words: "1 line of turntable.txt, 00147v.png".
+  std::string left_out() const;
+};
+
+// Reads a session without writing to it. Throws base::InputError naming the file (and line)
+// for what an interrupted capture cannot leave: a missing text file, a CRLF line ending, an
+// empty line, an image missing below a complete line, a file in visible/ or infrared/ that is
+// no frame of a session.
+SessionContents read_session(const std::filesystem::path& folder);
+
+// For readers (replay, track, eval): a session's complete frames, with a note on stderr naming
+// what an interruption left past them. Writes nothing.
+std::size_t complete_frames(const std::filesystem::path& session, const std::string& reader);
+
+// A session's ground truth (its tracker's boxes) cut to its complete frames.
+void keep_first_frames(eval::SequenceTruth& truth, std::size_t frames);
+
+// Held by whoever writes a session (capture, repair) for as long as it writes: an exclusive
+// flock on SESSION/.capture.lock, which holds the holder's pid. A second writer is refused.
+class SessionLock {
+ public:
+  explicit SessionLock(const std::filesystem::path& folder);
+  ~SessionLock();
+  SessionLock(const SessionLock&) = delete;
+  SessionLock& operator=(const SessionLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// Trims every text file to the complete frames and removes the images past them, saying what
+// it removed; refuses (read_session) what it cannot explain, before changing anything.
+std::string repair_session(const std::filesystem::path& folder);
+
+}  // namespace rgbt::app

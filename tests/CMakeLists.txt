@@ -50,6 +50,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main rgbt_app
   unit/reset_metrics_test.cpp
   unit/rig_loop_test.cpp
   unit/servo_test.cpp
+  unit/session_folder_test.cpp
   unit/sgt_test.cpp
   unit/sim_camera_test.cpp
   unit/tracking_test.cpp

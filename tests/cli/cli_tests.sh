@@ -362,6 +362,19 @@ first, second = yaml.safe_load(open(sys.argv[1]))["segments"]
 assert (first["first_frame"], first["frames"], second["first_frame"], second["frames"]) == (1, 30, 31, 10)
 assert second["configuration"].startswith("# the second segment"), second
 PY
+    # A session.yaml from before segments were kept becomes the first segment, as it was.
+    capture_sim --out "$work/old" --cycles 5 >/dev/null 2>&1 || fail "capture exited $?"
+    printf '%s\n' "# rgbt-rig capture session (RGBT234 layout; docs/sessions.md)" \
+      "software_version: 0.0.9" "started: 2026-01-02T03:04:05Z" "frames: 5" \
+      "configuration: |" "  # the old run" >"$work/old/session.yaml"
+    capture_sim --out "$work/old" --append --cycles 3 >/dev/null 2>&1 || fail "append exited $?"
+    python3 - "$work/old/session.yaml" <<'PY' || fail "the old session.yaml is not the first segment"
+import sys, yaml
+first, second = yaml.safe_load(open(sys.argv[1]))["segments"]
+assert first == {"software_version": "0.0.9", "started": first["started"], "frames": 5,
+                 "configuration": "# the old run\n"} and first["started"].year == 2026, first
+assert second["first_frame"] == 6, second
+PY
     ;;
   session-interrupted)
     # A power loss took the last 3 lines of four files, the frame in flight left an image and a

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include <iterator>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "base/atomic_file.h"
 #include "base/input_error.h"
@@ -38,9 +40,23 @@ struct LineCount {
   bool torn = false;
 };
 
+template <typename Number>
+bool parses_as(std::string_view line) {
+  Number value{};
+  const auto [stop, error] = std::from_chars(line.data(), line.data() + line.size(), value);
+  return error == std::errc{} && stop == line.data() + line.size();
+}
+
+// Whether a whole line of text file `index` (session_text_files) is what a capture writes there:
+// nanoseconds, degrees; the boxes are judged by the ground-truth reader.
+bool holds_value(std::size_t index, std::string_view line) {
+  return index <= 1 ? parses_as<std::int64_t>(line) : index == 2 ? parses_as<double>(line) : true;
+}
+
 // A capture writes LF-terminated, non-empty lines; only the last may lack its newline (a write
 // cut short). Anything else was done to the file afterwards and is refused, not guessed at.
-LineCount count_lines(const fs::path& file) {
+LineCount count_lines(const fs::path& folder, std::size_t index) {
+  const fs::path file = folder / session_text_files[index];
   const std::string text = file_text(file);
   LineCount count;
   std::size_t start = 0;
@@ -51,6 +67,12 @@ LineCount count_lines(const fs::path& file) {
       throw base::InputError(file, line,
                              "CRLF line ending: the file was converted after capture (dos2unix "
                              "converts it back); nothing was changed");
+    const std::string_view text_line(text.data() + start, end - start);
+    if (!holds_value(index, text_line))
+      throw base::InputError(file, line,
+                             "\"" + std::string(text_line) + "\" is not what a capture writes " +
+                                 (index <= 1 ? "(nanoseconds)" : "(degrees)") +
+                                 "; nothing was changed");
     ++count.whole;
   }
   count.torn = start < text.size();
@@ -129,7 +151,7 @@ SessionContents read_session(const fs::path& folder) {
   SessionContents contents;
   contents.complete = SIZE_MAX;
   for (std::size_t i = 0; i < session_text_files.size(); ++i) {
-    const LineCount count = count_lines(folder / session_text_files[i]);
+    const LineCount count = count_lines(folder, i);
     contents.whole_lines[i] = count.whole;
     contents.torn[i] = count.torn;
     contents.complete = std::min(contents.complete, count.whole);

@@ -7,6 +7,7 @@ add_library(rgbt_app STATIC
   convert_command.cpp
   demo_command.cpp
   hardware_rig.cpp
+  input_limits.cpp
   eval_command.cpp
   loop_report.cpp
   loop_runner.cpp

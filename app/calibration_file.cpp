@@ -45,6 +45,9 @@ std::string number(double v) {
 
 std::string quoted(const std::string& text) { return base::json_string(text); }
 
+// A fit's residuals: a calibration whose points miss by more than this fits nothing.
+const Range residual_px{0, 1000, "pixels"};
+
 // A point as [x, y].
 std::function<void(const YAML::Node&)> point_value(Reader& r, Eigen::Vector2d& out) {
   return [&r, &out](const YAML::Node& n) {
@@ -66,10 +69,12 @@ void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibratio
       r.section(item, "points[]",
                 {{"infrared", point_value(r, p.pair.infrared)},
                  {"visible", point_value(r, p.pair.visible)},
-                 {"residual_px", r.value(p.residual_px)},
-                 {"frames", r.value(p.frames)},
-                 {"spread_px", r.value(p.spread_px)},
-                 {"table_deg", r.value(p.table_deg)}});
+                 {"residual_px", r.value(p.residual_px, residual_px)},
+                 {"frames", r.value(p.frames, {1, 1000, "frames averaged"})},
+                 {"spread_px", r.value(p.spread_px, residual_px)},
+                 {"table_deg", r.value(p.table_deg, {-360, 360, "within a turn either way"})}});
+      if (c.points.size() == max_yaml_list_length)
+        r.fail(item, "points: more than " + std::to_string(max_yaml_list_length));
       c.points.push_back(p);
     }
   };
@@ -87,7 +92,7 @@ void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibratio
              {"matrix", r.value(matrix)},
              {"dx", r.value(dx)},
              {"dy", r.value(dy)},
-             {"rms_px", r.value(c.rms_px)},
+             {"rms_px", r.value(c.rms_px, residual_px)},
              {"points", points},
              {"created", r.value(created)},
              {"visible_camera", r.value(c.visible_camera)},
@@ -107,10 +112,14 @@ void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibratio
     r.fail(root["matrix"], "matrix: a translation's left 2×2 must be the identity");
   if (std::abs(dx - c.model.dx()) > 1e-3 || std::abs(dy - c.model.dy()) > 1e-3)
     r.fail(root["dx"], "dx, dy: disagree with the matrix's last column");
-  if (size.size() != 2 || size[0] <= 0 || size[1] <= 0)
-    r.fail(root["size"], "size: expected [width, height]");
+  if (size.size() != 2) r.fail(root["size"], "size: expected [width, height]");
+  for (const int side : size)
+    if (!frame_side_px.holds(side))
+      r.fail(root["size"], "size: " + frame_side_px.refusal(std::to_string(side)));
   c.width = size[0];
   c.height = size[1];
+  const std::string implausible = calibration::implausibility(c.model, c.width, c.height);
+  if (!implausible.empty()) r.fail(root["matrix"], "matrix: " + implausible);
   try {
     c.created_s = unix_from_utc(created);
   } catch (const std::invalid_argument& e) {

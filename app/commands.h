@@ -3,7 +3,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/input_limits.h"
+
 namespace rgbt::app {
+
+// An option's check that its number lies in `range` (app/input_limits.h), saying the range and why.
+CLI::Validator within(const Range& range);
+// An output file's check that its folder exists: a mistyped folder is refused before a run, not
+// created (or failed on) after it.
+CLI::Validator in_existing_folder();
 
 void add_calibration_commands(CLI::App& app);
 void add_camera_commands(CLI::App& app);

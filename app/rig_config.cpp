@@ -1,20 +1,43 @@
 // Reading the rig's YAML configuration, key by key, with its line in every error.
 #include "app/rig_config.h"
 
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "app/yaml_reader.h"
+#include "tracker/registry.h"
 
 namespace rgbt::app {
 namespace {
 
+// The bounds of the settings that only the configuration holds; those the command line shares
+// are in app/input_limits.h.
+const Range line_offset{0, 65535, "a line's offset on its chip"};
+const Range cycle_ms{0, 1000, "a cycle per second at the slowest", true};
+const Range delay_ms{0, 1000, "from none to a second"};
+const Range stall_window_ms{0, 60'000, "up to a minute without frames", true};
+const Range miss_count{1, 1'000'000, "at least one missed deadline"};
+const Range counts16{0, 65535, "a 16-bit thermal count"};
+const Range smoothing{0, 1, "the weight of each new frame: 0 would never follow", true};
+const Range table_deg{-360, 360, "within a turn either way"};
+const Range rate_deg_s{0, 3600, "positive; ten turns a second is no turntable", true};
+const Range accel_deg_s2{0, 100'000, "positive", true};
+const Range servo_gain{
+    0, 100, "deg/s per degree: negative turns away from the target, 0 never moves", true};
+const Range servo_integral_gain{0, 100, "deg/s per degree·second; 0: no integral"};
+const Range small_deg{0, 10, "degrees"};
+const Range small_rate_deg_s{0, 600, "deg/s"};
+const Range seconds{0, 60, "up to a minute"};
+const Range pixels{0, 100, "pixels", true};
+const Range misalign_px{-1000, 1000, "pixels"};
+
 std::vector<Field> camera_fields(Reader& r, drivers::CameraConfig& c) {
   return {{"device", r.value(c.device)},
-          {"width", r.value(c.width)},
-          {"height", r.value(c.height)},
-          {"fps", r.value(c.fps)},
-          {"buffers", r.value(c.buffers)},
+          {"width", r.value(c.width, frame_side_px)},
+          {"height", r.value(c.height, frame_side_px)},
+          {"fps", r.value(c.fps, camera_fps)},
+          {"buffers", r.value(c.buffers, camera_buffers)},
           {"format", [&r, &c](const YAML::Node& n) {
              try {
                c.format = drivers::pixel_format_named(n.as<std::string>());
@@ -26,7 +49,7 @@ std::vector<Field> camera_fields(Reader& r, drivers::CameraConfig& c) {
 
 std::vector<Field> line_fields(Reader& r, drivers::GpioLineConfig& l) {
   return {{"chip", r.value(l.chip)},
-          {"offset", r.value(l.offset)},
+          {"offset", r.value(l.offset, line_offset)},
           {"name", r.value(l.name)},
           {"active_low", r.value(l.active_low)}};
 }
@@ -34,9 +57,9 @@ std::vector<Field> line_fields(Reader& r, drivers::GpioLineConfig& l) {
 std::function<void(const YAML::Node&)> rt_section(Reader& r, std::string path, rt::RtRequest& rt) {
   return [&r, path, &rt](const YAML::Node& n) {
     r.section(n, path,
-              {{"fifo_priority", r.value(rt.fifo_priority)},
+              {{"fifo_priority", r.value(rt.fifo_priority, fifo_priority)},
                {"lock_memory", r.value(rt.lock_memory)},
-               {"cpu", r.value(rt.cpu)}});
+               {"cpu", r.value(rt.cpu, cpu_number)}});
   };
 }
 
@@ -61,8 +84,8 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
   calibration::TargetSpec& t = c.target;
   r.section(n, "calibration",
             {{"file", r.value(c.file)},
-             {"tolerance_px", r.value(c.policy.tolerance_px)},
-             {"max_age_days", r.value(c.policy.max_age_days)},
+             {"tolerance_px", r.value(c.policy.tolerance_px, pixels)},
+             {"max_age_days", r.value(c.policy.max_age_days, {0, 36'500, "up to a century"})},
              {"model",
               [&r, &c](const YAML::Node& m) {
                 c.model = m.as<std::string>();
@@ -73,31 +96,31 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
                   r.fail(m, "calibration.model: " + std::string(e.what()) + " (or auto)");
                 }
               }},
-             {"frames", r.value(c.frames)},
+             {"frames", r.value(c.frames, {1, 1000, "frames averaged per position"})},
              {"sweep_deg", r.value(c.sweep_deg)},
-             {"settle_s", r.value(c.settle_s)},
+             {"settle_s", r.value(c.settle_s, seconds)},
              {"target",
               [&](const YAML::Node& v) {
-                r.section(v, "calibration.target",
-                          {{"shape", choice<calibration::TargetShape>(
-                                         r, t.shape,
-                                         {{"spot", calibration::TargetShape::spot},
-                                          {"cross", calibration::TargetShape::cross}})},
-                           {"polarity", choice<calibration::TargetPolarity>(
-                                            r, t.polarity,
-                                            {{"bright", calibration::TargetPolarity::bright},
-                                             {"dark", calibration::TargetPolarity::dark}})},
-                           {"min_contrast_sigma", r.value(t.min_contrast_sigma)},
-                           {"full_scale", r.value(t.full_scale)},
-                           {"max_saturated_fraction", r.value(t.max_saturated_fraction)}});
+                r.section(
+                    v, "calibration.target",
+                    {{"shape", choice<calibration::TargetShape>(
+                                   r, t.shape,
+                                   {{"spot", calibration::TargetShape::spot},
+                                    {"cross", calibration::TargetShape::cross}})},
+                     {"polarity", choice<calibration::TargetPolarity>(
+                                      r, t.polarity,
+                                      {{"bright", calibration::TargetPolarity::bright},
+                                       {"dark", calibration::TargetPolarity::dark}})},
+                     {"min_contrast_sigma",
+                      r.value(t.min_contrast_sigma, {0, 1000, "noise sigmas", true})},
+                     {"full_scale", r.value(t.full_scale, counts16)},
+                     {"max_saturated_fraction", r.value(t.max_saturated_fraction, fraction)}});
               }},
-             {"drift_every", r.value(c.drift_every)},
-             {"drift_smoothing", r.value(c.drift_smoothing)},
-             {"drift_search_px", r.value(c.drift_search_px)},
-             {"drift_decimation", r.value(c.drift_decimation)},
-             {"drift_max_motion_px", r.value(c.drift_max_motion_px)}});
-  if (c.frames < 1) r.fail(n, "calibration.frames: must be at least 1");
-  if (c.policy.tolerance_px <= 0) r.fail(n, "calibration.tolerance_px: must be positive");
+             {"drift_every", r.value(c.drift_every, {0, 1'000'000, "cycles; 0: never"})},
+             {"drift_smoothing", r.value(c.drift_smoothing, smoothing)},
+             {"drift_search_px", r.value(c.drift_search_px, {1, 64, "pixels"})},
+             {"drift_decimation", r.value(c.drift_decimation, {1, 8, "1: full size"})},
+             {"drift_max_motion_px", r.value(c.drift_max_motion_px, {0, 100, "pixels"})}});
 }
 
 void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
@@ -114,120 +137,166 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
   drivers::TurntableMechanics& t = c.turntable;
   drivers::ServoConfig& s = c.servo;
   drivers::ThermalMapping& m = c.thermal_mapping;
-  r.section(root, "",
-            {{"rig", choice<bool>(r, c.simulated, {{"sim", true}, {"hardware", false}})},
-             {"tracker", r.value(c.tracker)},
-             {"start_box",
-              [&r, &c](const YAML::Node& n) {
-                r.section(n, "start_box",
-                          {{"x", r.value(c.start_box.x)},
-                           {"y", r.value(c.start_box.y)},
-                           {"w", r.value(c.start_box.w)},
-                           {"h", r.value(c.start_box.h)}});
-              }},
-             {"loop",
-              [&](const YAML::Node& n) {
-                double period_ms = static_cast<double>(c.loop.period_ns) / 1e6;
-                double skew_ms = static_cast<double>(c.loop.skew_ns) / 1e6;
-                double phase_ms = static_cast<double>(c.loop.phase_ns) / 1e6;
-                double stall_ms = static_cast<double>(c.loop.camera_stall_ns) / 1e6;
-                r.section(n, "loop",
-                          {{"period_ms", r.value(period_ms)},
-                           {"skew_ms", r.value(skew_ms)},
-                           {"phase_ms", r.value(phase_ms)},
-                           {"camera_stall_ms", r.value(stall_ms)},
-                           {"degrade_after_misses", r.value(c.loop.degrade_after)},
-                           {"stop_after_misses", r.value(c.loop.stop_after)},
-                           {"rt", rt_section(r, "loop.rt", c.rt)},
-                           {"capture_rt", rt_section(r, "loop.capture_rt", c.capture_rt)},
-                           {"step_rt", rt_section(r, "loop.step_rt", c.step_rt)}});
-                if (period_ms <= 0) r.fail(n, "loop.period_ms: must be positive");
-                c.loop.period_ns = static_cast<std::int64_t>(period_ms * 1e6);
-                c.loop.skew_ns = static_cast<std::int64_t>(skew_ms * 1e6);
-                c.loop.phase_ns = static_cast<std::int64_t>(phase_ms * 1e6);
-                c.loop.camera_stall_ns = static_cast<std::int64_t>(stall_ms * 1e6);
-              }},
-             {"cameras",
-              [&](const YAML::Node& n) {
-                r.section(n, "cameras",
-                          {{"visible",
-                            [&](const YAML::Node& v) {
-                              r.section(v, "cameras.visible", camera_fields(r, c.visible));
-                            }},
-                           {"infrared",
-                            [&](const YAML::Node& v) {
-                              r.section(v, "cameras.infrared", camera_fields(r, c.infrared));
-                            }},
-                           {"hfov_deg", r.value(c.hfov_deg)},
-                           {"thermal_mapping", [&](const YAML::Node& v) {
-                              r.section(
-                                  v, "cameras.thermal_mapping",
+  r.section(
+      root, "",
+      {{"rig", choice<bool>(r, c.simulated, {{"sim", true}, {"hardware", false}})},
+       {"tracker",
+        [&r, &c](const YAML::Node& n) {
+          r.value(c.tracker)(n);
+          try {
+            check_tracker_name(c.tracker);
+          } catch (const std::invalid_argument& e) {
+            r.fail(n, "tracker: " + std::string(e.what()));
+          }
+        }},
+       {"start_box",
+        [&r, &c](const YAML::Node& n) {
+          r.section(n, "start_box",
+                    {{"x", r.value(c.start_box.x, {1, 4096, "1-based pixels"})},
+                     {"y", r.value(c.start_box.y, {1, 4096, "1-based pixels"})},
+                     {"w", r.value(c.start_box.w, {0, 4096, "pixels; 0: the centre"})},
+                     {"h", r.value(c.start_box.h, {0, 4096, "pixels; 0: the centre"})}});
+        }},
+       {"loop",
+        [&](const YAML::Node& n) {
+          double period_ms = static_cast<double>(c.loop.period_ns) / 1e6;
+          double skew_ms = static_cast<double>(c.loop.skew_ns) / 1e6;
+          double phase_ms = static_cast<double>(c.loop.phase_ns) / 1e6;
+          double stall_ms = static_cast<double>(c.loop.camera_stall_ns) / 1e6;
+          r.section(n, "loop",
+                    {{"period_ms", r.value(period_ms, cycle_ms)},
+                     {"skew_ms", r.value(skew_ms, delay_ms)},
+                     {"phase_ms", r.value(phase_ms, delay_ms)},
+                     {"camera_stall_ms", r.value(stall_ms, stall_window_ms)},
+                     {"degrade_after_misses", r.value(c.loop.degrade_after, miss_count)},
+                     {"stop_after_misses", r.value(c.loop.stop_after, miss_count)},
+                     {"rt", rt_section(r, "loop.rt", c.rt)},
+                     {"capture_rt", rt_section(r, "loop.capture_rt", c.capture_rt)},
+                     {"step_rt", rt_section(r, "loop.step_rt", c.step_rt)}});
+          c.loop.period_ns = static_cast<std::int64_t>(period_ms * 1e6);
+          c.loop.skew_ns = static_cast<std::int64_t>(skew_ms * 1e6);
+          c.loop.phase_ns = static_cast<std::int64_t>(phase_ms * 1e6);
+          c.loop.camera_stall_ns = static_cast<std::int64_t>(stall_ms * 1e6);
+        }},
+       {"cameras",
+        [&](const YAML::Node& n) {
+          r.section(n, "cameras",
+                    {{"visible",
+                      [&](const YAML::Node& v) {
+                        r.section(v, "cameras.visible", camera_fields(r, c.visible));
+                      }},
+                     {"infrared",
+                      [&](const YAML::Node& v) {
+                        r.section(v, "cameras.infrared", camera_fields(r, c.infrared));
+                      }},
+                     {"hfov_deg", r.value(c.hfov_deg, field_of_view_deg)},
+                     {"thermal_mapping", [&](const YAML::Node& v) {
+                        r.section(v, "cameras.thermal_mapping",
                                   {{"mode",
                                     choice<drivers::ThermalMapping::Mode>(
                                         r, m.mode,
                                         {{"fixed", drivers::ThermalMapping::Mode::fixed},
                                          {"automatic", drivers::ThermalMapping::Mode::automatic}})},
-                                   {"low", r.value(m.low)},
-                                   {"high", r.value(m.high)},
-                                   {"low_percentile", r.value(m.low_percentile)},
-                                   {"high_percentile", r.value(m.high_percentile)},
-                                   {"smoothing", r.value(m.smoothing)}});
-                            }}});
-              }},
-             {"gpio", [&](const YAML::Node& n) { r.section(n, "gpio", gpio); }},
-             {"turntable",
-              [&](const YAML::Node& n) {
-                r.section(n, "turntable",
-                          {{"full_steps_per_turn", r.value(t.full_steps_per_turn)},
-                           {"microsteps", r.value(t.microsteps)},
-                           {"gear_ratio", r.value(t.gear_ratio)},
-                           {"max_rate_deg_s", r.value(t.max_rate_deg_s)},
-                           {"max_accel_deg_s2", r.value(t.max_accel_deg_s2)},
-                           {"soft_min_deg", r.value(t.soft_min_deg)},
-                           {"soft_max_deg", r.value(t.soft_max_deg)},
-                           {"step_pulse_ns", r.value(t.step_pulse_ns)},
-                           {"dir_setup_ns", r.value(t.dir_setup_ns)},
-                           {"homing_rate_deg_s", r.value(t.homing_rate_deg_s)},
-                           {"homing_direction", r.value(t.homing_direction)},
-                           {"home_angle_deg", r.value(t.home_angle_deg)},
-                           {"home_on_limit_switch", r.value(t.home_on_limit_switch)}});
-                try {
-                  t.validate();
-                } catch (const std::invalid_argument& e) {
-                  r.fail(n, e.what());
-                }
-              }},
-             {"servo",
-              [&](const YAML::Node& n) {
-                r.section(n, "servo",
-                          {{"kp", r.value(s.kp)},
-                           {"ki", r.value(s.ki)},
-                           {"deadband_deg", r.value(s.deadband_deg)},
-                           {"settle_rate_deg_s", r.value(s.settle_rate_deg_s)},
-                           {"max_rate_deg_s", r.value(s.max_rate_deg_s)},
-                           {"max_accel_deg_s2", r.value(s.max_accel_deg_s2)},
-                           {"max_integral_deg_s", r.value(s.max_integral_deg_s)},
-                           {"min_confidence", r.value(s.min_confidence)},
-                           {"hold_s", r.value(s.hold_s)}});
-              }},
-             {"sim",
-              [&](const YAML::Node& n) {
-                r.section(n, "sim",
-                          {{"width", r.value(c.sim.width)},
-                           {"height", r.value(c.sim.height)},
-                           {"seed", r.value(c.sim.seed)},
-                           {"pairs_folder", r.value(c.sim.pairs_folder)},
-                           {"start_angle_deg", r.value(c.sim.start_angle_deg)},
-                           {"hfov_deg", r.value(c.sim.hfov_deg)},
-                           {"misalign_x_px", r.value(c.sim.misalign_x_px)},
-                           {"misalign_y_px", r.value(c.sim.misalign_y_px)},
-                           {"dropout_probability", r.value(c.sim.dropout_probability)},
-                           {"thermal_lag_ms", r.value(c.sim.thermal_lag_ms)},
-                           {"collimator_bearing_deg", r.value(c.sim.collimator_bearing_deg)},
-                           {"collimator_row", r.value(c.sim.collimator_row)}});
-              }},
-             {"calibration",
-              [&](const YAML::Node& n) { read_calibration_settings(r, n, c.calibration); }}});
+                                   {"low", r.value(m.low, counts16)},
+                                   {"high", r.value(m.high, counts16)},
+                                   {"low_percentile", r.value(m.low_percentile, fraction)},
+                                   {"high_percentile", r.value(m.high_percentile, fraction)},
+                                   {"smoothing", r.value(m.smoothing, smoothing)}});
+                      }}});
+        }},
+       {"gpio", [&](const YAML::Node& n) { r.section(n, "gpio", gpio); }},
+       {"turntable",
+        [&](const YAML::Node& n) {
+          r.section(
+              n, "turntable",
+              {{"full_steps_per_turn", r.value(t.full_steps_per_turn, {1, 100'000, "motor steps"})},
+               {"microsteps", r.value(t.microsteps, {1, 256, "drivers stop at 256"})},
+               {"gear_ratio", r.value(t.gear_ratio, {0, 1000, "motor turns per table turn", true})},
+               {"max_rate_deg_s", r.value(t.max_rate_deg_s, rate_deg_s)},
+               {"max_accel_deg_s2", r.value(t.max_accel_deg_s2, accel_deg_s2)},
+               {"soft_min_deg", r.value(t.soft_min_deg, table_deg)},
+               {"soft_max_deg", r.value(t.soft_max_deg, table_deg)},
+               {"step_pulse_ns", r.value(t.step_pulse_ns, {0, 1e6, "up to a millisecond"})},
+               {"dir_setup_ns", r.value(t.dir_setup_ns, {0, 1e6, "up to a millisecond"})},
+               {"homing_rate_deg_s", r.value(t.homing_rate_deg_s, rate_deg_s)},
+               {"homing_direction", r.value(t.homing_direction)},
+               {"home_angle_deg", r.value(t.home_angle_deg, table_deg)},
+               {"home_on_limit_switch", r.value(t.home_on_limit_switch)}});
+          try {
+            t.validate();
+          } catch (const std::invalid_argument& e) {
+            // "turntable: FIELD why": the error goes on FIELD's line.
+            const std::string what = e.what();
+            const std::size_t from = what.find(' ') + 1;
+            r.fail_at("turntable." + what.substr(from, what.find(' ', from) - from), n, what);
+          }
+        }},
+       {"servo",
+        [&](const YAML::Node& n) {
+          r.section(n, "servo",
+                    {{"kp", r.value(s.kp, servo_gain)},
+                     {"ki", r.value(s.ki, servo_integral_gain)},
+                     {"deadband_deg", r.value(s.deadband_deg, small_deg)},
+                     {"settle_rate_deg_s", r.value(s.settle_rate_deg_s, small_rate_deg_s)},
+                     {"max_rate_deg_s", r.value(s.max_rate_deg_s, rate_deg_s)},
+                     {"max_accel_deg_s2", r.value(s.max_accel_deg_s2, accel_deg_s2)},
+                     {"max_integral_deg_s", r.value(s.max_integral_deg_s, small_rate_deg_s)},
+                     {"min_confidence", r.value(s.min_confidence, fraction)},
+                     {"hold_s", r.value(s.hold_s, seconds)}});
+        }},
+       {"sim",
+        [&](const YAML::Node& n) {
+          r.section(n, "sim",
+                    {{"width", r.value(c.sim.width, frame_side_px)},
+                     {"height", r.value(c.sim.height, frame_side_px)},
+                     {"seed", r.value(c.sim.seed)},
+                     {"pairs_folder", r.value(c.sim.pairs_folder)},
+                     {"start_angle_deg", r.value(c.sim.start_angle_deg, table_deg)},
+                     {"hfov_deg", r.value(c.sim.hfov_deg, field_of_view_deg)},
+                     {"misalign_x_px", r.value(c.sim.misalign_x_px, misalign_px)},
+                     {"misalign_y_px", r.value(c.sim.misalign_y_px, misalign_px)},
+                     {"dropout_probability", r.value(c.sim.dropout_probability, probability)},
+                     {"thermal_lag_ms", r.value(c.sim.thermal_lag_ms, delay_ms)},
+                     {"collimator_bearing_deg", r.value(c.sim.collimator_bearing_deg, table_deg)},
+                     {"collimator_row", r.value(c.sim.collimator_row, fraction)}});
+        }},
+       {"calibration",
+        [&](const YAML::Node& n) { read_calibration_settings(r, n, c.calibration); }}});
+}
+
+std::string number(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
+// What no single key shows: pairs in order, the start box inside the frame, the calibration's
+// sweep within the table's soft limits.
+void check_across(const Reader& r, const YAML::Node& root, const RigConfig& c) {
+  const drivers::ThermalMapping& m = c.thermal_mapping;
+  if (m.low >= m.high)
+    r.fail_at("cameras.thermal_mapping.high", root,
+              "cameras.thermal_mapping: low (" + std::to_string(m.low) + ") must be below high (" +
+                  std::to_string(m.high) + ")");
+  if (m.low_percentile >= m.high_percentile)
+    r.fail_at("cameras.thermal_mapping.high_percentile", root,
+              "cameras.thermal_mapping: low_percentile (" + number(m.low_percentile) +
+                  ") must be below high_percentile (" + number(m.high_percentile) + ")");
+  const Box& b = c.start_box;
+  const int width = c.simulated ? c.sim.width : c.visible.width;
+  const int height = c.simulated ? c.sim.height : c.visible.height;
+  if ((b.w > 0 || b.h > 0) &&
+      (b.w <= 0 || b.h <= 0 || b.x + b.w - 1 > width || b.y + b.h - 1 > height))
+    r.fail_at("start_box.x", root,
+              "start_box: x " + number(b.x) + ", y " + number(b.y) + ", w " + number(b.w) + ", h " +
+                  number(b.h) + " does not lie inside the " + std::to_string(width) + "x" +
+                  std::to_string(height) + " frame (1-based; w and h both positive)");
+  for (const double deg : c.calibration.sweep_deg)
+    if (deg < c.turntable.soft_min_deg || deg > c.turntable.soft_max_deg)
+      r.fail_at(
+          "calibration.sweep_deg", root,
+          "calibration.sweep_deg: " + number(deg) + " lies outside the turntable's soft limits [" +
+              number(c.turntable.soft_min_deg) + ", " + number(c.turntable.soft_max_deg) + "]");
 }
 
 }  // namespace
@@ -247,6 +316,7 @@ RigConfig load_rig_config(const std::filesystem::path& file) {
   if (root.IsNull()) return config;  // an empty file: every default
   Reader reader(file.string());
   read_root(reader, root, config);
+  check_across(reader, root, config);
   return config;
 }
 

@@ -2,11 +2,13 @@
 // default) or the hardware a configuration names, in real time or (simulated) on a virtual
 // clock, with a status line each second, a summary on exit and --stats JSON; `capture` also
 // records the session.
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
 
+#include "app/calibration_file.h"
 #include "app/commands.h"
 #include "app/hardware_rig.h"
 #include "app/loop_runner.h"
@@ -32,10 +34,14 @@ struct RunOptions {
   StartupCheck check;
 };
 
-// The configuration in force: the file's (or the defaults), then what the command line says.
+// The configuration in force: the file's (or the defaults), then what the command line says;
+// every check `run` makes before it starts anything, and so all that `config --check` makes.
 RigConfig configuration(const RunOptions& o) {
   RigConfig c = o.config_file.empty() ? default_rig_config() : load_rig_config(o.config_file);
-  if (!o.tracker.empty()) c.tracker = o.tracker;
+  if (!o.tracker.empty()) {
+    check_tracker_name(o.tracker);
+    c.tracker = o.tracker;
+  }
   if (o.width > 0) c.sim.width = o.width;
   if (o.height > 0) c.sim.height = o.height;
   if (o.rt.fifo_priority > 0) c.rt.fifo_priority = o.rt.fifo_priority;
@@ -138,8 +144,15 @@ void run(const RunOptions& options, bool recording) {
            [&rig] { rig.home(); });
 }
 
+// What `run` checks, then the files the configuration names, opened and read as `run` would.
 void check_config(const std::string& file) {
-  const RigConfig config = load_rig_config(file);
+  RunOptions options;
+  options.config_file = file;
+  const RigConfig config = configuration(options);
+  if (!config.calibration.file.empty()) load_calibration(config.calibration.file);
+  if (!config.sim.pairs_folder.empty() && !std::filesystem::is_directory(config.sim.pairs_folder))
+    throw std::runtime_error(file + ": sim.pairs_folder: " + config.sim.pairs_folder +
+                             " is not a folder");
   std::cout << file << ": valid (rig: " << (config.simulated ? "sim" : "hardware")
             << ", tracker: " << config.tracker << ")\n";
 }
@@ -150,18 +163,26 @@ void add_loop_options(CLI::App* command, RunOptions& options) {
                       "Rig configuration (YAML; config/sim.yaml, config/rig.yaml); none: the "
                       "simulated rig");
   command->add_option("--seconds", options.seconds, "How long to run (0: until stopped)")
-      ->capture_default_str();
-  command->add_option("--cycles", options.cycles, "Run this many cycles instead");
-  command->add_option("--stats", options.stats, "Write the summary as JSON to this file");
+      ->capture_default_str()
+      ->check(within(run_seconds));
+  command->add_option("--cycles", options.cycles, "Run this many cycles instead")
+      ->check(within(run_cycles));
+  command->add_option("--stats", options.stats, "Write the summary as JSON to this file")
+      ->check(in_existing_folder());
   command->add_flag("--virtual-clock", options.virtual_clock,
                     "Run on a virtual clock: as fast as the machine allows, deterministic");
   command->add_option("--tracker", options.tracker, "Tracker to run (default: sgt)");
-  command->add_option("--width", options.width, "Simulated cameras' width (default: 640)");
-  command->add_option("--height", options.height, "Simulated cameras' height (default: 480)");
-  command->add_option("--rt-priority", options.rt.fifo_priority,
-                      "SCHED_FIFO priority for the loop thread (0: none)");
+  command->add_option("--width", options.width, "Simulated cameras' width (default: 640)")
+      ->check(within(frame_side_px));
+  command->add_option("--height", options.height, "Simulated cameras' height (default: 480)")
+      ->check(within(frame_side_px));
+  command
+      ->add_option("--rt-priority", options.rt.fifo_priority,
+                   "SCHED_FIFO priority for the loop thread (0: none)")
+      ->check(within(fifo_priority));
   command->add_flag("--lock-memory", options.rt.lock_memory, "mlockall the process");
-  command->add_option("--cpu", options.rt.cpu, "Pin the loop thread to this CPU");
+  command->add_option("--cpu", options.rt.cpu, "Pin the loop thread to this CPU")
+      ->check(within(cpu_number));
   command->add_flag("--check-calibration", options.check.measure,
                     "Measure the alignment with the collimator before starting, and compare");
   command->add_flag("--force", options.check.force,

@@ -1,13 +1,19 @@
 // Reading YAML key by key against a table of fields, with the file and line in every error and
-// unknown keys refused: the rig's configuration and its calibration files.
+// unknown keys, repeated keys, non-finite numbers, values out of range and overlong lists refused:
+// the rig's configuration and its calibration files.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include "app/input_limits.h"
 
 namespace rgbt::app {
 
@@ -22,25 +28,20 @@ class Reader {
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& what) const {
-    throw std::runtime_error(file_ + ":" + std::to_string(node.Mark().line + 1) + ": " + what);
+    fail_on_line(node.Mark().line + 1, what);
+  }
+  // For checks across fields: the line of `key` ("turntable.home_angle_deg") when the file set
+  // it, else that of `fallback`.
+  [[noreturn]] void fail_at(const std::string& key, const YAML::Node& fallback,
+                            const std::string& what) const {
+    const auto line = lines_.find(key);
+    if (line == lines_.end()) fail(fallback, what);
+    fail_on_line(line->second, what);
   }
 
-  // Reads every key of a map against its fields; a key with no field is an error.
-  void section(const YAML::Node& node, const std::string& path, const std::vector<Field>& fields) {
-    if (!node.IsMap()) fail(node, path + ": expected a map of keys");
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      const Field* field = nullptr;
-      for (const Field& f : fields) field = key == f.key ? &f : field;
-      if (field == nullptr) {
-        std::string known;
-        for (const Field& f : fields) known += (known.empty() ? "" : ", ") + f.key;
-        fail(item.first, "unknown key \"" + join(path, key) + "\" (known: " + known + ")");
-      }
-      where_ = join(path, key);
-      field->read(item.second);
-    }
-  }
+  // Reads every key of a map against its fields; a key with no field, or one given twice (which
+  // yaml-cpp would let the last win silently), is an error.
+  void section(const YAML::Node& node, const std::string& path, const std::vector<Field>& fields);
 
   template <typename T>
   std::function<void(const YAML::Node&)> value(T& out) {
@@ -51,12 +52,27 @@ class Reader {
         fail(node, where_ + ": \"" + (node.IsScalar() ? node.Scalar() : std::string("…")) +
                        "\" is not " + kind<T>());
       }
+      check_numbers(node, out);
+    };
+  }
+
+  // A number that must lie in `range`.
+  template <typename T>
+  std::function<void(const YAML::Node&)> value(T& out, const Range& range) {
+    static_assert(std::is_arithmetic_v<T>);
+    return [this, &out, range](const YAML::Node& node) {
+      value(out)(node);
+      if (!range.holds(static_cast<double>(out)))
+        fail(node, where_ + ": " + range.refusal(node.Scalar()));
     };
   }
 
   const std::string& where() const { return where_; }
 
  private:
+  [[noreturn]] void fail_on_line(int line, const std::string& what) const {
+    throw std::runtime_error(file_ + ":" + std::to_string(line) + ": " + what);
+  }
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
@@ -65,15 +81,36 @@ class Reader {
     if constexpr (std::is_same_v<T, bool>) return "true or false";
     if constexpr (std::is_integral_v<T>) return "an integer";
     if constexpr (std::is_floating_point_v<T>) return "a number";
-    return "text";
+    if constexpr (std::is_same_v<T, std::string>) return "text";
+    return "a list of the right kind";
+  }
+  // yaml-cpp reads .nan and .inf as numbers; no setting means either.
+  template <typename T>
+  void check_numbers(const YAML::Node& node, const T& v) {
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(v))
+        fail(node, where_ + ": \"" + node.Scalar() + "\" is not a finite number");
+    } else if constexpr (requires {
+                           v.size();
+                           v.begin();
+                         } &&
+                         !std::is_same_v<T, std::string>) {
+      if (v.size() > max_yaml_list_length)
+        fail(node, where_ + ": a list of " + std::to_string(v.size()) + " items; at most " +
+                       std::to_string(max_yaml_list_length) + " are taken");
+      std::size_t i = 0;
+      for (const auto& item : v) check_numbers(node[i++], item);
+    }
   }
 
   std::string file_;
   std::string where_;
+  std::map<std::string, int> lines_;  // each key read, by its path, and its line
 };
 
 // The file parsed; its text into `text` when given. Throws std::runtime_error "FILE: cannot read
-// WHAT" or "FILE:LINE: parse error".
+// WHAT", "FILE: not a regular file", "FILE: larger than …", "FILE:LINE: parse error" or
+// "FILE:LINE: a second YAML document".
 YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& what,
                           std::string* text = nullptr);
 

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace rgbt::calibration {
@@ -123,6 +124,30 @@ AlignmentKind alignment_kind_named(std::string_view name) {
     if (name == to_string(kind)) return kind;
   throw std::invalid_argument("\"" + std::string(name) +
                               "\" is not translation, similarity or affine");
+}
+
+std::string implausibility(const AlignmentModel& model, int width, int height) {
+  if (!model.matrix.allFinite()) return "a number is not finite";
+  const Eigen::Matrix2d linear = model.matrix.leftCols<2>();
+  // The scales along the map's two principal directions.
+  const Eigen::Vector2d scales = Eigen::JacobiSVD<Eigen::Matrix2d>(linear).singularValues();
+  if (scales(1) == 0.0 || std::abs(linear.determinant()) < 1e-12)
+    return "singular: it folds the thermal image onto a line";
+  for (const double scale : {scales(0), scales(1)}) {
+    if (scale < min_plausible_scale || scale > max_plausible_scale) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "a scale of %g lies outside [%g, %g]: a pixel of either camera covers between "
+                    "a hundredth and a hundred of the other's",
+                    scale, min_plausible_scale, max_plausible_scale);
+      return text;
+    }
+  }
+  // The thermal image's origin lands within a frame's reach of the CCD's, whatever the scale.
+  if (std::abs(model.dx()) > 2.0 * width || std::abs(model.dy()) > 2.0 * height)
+    return "an offset of more than two " + std::to_string(width) + "x" + std::to_string(height) +
+           " frames";
+  return {};
 }
 
 std::size_t points_needed(AlignmentKind kind) { return parameters(kind) / 2; }

@@ -41,6 +41,16 @@ struct AlignmentFit {
   double rms_px = 0.0;               // over every point
 };
 
+// A pixel of either camera covers between a hundredth and a hundred of the other's: the widest
+// pairing a rig makes (an 80-px microbolometer onto a 4096-px CCD) is 51×.
+inline constexpr double min_plausible_scale = 0.01;
+inline constexpr double max_plausible_scale = 100.0;
+
+// Why `model` cannot be the alignment of a rig whose CCD frames are `width` × `height`, or empty:
+// a number that is not finite, a singular map (it folds the thermal image onto a line), a scale
+// outside the plausible range, or an offset of more than two frames.
+std::string implausibility(const AlignmentModel& model, int width, int height);
+
 // The fewest target positions each kind needs.
 std::size_t points_needed(AlignmentKind kind);
 

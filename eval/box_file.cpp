@@ -4,8 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -20,6 +24,53 @@ bool is_blank(const std::string& line) {
                      [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
 }
 
+// The row as written, with bytes that would not show (a byte-order mark, a control character)
+// spelt as \xHH.
+std::string visible_text(const std::string& line) {
+  std::string text;
+  for (const char c : line) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7f) {
+      text += c;
+    } else if (c != '\r') {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", byte);
+      text += hex;
+    }
+  }
+  return text;
+}
+
+// A number as the toolkits' MATLAB reads one: decimal digits with an optional sign, point and
+// exponent, or NaN (a frame without a box). Hex, inf and what overflows a double are none.
+const char* parse_number(const std::filesystem::path& file, int line_number,
+                         const std::string& line, const char* cursor, double& value) {
+  const char* end = cursor;
+  if (*end == '+' || *end == '-') ++end;
+  if (std::strncmp(end, "NaN", 3) == 0 || std::strncmp(end, "nan", 3) == 0) {
+    value = std::numeric_limits<double>::quiet_NaN();
+    return end + 3;
+  }
+  const char* digits = end;
+  while (std::isdigit(static_cast<unsigned char>(*end)) || *end == '.') ++end;
+  if (end == digits || (end == digits + 1 && *digits == '.')) return cursor;
+  if (*end == 'e' || *end == 'E') {
+    const char* exponent = end + 1;
+    if (*exponent == '+' || *exponent == '-') ++exponent;
+    if (!std::isdigit(static_cast<unsigned char>(*exponent))) return cursor;
+    end = exponent;
+    while (std::isdigit(static_cast<unsigned char>(*end))) ++end;
+  }
+  char* parsed = nullptr;
+  value = std::strtod(cursor, &parsed);
+  if (parsed != end) return cursor;
+  if (!std::isfinite(value))
+    throw base::InputError(file, line_number,
+                           "row \"" + visible_text(line) + "\": " + std::string(cursor, end) +
+                               " is not a finite number");
+  return end;
+}
+
 std::vector<double> parse_numbers(const std::filesystem::path& file, int line_number,
                                   const std::string& line) {
   std::vector<double> numbers;
@@ -27,11 +78,14 @@ std::vector<double> parse_numbers(const std::filesystem::path& file, int line_nu
   while (true) {
     while (*cursor == ' ' || *cursor == '\t' || *cursor == '\r') ++cursor;
     if (*cursor == '\0' || *cursor == '\n') break;
-    char* end = nullptr;
-    const double value = std::strtod(cursor, &end);
-    if (end == cursor) {
-      throw base::InputError(file, line_number,
-                             "unparseable row \"" + line + "\": expected numbers");
+    double value = 0.0;
+    const char* end = parse_number(file, line_number, line, cursor, value);
+    const bool separated =
+        *end == '\0' || *end == ',' || *end == ' ' || *end == '\t' || *end == '\r' || *end == '\n';
+    if (end == cursor || !separated) {
+      throw base::InputError(
+          file, line_number,
+          "unparseable row \"" + visible_text(line) + "\": expected decimal numbers");
     }
     numbers.push_back(value);
     cursor = end;
@@ -50,8 +104,14 @@ Box box_from_corners(const std::vector<double>& n) {
   return Box{std::round(left), std::round(top), std::round(right - left), std::round(bottom - top)};
 }
 
+std::string format_number(double value) {
+  std::array<char, 32> text{};
+  const auto result = std::to_chars(text.data(), text.data() + text.size(), value);
+  return std::string(text.data(), result.ptr);
+}
+
 ResultRow row_from_numbers(const std::filesystem::path& file, int line_number,
-                           const std::vector<double>& n) {
+                           const std::vector<double>& n, Sizes sizes) {
   switch (n.size()) {
     case 1:
       if (n[0] == 0.0) return {ResultRow::Kind::skipped, {}};
@@ -61,6 +121,10 @@ ResultRow row_from_numbers(const std::filesystem::path& file, int line_number,
           file, line_number,
           "a single number must be a VOT code 0, 1 or 2, got " + std::to_string(n[0]));
     case 4:
+      if (sizes == Sizes::non_negative && (n[2] < 0.0 || n[3] < 0.0))
+        throw base::InputError(
+            file, line_number,
+            "a negative width or height: " + format_number(n[2]) + " x " + format_number(n[3]));
       return {ResultRow::Kind::box, Box{n[0], n[1], n[2], n[3]}};
     case 8:
       return {ResultRow::Kind::box, box_from_corners(n)};
@@ -69,12 +133,6 @@ ResultRow row_from_numbers(const std::filesystem::path& file, int line_number,
           file, line_number,
           "expected 4 numbers (x,y,w,h) or 8 (corners), got " + std::to_string(n.size()));
   }
-}
-
-std::string format_number(double value) {
-  std::array<char, 32> text{};
-  const auto result = std::to_chars(text.data(), text.data() + text.size(), value);
-  return std::string(text.data(), result.ptr);
 }
 
 std::string format_row(const ResultRow& row) {
@@ -95,7 +153,11 @@ std::string format_row(const ResultRow& row) {
 
 }  // namespace
 
-std::vector<ResultRow> read_result_rows(const std::filesystem::path& file) {
+void drop_byte_order_mark(std::string& first_line) {
+  if (first_line.starts_with("\xEF\xBB\xBF")) first_line.erase(0, 3);
+}
+
+std::vector<ResultRow> read_result_rows(const std::filesystem::path& file, Sizes sizes) {
   std::ifstream in(file);
   if (!in) throw base::InputError(file, 0, "cannot open file");
   std::vector<ResultRow> rows;
@@ -103,7 +165,7 @@ std::vector<ResultRow> read_result_rows(const std::filesystem::path& file) {
   int line_number = 0;
   int first_blank = 0;
   while (std::getline(in, line)) {
-    ++line_number;
+    if (++line_number == 1) drop_byte_order_mark(line);
     if (is_blank(line)) {
       if (first_blank == 0) first_blank = line_number;
       continue;
@@ -111,13 +173,14 @@ std::vector<ResultRow> read_result_rows(const std::filesystem::path& file) {
     if (first_blank != 0) {
       throw base::InputError(file, first_blank, "blank row before the end of the file");
     }
-    rows.push_back(row_from_numbers(file, line_number, parse_numbers(file, line_number, line)));
+    rows.push_back(
+        row_from_numbers(file, line_number, parse_numbers(file, line_number, line), sizes));
   }
   return rows;
 }
 
-std::vector<Box> read_boxes(const std::filesystem::path& file) {
-  const std::vector<ResultRow> rows = read_result_rows(file);
+std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes) {
+  const std::vector<ResultRow> rows = read_result_rows(file, sizes);
   std::vector<Box> boxes;
   boxes.reserve(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -131,7 +194,13 @@ std::vector<Box> read_boxes(const std::filesystem::path& file) {
 
 std::vector<Box> read_corner_boxes(const std::filesystem::path& file) {
   std::vector<Box> boxes = read_boxes(file);
-  for (Box& b : boxes) b = Box{b.x, b.y, b.w - b.x, b.h - b.y};
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    Box& b = boxes[i];
+    if (b.w < b.x || b.h < b.y)
+      throw base::InputError(file, static_cast<int>(i + 1),
+                             "corners x1 y1 x2 y2 with x2 below x1 or y2 below y1");
+    b = Box{b.x, b.y, b.w - b.x, b.h - b.y};
+  }
   return boxes;
 }
 

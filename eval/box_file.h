@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "tracker/box.h"
@@ -16,16 +17,29 @@ struct ResultRow {
   Box box;
 };
 
+// Whether a row's width and height may be negative: only LasHeR gives them a meaning (an absent
+// target in its ground truth; in results, a row its toolkit replaces by the one before).
+enum class Sizes { non_negative, any };
+
 // Rows of 4 numbers are x,y,w,h used as written; rows of 8 are polygon corners, reduced to the
-// rounded axis-aligned box the toolkits use. Numbers are separated by commas, spaces or tabs.
-// Blank lines are allowed only at the end of the file.
-std::vector<ResultRow> read_result_rows(const std::filesystem::path& file);
+// rounded axis-aligned box the toolkits use. Numbers are decimal, separated by commas, spaces or
+// tabs; NaN is a frame without a box, which the metrics score as a miss, as the toolkits do.
+// Hex, inf and numbers beyond a double's range are errors naming the line, as is a negative
+// size unless `sizes` allows it. A leading UTF-8 byte-order mark is skipped. Blank lines are
+// allowed only at the end of the file.
+std::vector<ResultRow> read_result_rows(const std::filesystem::path& file,
+                                        Sizes sizes = Sizes::non_negative);
 
 // A file of boxes only (a special code is an error naming the line).
-std::vector<Box> read_boxes(const std::filesystem::path& file);
+std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes = Sizes::non_negative);
 
-// Ground truth written as corners x1 y1 x2 y2 (GTOT): width = x2 - x1, height = y2 - y1.
+// Ground truth written as corners x1 y1 x2 y2 (GTOT): width = x2 - x1, height = y2 - y1; a
+// corner pair out of order is an error naming the line.
 std::vector<Box> read_corner_boxes(const std::filesystem::path& file);
+
+// A Windows editor's UTF-8 byte-order mark at the start of a text file is no part of its first
+// line.
+void drop_byte_order_mark(std::string& first_line);
 
 bool is_trajectory(const std::vector<ResultRow>& rows);
 

@@ -11,18 +11,55 @@ namespace rgbt::eval {
 namespace fs = std::filesystem;
 namespace {
 
-std::vector<std::string> read_names(const fs::path& file) {
+// One name a line, blanks dropped; with `lines`, the line each name was on.
+std::vector<std::string> read_names(const fs::path& file, std::vector<int>* lines = nullptr) {
   std::ifstream in(file);
   if (!in) throw base::InputError(file, 0, "cannot open sequence list");
   std::vector<std::string> names;
   std::string line;
+  int line_number = 0;
   while (std::getline(in, line)) {
+    if (++line_number == 1) drop_byte_order_mark(line);
     line.erase(std::remove_if(line.begin(), line.end(),
                               [](char c) { return std::isspace(static_cast<unsigned char>(c)); }),
                line.end());
-    if (!line.empty()) names.push_back(line);
+    if (line.empty()) continue;
+    names.push_back(line);
+    if (lines != nullptr) lines->push_back(line_number);
   }
   return names;
+}
+
+// A sequence listed twice would be scored twice and weigh double in every average.
+std::vector<std::string> read_sequence_list(const fs::path& file) {
+  std::vector<int> lines;
+  const std::vector<std::string> names = read_names(file, &lines);
+  std::map<std::string, int> first;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto [seen, fresh] = first.emplace(names[i], lines[i]);
+    if (!fresh)
+      throw base::InputError(file, lines[i],
+                             "sequence " + names[i] + " listed twice (first on line " +
+                                 std::to_string(seen->second) + ")");
+  }
+  return names;
+}
+
+// The toolkits score each frame on the boxes both modalities give it: a modality that is an empty
+// file or ends more than RGBT234's kite2 does (one row short) is a broken annotation, not a
+// sequence to drop or to score on one band.
+void check_truth(const SequenceTruth& truth, const fs::path& visible, const fs::path& infrared) {
+  if (truth.visible.empty()) throw base::InputError(visible, 0, "no boxes: an empty ground truth");
+  if (infrared.empty()) return;
+  if (truth.infrared.empty())
+    throw base::InputError(infrared, 0, "no boxes: an empty ground truth");
+  const std::size_t v = truth.visible.size();
+  const std::size_t i = truth.infrared.size();
+  if (std::max(v, i) - std::min(v, i) > 1)
+    throw base::InputError(infrared, 0,
+                           "has " + std::to_string(i) + " rows but " + visible.string() + " has " +
+                               std::to_string(v) +
+                               ": the two annotations differ by more than a row");
 }
 
 fs::path annotations_root(const fs::path& directory) {
@@ -34,10 +71,10 @@ fs::path annotations_root(const fs::path& directory) {
 // The order the dataset's authors list, else the folder's entries sorted by name.
 std::vector<std::string> sequence_names(const fs::path& root, const fs::path& annotations,
                                         Protocol protocol, const DatasetOptions& options) {
-  if (options.sequences) return read_names(*options.sequences);
+  if (options.sequences) return read_sequence_list(*options.sequences);
   for (const char* list : {"SequencesName.txt", "test_sequences.txt", "list.txt"}) {
     for (const fs::path& where : {root, annotations}) {
-      if (fs::is_regular_file(where / list)) return read_names(where / list);
+      if (fs::is_regular_file(where / list)) return read_sequence_list(where / list);
     }
   }
   std::vector<std::string> names;
@@ -55,6 +92,7 @@ SequenceTruth load_gtot_sequence(const fs::path& directory) {
   truth.directory = directory;
   truth.visible = read_corner_boxes(directory / "groundTruth_v.txt");
   truth.infrared = read_corner_boxes(directory / "groundTruth_i.txt");
+  check_truth(truth, directory / "groundTruth_v.txt", directory / "groundTruth_i.txt");
   return truth;
 }
 
@@ -64,7 +102,9 @@ SequenceTruth load_lasher_sequence(const fs::path& annotations, const std::strin
   truth.name = name;
   const fs::path flat = annotations / (name + ".txt");
   truth.directory = fs::is_regular_file(flat) ? annotations : annotations / name;
-  truth.visible = read_boxes(fs::is_regular_file(flat) ? flat : annotations / name / "init.txt");
+  const fs::path file = fs::is_regular_file(flat) ? flat : annotations / name / "init.txt";
+  truth.visible = read_boxes(file, Sizes::any);
+  check_truth(truth, file, {});
   // LasHeR marks an absent target with any value <= 0, a corner at 0 included.
   for (Box& b : truth.visible) {
     if (b.x <= 0.0 || b.y <= 0.0 || b.w <= 0.0 || b.h <= 0.0) b = absent_target();
@@ -127,9 +167,9 @@ SequenceTruth load_rgbt234_sequence(const fs::path& directory) {
   truth.name = directory.filename().string();
   truth.directory = directory;
   truth.visible = read_boxes(directory / "visible.txt");
-  if (fs::is_regular_file(directory / "infrared.txt")) {
-    truth.infrared = read_boxes(directory / "infrared.txt");
-  }
+  const bool infrared = fs::is_regular_file(directory / "infrared.txt");
+  if (infrared) truth.infrared = read_boxes(directory / "infrared.txt");
+  check_truth(truth, directory / "visible.txt", infrared ? directory / "infrared.txt" : fs::path());
   return truth;
 }
 

@@ -23,18 +23,31 @@ void check_length(const fs::path& file, std::size_t rows, std::size_t frames) {
 
 fs::path find_result_file(const fs::path& directory, const std::string& sequence) {
   const fs::path exact = directory / (sequence + ".txt");
-  if (fs::is_regular_file(exact)) return exact;
   const std::string suffix = "_" + sequence + ".txt";
   fs::path best;
+  fs::path tied;  // another match as short as the best
   for (const fs::directory_entry& entry : fs::directory_iterator(directory)) {
     const std::string file = entry.path().filename().string();
     const bool matches = file.size() > suffix.size() &&
                          file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0;
-    if (matches && (best.empty() || file.size() < best.filename().string().size())) {
+    if (!matches) continue;
+    const std::size_t best_size = best.filename().string().size();
+    if (best.empty() || file.size() < best_size) {
       best = entry.path();
+      tied.clear();
+    } else if (file.size() == best_size) {
+      tied = entry.path();
     }
   }
-  return best;
+  // Two files that could each be the sequence's result: scoring either would be a guess.
+  const bool has_exact = fs::is_regular_file(exact);
+  const fs::path& other = has_exact ? best : tied;
+  if (!other.empty())
+    throw base::InputError(directory, 0,
+                           "both " + (has_exact ? exact : best).filename().string() + " and " +
+                               other.filename().string() + " could be the result for " + sequence +
+                               ": keep one");
+  return has_exact ? exact : best;
 }
 
 std::pair<std::string, fs::path> parse_results_argument(const std::string& argument) {
@@ -64,7 +77,8 @@ TrackerResults load_tracker_results(const std::string& name, const fs::path& dir
       }
       for (const fs::path& path : {file, reset_file}) {
         if (path.empty()) continue;
-        std::vector<ResultRow> rows = read_result_rows(path);
+        std::vector<ResultRow> rows = read_result_rows(
+            path, dataset.protocol == Protocol::lasher ? Sizes::any : Sizes::non_negative);
         check_length(path, rows.size(), truth.frames());
         if (is_trajectory(rows) || path == reset_file) {
           results.trajectories[truth.name] = std::move(rows);

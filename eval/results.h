@@ -12,7 +12,8 @@
 namespace rgbt::eval {
 
 // `<seq>.txt`, else `<anything>_<seq>.txt` (the shortest such name, so that "car" does not take
-// "T_red_car.txt"); empty when there is none.
+// "T_red_car.txt"); empty when there is none. Throws base::InputError naming both files when two
+// could be the result: `<seq>.txt` beside a `<anything>_<seq>.txt`, or two shortest names.
 std::filesystem::path find_result_file(const std::filesystem::path& directory,
                                        const std::string& sequence);
 

@@ -43,6 +43,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main rgbt_app
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp
   unit/gpio_test.cpp
+  unit/input_validation_test.cpp
   unit/file_camera_test.cpp
   unit/raw_container_test.cpp
   unit/metrics_test.cpp
@@ -74,7 +75,8 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume
                  track-reset-protocol cameras-none camera-test-fake convert-round-trip
                  convert-bad-input camera-test-recording run-sim-virtual run-sim-occlusion capture-session
-                 capture-killed capture-disk-full replay-deterministic config-check
+                 capture-killed capture-disk-full replay-deterministic config-check config-check-ranges
+                 run-number-ranges eval-ambiguous-input
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
                  calibrate-sim calibrate-offline align-pair)
   add_test(NAME cli.${cli_case}

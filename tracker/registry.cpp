@@ -1,6 +1,9 @@
 // Maps tracker names to their constructors.
 #include "tracker/registry.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt {
@@ -45,8 +48,17 @@ const std::vector<std::string>& tracker_names() {
   return names;
 }
 
+void check_tracker_name(const std::string& name) {
+  const std::vector<std::string>& names = tracker_names();
+  if (std::find(names.begin(), names.end(), name) != names.end()) return;
+  std::string known;
+  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown tracker \"" + name + "\" (known: " + known + ")");
+}
+
 std::unique_ptr<Tracker> make_tracker(const std::string& name,
                                       const baselines::BaselineOptions& options) {
+  check_tracker_name(name);
   for (const SgtVariant& v : sgt_variants) {
     if (name != v.name) continue;
     sgt::SgtParams params;

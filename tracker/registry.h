@@ -14,7 +14,11 @@ namespace rgbt {
 // solves ("sgt-whole-solves") and its scale filter ("sgt-scale-filter"), then the baselines'.
 const std::vector<std::string>& tracker_names();
 
-// Throws std::invalid_argument naming the known trackers for an unknown name.
+// Throws std::invalid_argument "unknown tracker "NAME" (known: …)", every name of tracker_names()
+// listed, unless `name` is one of them.
+void check_tracker_name(const std::string& name);
+
+// Throws as check_tracker_name does for an unknown name.
 std::unique_ptr<Tracker> make_tracker(const std::string& name,
                                       const baselines::BaselineOptions& options = {});
 

@@ -33,6 +33,9 @@ void TurntableMechanics::validate() const {
   require(homing_rate_deg_s > 0 && homing_rate_deg_s <= max_rate_deg_s, "homing_rate_deg_s",
           "must be positive and within max_rate_deg_s");
   require(homing_direction == 1 || homing_direction == -1, "homing_direction", "must be 1 or -1");
+  // Homing ends at the home angle; outside the soft limits no move could leave it.
+  require(home_angle_deg >= soft_min_deg && home_angle_deg <= soft_max_deg, "home_angle_deg",
+          "must lie within soft_min_deg and soft_max_deg");
   const double fastest_steps = max_rate_deg_s * steps_per_degree();
   require(fastest_steps * 2.0 * static_cast<double>(step_pulse_ns) < 1e9, "max_rate_deg_s",
           "asks for steps shorter than two pulse widths");

@@ -319,6 +319,75 @@ PY
       >"$work/out.txt" 2>/dev/null || fail "run --config sim.yaml exited $?"
     expect_in "cycles 60 in 2.0 s" "$work/out.txt"
     ;;
+  config-check-ranges)
+    # What `run` refuses, `config --check` refuses with the same words, and it reads the files
+    # the configuration names.
+    printf 'servo: {kp: -5}\n' >"$work/kp.yaml"
+    "$rig" config --check "$work/kp.yaml" 2>"$work/err.txt" && fail "took kp -5"
+    expect_in 'kp.yaml:1: servo.kp: -5 is outside (0, 100]' "$work/err.txt"
+    printf 'sim: {width: 0}\n' >"$work/w.yaml"
+    "$rig" config --check "$work/w.yaml" 2>"$work/err.txt" && fail "took sim.width 0"
+    expect_in 'w.yaml:1: sim.width: 0 is outside [32, 4096]' "$work/err.txt"
+    printf 'tracker: nosuch\n' >"$work/t.yaml"
+    "$rig" config --check "$work/t.yaml" 2>"$work/check.txt" && fail "config --check took tracker nosuch"
+    "$rig" run --config "$work/t.yaml" --virtual-clock --cycles 5 2>"$work/run.txt" &&
+      fail "run took tracker nosuch"
+    expect_in 't.yaml:1: tracker: unknown tracker "nosuch" (known: sgt, ' "$work/check.txt"
+    cmp -s "$work/check.txt" "$work/run.txt" || fail "config --check and run differ: $(cat "$work/check.txt" "$work/run.txt")"
+    "$rig" run --virtual-clock --cycles 5 --tracker nosuch 2>"$work/err.txt" && fail "run took --tracker nosuch"
+    expect_in 'unknown tracker "nosuch" (known: sgt, ' "$work/err.txt"
+    printf 'model: translation\nmatrix: [[1, 0, .nan], [0, 1, 0]]\ndx: 0\ndy: 0\nsize: [640, 480]\ncreated: 2026-12-01T00:00:00Z\nvisible_camera: a\ninfrared_camera: b\n' >"$work/calib.yaml"
+    printf 'calibration: {file: %s}\n' "$work/calib.yaml" >"$work/c.yaml"
+    "$rig" config --check "$work/c.yaml" 2>"$work/err.txt" && fail "config --check took a NaN calibration"
+    expect_in 'calib.yaml:2: matrix: ".nan" is not a finite number' "$work/err.txt"
+    "$rig" run --config "$work/c.yaml" --virtual-clock --cycles 5 2>"$work/err.txt" &&
+      fail "run took a NaN calibration"
+    expect_in 'calib.yaml:2: matrix: ".nan" is not a finite number' "$work/err.txt"
+    timeout 10 "$rig" config --check /dev/zero 2>"$work/err.txt"
+    [ $? -eq 1 ] || fail "config --check /dev/zero did not stop with an error"
+    expect_in '/dev/zero: cannot read the configuration: not a regular file' "$work/err.txt"
+    printf 'loop:\n  period_ms: 33\n  period_ms: 50\n' >"$work/dup.yaml"
+    "$rig" config --check "$work/dup.yaml" 2>"$work/err.txt" && fail "took a repeated key"
+    expect_in 'dup.yaml:3: key "loop.period_ms" given twice (first on line 2)' "$work/err.txt"
+    printf 'tracker: sgt\n---\ntracker: kcf\n' >"$work/two.yaml"
+    "$rig" config --check "$work/two.yaml" 2>"$work/err.txt" && fail "took a second document"
+    expect_in 'two.yaml:3: a second YAML document' "$work/err.txt"
+    ;;
+  run-number-ranges)
+    # Each refused before anything runs, with the option, the range and why.
+    check_refused() {
+      local expected=$1; shift
+      timeout 20 "$rig" run --virtual-clock "$@" >"$work/out.txt" 2>"$work/err.txt"
+      [ $? -eq 1 ] || fail "run $* was not refused ($(cat "$work/out.txt" "$work/err.txt"))"
+      expect_in "$expected" "$work/err.txt"
+    }
+    check_refused '--seconds: -1 is outside [0, 2678400]' --seconds -1
+    check_refused '--cycles: 0 is outside [1, 1e+12] (at least one cycle)' --cycles 0
+    check_refused '--width: 0 is outside [32, 4096]' --width 0 --cycles 5
+    check_refused '--width: -640 is outside [32, 4096]' --width -640 --cycles 5
+    check_refused '--width: 100000 is outside [32, 4096] (32: the tracker' --width 100000 --height 100000 --cycles 5
+    check_refused '--height: 100000 is outside [32, 4096]' --height 100000 --cycles 5
+    check_refused '--seconds: nan is outside' --seconds nan
+    check_refused "--stats: the folder $work/nowhere does not exist" --cycles 3 --stats "$work/nowhere/st.json"
+    [ -e "$work/nowhere" ] && fail "--stats created its folder"
+    "$rig" run --virtual-clock --cycles 3 --width 32 --height 32 >"$work/out.txt" 2>&1 ||
+      fail "the smallest frame was refused: $(cat "$work/out.txt")"
+    ;;
+  eval-ambiguous-input)
+    need_data gtot
+    cp -r "$data/gtot/results/CAT" "$work/CAT" && chmod -R u+w "$work/CAT"
+    cp "$work/CAT/CAT_BlackCar.txt" "$work/CAT/BlackCar.txt"
+    "$rig" eval --dataset "$data/gtot" --results "$work/CAT" 2>"$work/err.txt" && fail "picked one of two results"
+    expect_in "both BlackCar.txt and CAT_BlackCar.txt could be the result for BlackCar" "$work/err.txt"
+    rm "$work/CAT/BlackCar.txt"
+    printf 'BlackCar\nBlackSwan1\nBlackCar\n' >"$work/list.txt"
+    "$rig" eval --dataset "$data/gtot" --sequences "$work/list.txt" --results "$work/CAT" \
+      2>"$work/err.txt" && fail "scored a sequence twice"
+    expect_in "list.txt:3: sequence BlackCar listed twice (first on line 1)" "$work/err.txt"
+    sed -i '7s/.*/1e309 155.0 100 63/' "$work/CAT/CAT_BlackCar.txt"
+    "$rig" eval --dataset "$data/gtot" --results "$work/CAT" 2>"$work/err.txt" && fail "took 1e309"
+    expect_in "CAT_BlackCar.txt:7: row \"1e309 155.0 100 63\": 1e309 is not a finite number" "$work/err.txt"
+    ;;
   run-hardware-absent)
     ls /dev/gpiochip* >/dev/null 2>&1 && { echo "SKIPPED: this machine has GPIO chips"; exit 77; }
     "$rig" run --config "$checkout/config/rig.yaml" --seconds 1 2>"$work/err.txt" &&

@@ -53,6 +53,48 @@ TEST(BoxFile, NaNRowsAreKeptForTheMetricsToCountAsMisses) {
   EXPECT_FALSE(is_finite(boxes[0]));
 }
 
+TEST(BoxFile, RefusesWhatNoToolkitReadsAsADecimalNumberNamingFileAndLine) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"1,2,3,4\ninf,1,2,3\n", "x.txt:2: unparseable row \"inf,1,2,3\": expected decimal numbers"},
+      {"1e309,1,2,3\n", "x.txt:1: row \"1e309,1,2,3\": 1e309 is not a finite number"},
+      {"1,2,3,-1e309\n", "x.txt:1: row \"1,2,3,-1e309\": -1e309 is not a finite number"},
+      {"0x10,1,2,3\n", "x.txt:1: unparseable row \"0x10,1,2,3\": expected decimal numbers"},
+      {"1,2,3,4x\n", "x.txt:1: unparseable row"},
+      {"1,2,-3,4\n", "x.txt:1: a negative width or height: -3 x 4"},
+      {"1,2,3,4\n1 2\x01 3 4\n", "x.txt:2: unparseable row \"1 2\\x01 3 4\""},
+  };
+  for (const auto& [text, error] : cases) {
+    SCOPED_TRACE(text);
+    EXPECT_NE(error_of(write_text("x.txt", text)).find(error), std::string::npos)
+        << error_of(write_text("x.txt", text));
+  }
+}
+
+TEST(BoxFile, NegativeSizesAreReadWhereTheProtocolGivesThemAMeaning) {
+  const auto file = write_text("lasher.txt", "-1,-1,-1,-1\n");
+  EXPECT_EQ(read_boxes(file, Sizes::any).front(), (Box{-1, -1, -1, -1}));
+  EXPECT_THROW(read_boxes(file), base::InputError);
+}
+
+TEST(BoxFile, ALeadingByteOrderMarkIsSkipped) {
+  const auto file = write_text("bom.txt",
+                               "\xEF\xBB\xBF"
+                               "1,2,3,4\n");
+  EXPECT_EQ(read_boxes(file).front(), (Box{1, 2, 3, 4}));
+}
+
+TEST(BoxFile, CornersOutOfOrderAreNamedWithTheLine) {
+  const auto file = write_text("c.txt", "1 1 10 10\n20 20 10 30\n");
+  try {
+    read_corner_boxes(file);
+    FAIL() << "took x2 below x1";
+  } catch (const base::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("c.txt:2: corners x1 y1 x2 y2 with x2 below x1"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(BoxFile, CornerGroundTruthBecomesWidthAndHeight) {
   const auto file = write_text("g.txt", "209 155 309 218\n");
   EXPECT_EQ(read_corner_boxes(file).front(), (Box{209, 155, 100, 63}));

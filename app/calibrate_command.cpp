@@ -195,7 +195,8 @@ void add_calibration_commands(CLI::App& app) {
   c->add_option("--infrared-camera", o->infrared_camera, "Offline: the thermal camera's identity");
   c->add_option("--sweep", o->sweep_deg, "Turntable angles to measure at (degrees)")
       ->delimiter(',');
-  c->add_option("--frames", o->frames, "Frames averaged per target position");
+  c->add_option("--frames", o->frames, "Frames averaged per target position")
+      ->check(within(averaged_frames));
   c->add_option("--model", o->model, "translation, similarity, affine or auto");
   c->add_option("--group-px", o->group_px,
                 "Offline: consecutive targets this close are one position")
@@ -210,10 +211,12 @@ void add_calibration_commands(CLI::App& app) {
   al->add_option("--infrared", a->infrared, "The thermal image")->required();
   al->add_option("--json", a->json, "Write {\"dx\",\"dy\",\"confidence\"} to this file");
   al->add_option("--search", a->search_px, "Largest shift looked for, in pixels")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(within(drift_search_px));
   al->add_option("--decimation", a->decimation,
                  "Estimate at 1/N of the size, as the rig loop does (calibration.drift_decimation)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(within(drift_decimation));
   al->callback([a] { align(*a); });
 }
 

@@ -155,9 +155,15 @@ void add_camera_commands(CLI::App& app) {
                    "folder or raw container) served by a file-backed camera")
       ->required();
   test->add_option("--seconds", options->seconds, "How long to stream")->capture_default_str();
-  test->add_option("--width", options->config.width, "Width asked for")->capture_default_str();
-  test->add_option("--height", options->config.height, "Height asked for")->capture_default_str();
-  test->add_option("--fps", options->config.fps, "Frame rate asked for")->capture_default_str();
+  test->add_option("--width", options->config.width, "Width asked for")
+      ->capture_default_str()
+      ->check(within(frame_side_px));
+  test->add_option("--height", options->config.height, "Height asked for")
+      ->capture_default_str()
+      ->check(within(frame_side_px));
+  test->add_option("--fps", options->config.fps, "Frame rate asked for")
+      ->capture_default_str()
+      ->check(within(camera_fps));
   test->add_option("--format", options->format, "YUYV, UYVY, MJPG, GREY, Y16, RGB3 or BGR3")
       ->capture_default_str();
   test->add_option("--faults", options->faults,

@@ -47,6 +47,14 @@ inline const Range field_of_view_deg{0, 180, "a pinhole lens", true, true};
 inline const Range probability{0, 1, "a probability"};
 inline const Range fraction{0, 1, "a fraction"};
 // A whole number of seconds up to 31 days; longer runs are `--seconds 0`, until stopped.
+// Frames averaged per calibration target position (`calibrate --frames`, `calibration.frames`).
+inline const Range averaged_frames{1, 1000, "frames averaged per position"};
+// The drift estimator's search and decimation (`align`, `calibration.drift_*`).
+inline const Range drift_search_px{1, 64, "pixels"};
+inline const Range drift_decimation{1, 8, "1: full size"};
+// A generated or tracked sequence's length: the longest benchmark sequence has under 10,000.
+inline const Range sequence_frames{1, 100'000, "at least one frame"};
+inline const Range parallel_jobs{1, 256, "threads"};
 inline const Range fifo_priority{0, 99, "0: none; SCHED_FIFO's priorities are 1-99"};
 inline const Range cpu_number{-1, 1023, "-1: any; a CPU set holds 1024"};
 inline const Range run_seconds{0, 31 * 24 * 3600.0, "0: until stopped; at most 31 days"};

@@ -21,9 +21,15 @@ void add_make_sequence_command(CLI::App& app) {
   CLI::App* make = app.add_subcommand(
       "make-sequence", "Write a generated RGB-T sequence with known boxes in the RGBT234 layout");
   make->add_option("--out", options->out, "Sequence folder to write")->required();
-  make->add_option("--frames", options->spec.frames, "Frames")->capture_default_str();
-  make->add_option("--width", options->spec.width, "Image width")->capture_default_str();
-  make->add_option("--height", options->spec.height, "Image height")->capture_default_str();
+  make->add_option("--frames", options->spec.frames, "Frames")
+      ->capture_default_str()
+      ->check(within(sequence_frames));
+  make->add_option("--width", options->spec.width, "Image width")
+      ->capture_default_str()
+      ->check(within(frame_side_px));
+  make->add_option("--height", options->spec.height, "Image height")
+      ->capture_default_str()
+      ->check(within(frame_side_px));
   make->add_option("--seed", options->spec.seed, "Varies the scene and the noise")
       ->capture_default_str();
   make->add_option("--infrared-dx", options->spec.infrared_dx, "Thermal offset, pixels right")

@@ -14,7 +14,8 @@ namespace {
 // The bounds of the settings that only the configuration holds; those the command line shares
 // are in app/input_limits.h.
 const Range line_offset{0, 65535, "a line's offset on its chip"};
-const Range cycle_ms{0, 1000, "a cycle per second at the slowest", true};
+const Range cycle_ms{0.1, 1000,
+                     "0.1: the fewest a cycle's fixed work needs; 1000: a cycle a second"};
 const Range delay_ms{0, 1000, "from none to a second"};
 const Range stall_window_ms{0, 60'000, "up to a minute without frames", true};
 const Range miss_count{1, 1'000'000, "at least one missed deadline"};
@@ -96,7 +97,7 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
                   r.fail(m, "calibration.model: " + std::string(e.what()) + " (or auto)");
                 }
               }},
-             {"frames", r.value(c.frames, {1, 1000, "frames averaged per position"})},
+             {"frames", r.value(c.frames, averaged_frames)},
              {"sweep_deg", r.value(c.sweep_deg)},
              {"settle_s", r.value(c.settle_s, seconds)},
              {"target",
@@ -118,8 +119,8 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
               }},
              {"drift_every", r.value(c.drift_every, {0, 1'000'000, "cycles; 0: never"})},
              {"drift_smoothing", r.value(c.drift_smoothing, smoothing)},
-             {"drift_search_px", r.value(c.drift_search_px, {1, 64, "pixels"})},
-             {"drift_decimation", r.value(c.drift_decimation, {1, 8, "1: full size"})},
+             {"drift_search_px", r.value(c.drift_search_px, drift_search_px)},
+             {"drift_decimation", r.value(c.drift_decimation, drift_decimation)},
              {"drift_max_motion_px", r.value(c.drift_max_motion_px, {0, 100, "pixels"})}});
 }
 

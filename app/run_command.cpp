@@ -149,7 +149,15 @@ void check_config(const std::string& file) {
   RunOptions options;
   options.config_file = file;
   const RigConfig config = configuration(options);
-  if (!config.calibration.file.empty()) load_calibration(config.calibration.file);
+  const std::string& calibration = config.calibration.file;
+  // Before the first `calibrate` the file is not there yet: `run` would refuse, but the
+  // configuration itself is sound.
+  if (!calibration.empty() && !std::filesystem::exists(calibration))
+    std::cerr << "rgbt-rig: warning: calibration.file " << calibration
+              << " does not exist yet: rgbt-rig calibrate --config " << file << " --out "
+              << calibration << " writes it\n";
+  else if (!calibration.empty())
+    load_calibration(calibration);
   if (!config.sim.pairs_folder.empty() && !std::filesystem::is_directory(config.sim.pairs_folder))
     throw std::runtime_error(file + ": sim.pairs_folder: " + config.sim.pairs_folder +
                              " is not a folder");

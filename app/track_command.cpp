@@ -182,7 +182,8 @@ void add_track_command(CLI::App& app) {
   auto* sequence = track->add_option("--sequence", options->sequence, "One sequence folder");
   auto* dataset = track->add_option("--dataset", options->dataset, "A dataset folder of sequences");
   sequence->excludes(dataset);
-  track->add_option("--frames", options->frames, "Track only the first N frames");
+  track->add_option("--frames", options->frames, "Track only the first N frames")
+      ->check(within(sequence_frames));
   track->add_option("--out", options->out, "With --sequence: write one x,y,w,h line per frame");
   track->add_option("--json", options->json,
                     "With --sequence: write the timing, the scores and, for sgt, each frame's "
@@ -192,7 +193,8 @@ void add_track_command(CLI::App& app) {
                     "DIR/00001w.png…");
   track->add_option("--results", options->results, "With --dataset: folder for <seq>.txt files");
   track->add_option("--jobs", options->jobs, "Sequences tracked in parallel")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(within(parallel_jobs));
   track->add_option("--shard", options->shard, "K/N: take every N-th sequence from the K-th");
   track->add_flag("--resume", options->resume, "Skip sequences whose result file exists");
   track->add_option("--protocol", options->protocol, "no-reset, or reset (VOT's supervised runs)")

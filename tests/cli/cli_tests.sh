@@ -301,8 +301,10 @@ PY
     config="$checkout/config"
     "$rig" config --check "$config/sim.yaml" >"$work/out.txt" || fail "sim.yaml refused"
     expect_in "sim.yaml: valid (rig: sim" "$work/out.txt"
-    "$rig" config --check "$config/rig.yaml" >"$work/out.txt" || fail "rig.yaml refused"
+    "$rig" config --check "$config/rig.yaml" >"$work/out.txt" 2>"$work/err.txt" || fail "rig.yaml refused"
     expect_in "rig.yaml: valid (rig: hardware" "$work/out.txt"
+    [ -e /etc/rgbt-rig/calibration.yaml ] ||
+      expect_in "warning: calibration.file /etc/rgbt-rig/calibration.yaml does not exist yet" "$work/err.txt"
     printf 'loop:\n  period_ms: 33\n  perod: 3\n' >"$work/a.yaml"
     "$rig" config --check "$work/a.yaml" 2>"$work/err.txt" && fail "took an unknown key"
     expect_in 'a.yaml:3: unknown key "loop.perod" (known: period_ms' "$work/err.txt"
@@ -358,7 +360,8 @@ PY
     check_refused() {
       local expected=$1; shift
       timeout 20 "$rig" run --virtual-clock "$@" >"$work/out.txt" 2>"$work/err.txt"
-      [ $? -eq 1 ] || fail "run $* was not refused ($(cat "$work/out.txt" "$work/err.txt"))"
+      local status=$?
+      [ $status -ne 0 ] && [ $status -ne 124 ] || fail "run $* was not refused ($(cat "$work/out.txt" "$work/err.txt"))"
       expect_in "$expected" "$work/err.txt"
     }
     check_refused '--seconds: -1 is outside [0, 2678400]' --seconds -1
@@ -368,6 +371,17 @@ PY
     check_refused '--width: 100000 is outside [32, 4096] (32: the tracker' --width 100000 --height 100000 --cycles 5
     check_refused '--height: 100000 is outside [32, 4096]' --height 100000 --cycles 5
     check_refused '--seconds: nan is outside' --seconds nan
+    for args in "make-sequence --out $work/s --frames 0|--frames: 0 is outside [1, 100000]" \
+                "camera-test --device fake --width 0|--width: 0 is outside [32, 4096]" \
+                "camera-test --device fake --fps -5|--fps: -5 is outside [1, 1000]" \
+                "track --sequence $work --jobs 0|--jobs: 0 is outside [1, 256]" \
+                "align --visible a.png --infrared b.png --search 0|--search: 0 is outside [1, 64]"; do
+      # shellcheck disable=SC2086
+      timeout 20 "$rig" ${args%%|*} >"$work/out.txt" 2>"$work/err.txt"
+      [ $? -ne 0 ] || fail "${args%%|*} was not refused"
+      expect_in "${args#*|}" "$work/err.txt"
+    done
+    [ -e "$work/s" ] && fail "make-sequence --frames 0 wrote a sequence"
     check_refused "--stats: the folder $work/nowhere does not exist" --cycles 3 --stats "$work/nowhere/st.json"
     [ -e "$work/nowhere" ] && fail "--stats created its folder"
     "$rig" run --virtual-clock --cycles 3 --width 32 --height 32 >"$work/out.txt" 2>&1 ||

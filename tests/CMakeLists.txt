@@ -9,7 +9,8 @@ function(rgbt_test_program name main_library libraries)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${libraries} ${main_library})
-  target_compile_definitions(${name} PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}")
+  target_compile_definitions(${name} PRIVATE RGBT_SHARED_DATA="${RGBT_SHARED_DATA}"
+                                             RGBT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rgbt_target_defaults(${name})
 endfunction()
 

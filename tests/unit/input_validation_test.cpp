@@ -133,7 +133,7 @@ TEST(RigConfigValidation, BoundsTheFileAndItsLists) {
 }
 
 TEST(RigConfigValidation, TheShippedConfigurationsStayValid) {
-  const fs::path config = fs::path(__FILE__).parent_path().parent_path().parent_path() / "config";
+  const fs::path config = fs::path(RGBT_SOURCE_DIR) / "config";
   EXPECT_NO_THROW(app::load_rig_config(config / "sim.yaml"));
   EXPECT_NO_THROW(app::load_rig_config(config / "rig.yaml"));
 }

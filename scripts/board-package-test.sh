@@ -13,13 +13,10 @@ case "$arch" in
 esac
 source scripts/packages.sh
 mapfile -t missing < <(missing_packages qemu-user-static)
-if [ ${#missing[@]} -gt 0 ] && ! install_packages "${missing[@]}"; then
-  echo "SKIPPED: board-package-test: qemu-user-static could not be installed"
-  exit 77
-fi
+[ ${#missing[@]} -eq 0 ] || install_or_skip "board-package-test $arch" "${missing[@]}"
 status=0
 scripts/package.sh "$arch" || status=$?
-[ "$status" -ne 77 ] || exit 77
+[ "$status" -ne 77 ] || skip_archive_unreachable "board-package-test $arch"
 [ "$status" -eq 0 ]
 
 build=${RGBT_PACKAGE_BUILD:-build/package-$arch}

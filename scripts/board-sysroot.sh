@@ -33,10 +33,9 @@ apt=(-o "Dir::State::status=$state/status" -o "Dir::State::Lists=$state/lists"
      -o "Dir::Cache=$state" -o Dir::Cache::archives=archives
      -o "APT::Architecture=$arch" -o "APT::Architectures=$arch"
      -o APT::Sandbox::User=root -o Debug::NoLocking=1)
-if ! apt-get "${apt[@]}" update -qq --error-on=any >/dev/null; then
-  echo "SKIPPED: board-sysroot: Debian's archive could not be reached"
-  exit 77
-fi
+source scripts/packages.sh
+apt-get "${apt[@]}" update -qq --error-on=any >/dev/null ||
+  skip_archive_unreachable "board-sysroot $arch"
 # The closure as apt resolves it for an empty system, from lines like
 # "Inst libc6 (2.36-9+deb12u10 Debian:12.10/stable [arm64]) []"; each entry: NAME VERSION ARCH.
 mapfile -t closure < <(apt-get "${apt[@]}" install -s -qq --no-install-recommends \

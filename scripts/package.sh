@@ -5,7 +5,7 @@
 # missing) in build/package-ARCH, and the package is the board's: its Architecture, and Depends
 # from the sysroot's libraries.
 # Usage: scripts/package.sh [arm64|armhf] [extra cmake arguments]
-#        (exit 77: a board's sysroot could not be made, as Debian's archive was unreachable)
+#        (exit 77: a board's compiler or sysroot could not be had: Debian's archive unreachable)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -18,7 +18,7 @@ if [ -n "$board" ]; then
   shift
   source scripts/packages.sh
   mapfile -t missing < <(missing_packages "g++-$triplet")
-  [ ${#missing[@]} -eq 0 ] || install_packages "${missing[@]}"
+  [ ${#missing[@]} -eq 0 ] || install_or_skip "package $board" "${missing[@]}"
   scripts/board-sysroot.sh "$board"
   build=${RGBT_PACKAGE_BUILD:-build/package-$board}
   set -- -DCMAKE_TOOLCHAIN_FILE="toolchains/$triplet.cmake" \

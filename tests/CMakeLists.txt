@@ -87,6 +87,19 @@ add_test(NAME cli.package-deb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh package-deb
                  $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
 set_tests_properties(cli.package-deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
+# The shipped unit's sandbox, rated by systemd-analyze (3.0 at most, each exposure explained),
+# and CI's rule that a board step skips only when Debian's archive was unreachable.
+add_test(NAME service.sandbox
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/service_sandbox_test.sh
+                 ${PROJECT_SOURCE_DIR}/config/rgbt-rig.service $<TARGET_FILE:rgbt-rig>)
+set_tests_properties(service.sandbox PROPERTIES SKIP_RETURN_CODE 77)
+# The unit started by a systemd of its own (PID 1 of its namespaces, on an overlay of /): about
+# 15 s; root only.
+add_test(NAME service.sandbox-run
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/service-sandbox-run.sh $<TARGET_FILE:rgbt-rig>)
+set_tests_properties(service.sandbox-run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME ci.board-skips
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ci_step_test.sh ${PROJECT_SOURCE_DIR})
 # Boots Debian's kernel under qemu (TCG) with vivid and gpio-sim: about a minute, plus one fetch
 # and build of the kernel's packages into build/kernel-rig on the first run.
 add_test(NAME cli.run-kernel-devices

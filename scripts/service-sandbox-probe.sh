@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Run by scripts/service-sandbox-run.sh inside its systemd, after rgbt-rig.service is ready:
+# prints what the running service was given (one fact a line, read by the caller), stops it and
+# prints how it ended.
+set -uo pipefail
+sleep 3  # the loop past its RT set-up
+unit=rgbt-rig.service
+state() { systemctl show "$unit" -p "$1" --value; }
+echo "started: ActiveState=$(state ActiveState) SubState=$(state SubState)"
+pid=$(state MainPID)
+echo "user: $(ps -o user= -p "$pid") groups: $(id -nG "$(ps -o user= -p "$pid")")"
+grep -E '^(NoNewPrivs|Seccomp|CapEff|VmLck):' "/proc/$pid/status"
+for task in /proc/"$pid"/task/*; do
+  policy=$(chrt -p "${task##*/}")
+  [[ $policy != *SCHED_FIFO* ]] || echo "fifo: $(chrt -p "${task##*/}" | sed -n 's/.*priority: //p')"
+done
+# The service's own view of the file system, through its mount namespace.
+awk '$5 == "/" {print "root: " (($6 ~ /^ro/) ? "ro" : "rw")}' "/proc/$pid/mountinfo"
+[ -z "$(ls -A "/proc/$pid/root/home" 2>/dev/null)" ] && echo "home: empty"
+systemctl stop "$unit"
+echo "stopped: ActiveState=$(state ActiveState) Result=$(state Result)"
+[ ! -s /var/lib/rgbt-rig/stats.json ] || echo "stats: $(stat -c %U /var/lib/rgbt-rig/stats.json)"

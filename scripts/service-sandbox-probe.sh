@@ -14,8 +14,13 @@ for task in /proc/"$pid"/task/*; do
   policy=$(chrt -p "${task##*/}")
   [[ $policy != *SCHED_FIFO* ]] || echo "fifo: $(chrt -p "${task##*/}" | sed -n 's/.*priority: //p')"
 done
-# The service's own view of the file system, through its mount namespace.
-awk '$5 == "/" {print "root: " (($6 ~ /^ro/) ? "ro" : "rw")}' "/proc/$pid/mountinfo"
+# The service's own view of the file system, through its mount namespace. Its /etc is the caller's
+# copy, so a write that gets through lands there; root's, so only a read-only mount stops it.
+if nsenter -t "$pid" -m touch /etc/rgbt-rig/written 2>/dev/null; then
+  echo "etc: writable"
+else
+  echo "etc: read-only"
+fi
 [ -z "$(ls -A "/proc/$pid/root/home" 2>/dev/null)" ] && echo "home: empty"
 systemctl stop "$unit"
 echo "stopped: ActiveState=$(state ActiveState) Result=$(state Result)"

@@ -98,6 +98,12 @@ set_tests_properties(service.sandbox PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME service.sandbox-run
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/service-sandbox-run.sh $<TARGET_FILE:rgbt-rig>)
 set_tests_properties(service.sandbox-run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The same in Debian's kernel under qemu (scripts/kernel-rig.sh), on its vivid cameras and
+# gpio-sim chip, with the limits raised by that systemd: about 3 min under TCG.
+add_test(NAME service.sandbox-kernel-devices
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/kernel-rig.sh bash
+                 ${PROJECT_SOURCE_DIR}/scripts/service-sandbox-run.sh $<TARGET_FILE:rgbt-rig>)
+set_tests_properties(service.sandbox-kernel-devices PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME ci.board-skips
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ci_step_test.sh ${PROJECT_SOURCE_DIR})
 # Boots Debian's kernel under qemu (TCG) with vivid and gpio-sim: about a minute, plus one fetch

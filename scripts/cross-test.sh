@@ -2,7 +2,7 @@
 # Cross-builds the board core (rt, calibration and their tests; RGBT_BUILD_RIG=OFF) for a board
 # and runs the tests under qemu-user. Installs Debian's cross compiler, qemu-user-static and the
 # board's -dev packages through multiarch when missing.
-# Usage: scripts/cross-test.sh [aarch64|armhf]   (exit 77: the packages could not be installed)
+# Usage: scripts/cross-test.sh [aarch64|armhf]   (exit 77: Debian's archive unreachable)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 board=${1:-aarch64}
@@ -17,10 +17,8 @@ source scripts/packages.sh
 mapfile -t missing < <(missing_packages "${packages[@]}")
 if [ ${#missing[@]} -gt 0 ]; then
   echo "cross-test: installing ${missing[*]}" >&2
-  if ! { as_root dpkg --add-architecture "$arch" && install_packages "${missing[@]}"; }; then
-    echo "SKIPPED: cross-test: the $arch packages could not be installed (no Debian archive?)"
-    exit 77
-  fi
+  as_root dpkg --add-architecture "$arch"
+  install_or_skip "cross-test $board" "${missing[@]}"
 fi
 build=build/cross-$board
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRGBT_BUILD_RIG=OFF \

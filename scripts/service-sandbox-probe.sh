@@ -10,9 +10,8 @@ echo "started: ActiveState=$(state ActiveState) SubState=$(state SubState)"
 pid=$(state MainPID)
 echo "user: $(ps -o user= -p "$pid") groups: $(id -nG "$(ps -o user= -p "$pid")")"
 grep -E '^(NoNewPrivs|Seccomp|CapEff|VmLck):' "/proc/$pid/status"
-for task in /proc/"$pid"/task/*; do
-  policy=$(chrt -p "${task##*/}")
-  [[ $policy != *SCHED_FIFO* ]] || echo "fifo: $(chrt -p "${task##*/}" | sed -n 's/.*priority: //p')"
+for task in /proc/"$pid"/task/*; do  # chrt -p: the policy's line, then the priority's
+  chrt -p "${task##*/}" | sed -n '/SCHED_FIFO/{n;s/.*priority: /fifo: /p}'
 done
 # The service's own view of the file system, through its mount namespace. Its /etc is the caller's
 # copy, so a write that gets through lands there; root's, so only a read-only mount stops it.

@@ -9,6 +9,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RGBT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(RGBT_BUILD_TESTS "Build the unit tests and benchmarks" ON)
+# ON (scripts/fuzz.sh, with clang) links the fuzz targets with libFuzzer instead of a replay main.
+option(RGBT_FUZZ "Link tests/fuzz's targets with libFuzzer (clang)" OFF)
 option(RGBT_COUNT_ALLOCATIONS "Build the test that replaces the allocator to count allocations" ON)
 # OFF builds what has no device or application dependencies (rt, calibration, SGT) and their tests:
 # what CI cross-builds for the boards and runs under qemu-user.

@@ -3,6 +3,7 @@
 add_library(rgbt_base
   atomic_file.cpp
   image_folder.cpp
+  image_header.cpp
   json.cpp
 )
 target_include_directories(rgbt_base PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config ninja-build clang-format
+  clang libclang-rt-dev  # scripts/fuzz.sh: libFuzzer and the sanitizers
   libeigen3-dev libopencv-dev libopencv-contrib-dev
   libgpiod-dev linux-libc-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev

@@ -59,6 +59,8 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main rgbt_app
 )
 gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 
+add_subdirectory(fuzz)
+
 # Its own process: it replaces the global allocator to count every allocation. Sanitizers
 # bring allocators of their own, so the asan preset leaves it out (RGBT_COUNT_ALLOCATIONS=OFF).
 if(RGBT_COUNT_ALLOCATIONS)
@@ -73,7 +75,8 @@ rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main rgbt_app
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
                  track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume
                  track-reset-protocol cameras-none camera-test-fake convert-round-trip
-                 convert-bad-input camera-test-recording run-sim-virtual run-sim-occlusion capture-session
+                 convert-bad-input convert-overflowing-count convert-streams
+                 camera-test-recording run-sim-virtual run-sim-occlusion capture-session
                  capture-killed capture-disk-full replay-deterministic config-check
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
                  calibrate-sim calibrate-offline align-pair)

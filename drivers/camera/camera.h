@@ -10,6 +10,13 @@
 
 namespace rgbt::drivers {
 
+// The largest frame side the rig takes from a driver or a file, so a damaged header or a
+// misbehaving driver cannot ask for gigabytes.
+inline constexpr std::uint32_t max_frame_side = 16384;
+// Timestamps are CLOCK_MONOTONIC nanoseconds: a recorded one lies within 0 to 2^60 (36 years of
+// uptime), which keeps every span, lap and offset a replay computes from them inside 64 bits.
+inline constexpr std::int64_t max_timestamp_ns = std::int64_t{1} << 60;
+
 struct CameraConfig {
   std::string device;  // /dev/videoN, or a fake's source
   int width = 640;

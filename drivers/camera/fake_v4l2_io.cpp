@@ -194,10 +194,12 @@ int FakeV4l2Io::set_format(void* argument) {
   bytes_per_pixel_ = buffer_bytes_per_pixel(fourcc_);
   width_ = pix.width;
   height_ = pix.height;
-  bytes_per_line_ =
-      fourcc_ == V4L2_PIX_FMT_MJPEG
-          ? 0
-          : width_ * bytes_per_pixel_ + static_cast<std::uint32_t>(faults_.line_padding);
+  // A negative padding makes lines shorter than their pixels, as a buggy driver might; never
+  // below nothing.
+  const std::int64_t line = std::int64_t{width_} * bytes_per_pixel_ + faults_.line_padding;
+  bytes_per_line_ = fourcc_ == V4L2_PIX_FMT_MJPEG
+                        ? 0
+                        : static_cast<std::uint32_t>(std::max<std::int64_t>(0, line));
   image_size_ = fourcc_ == V4L2_PIX_FMT_MJPEG ? width_ * height_ * bytes_per_pixel_
                                               : bytes_per_line_ * height_;
   pix.bytesperline = bytes_per_line_;
@@ -212,7 +214,9 @@ int FakeV4l2Io::request_buffers(void* argument) {
   if (streaming_) return fail(EBUSY);
   request->count =
       std::min({request->count, faults_.max_buffers, static_cast<std::uint32_t>(queued_.size())});
-  buffers_.assign(request->count, std::vector<std::uint8_t>(image_size_));
+  // Freeing (a count of 0) allocates nothing, whatever size the format has.
+  buffers_.assign(request->count, {});
+  for (std::vector<std::uint8_t>& buffer : buffers_) buffer.assign(image_size_, 0);
   queue_size_ = 0;
   return 0;
 }

@@ -17,7 +17,7 @@ struct FakeV4l2Faults {
   bool paced = false;             // frames become ready at the negotiated rate, as a sensor's do
   int max_width = 1920;           // S_FMT clamps larger sizes…
   int width_multiple = 1;         // …and rounds width down to a multiple of this
-  int line_padding = 0;           // bytes the driver adds to every line
+  int line_padding = 0;           // bytes the driver adds to every line (< 0: lines too short)
   std::uint32_t max_buffers = 8;  // REQBUFS grants at most this many
   int short_frame_every = 0;      // bytesused a quarter of sizeimage
   int error_flag_every = 0;       // V4L2_BUF_FLAG_ERROR set

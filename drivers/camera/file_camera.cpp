@@ -67,7 +67,10 @@ FileCamera::FileCamera(FileCameraOptions options, rt::Clock& clock)
     : options_(options), clock_(clock) {}
 
 void FileCamera::configure(const CameraConfig& config) {
-  recording_ = open_recording(config.device);
+  std::unique_ptr<RecordedFrames> recording = open_recording(config.device);
+  // An empty container is well-formed, but a camera has nothing to serve or pace from it.
+  if (recording->frames() == 0) throw std::runtime_error(config.device + ": no frames to serve");
+  recording_ = std::move(recording);
   const RecordedFrames& r = *recording_;
   const FrameLayout& layout = r.layout();
   fps_ = options_.fps > 0 ? options_.fps : (r.nominal_fps() > 0 ? r.nominal_fps() : 30.0);
@@ -88,8 +91,7 @@ void FileCamera::configure(const CameraConfig& config) {
 }
 
 void FileCamera::start() {
-  if (!recording_ || recording_->frames() == 0)
-    throw std::runtime_error(granted_.device + ": no frames to serve");
+  if (!recording_) throw std::runtime_error("start() before configure()");
   streaming_ = true;
   sequence_ = 0;
   start_ns_ = clock_.now_ns();
@@ -98,13 +100,25 @@ void FileCamera::start() {
   planned_ = {};
 }
 
-// When frame `sequence` was exposed, from the start of the stream.
-std::int64_t FileCamera::offset_ns(std::uint64_t sequence) const {
-  if (!by_timestamps_) return static_cast<std::int64_t>(static_cast<double>(sequence) * 1e9 / fps_);
+// When frame `sequence` was exposed, from the start of the stream; nothing once that passes
+// 2^62 ns (a recording of a long span looped many times on the virtual clock), which leaves the
+// stalls and jitter added to it inside 64 bits.
+std::optional<std::int64_t> FileCamera::offset_ns(std::uint64_t sequence) const {
+  constexpr std::int64_t last_offset_ns = std::int64_t{1} << 62;
+  if (!by_timestamps_) {
+    const double offset = static_cast<double>(sequence) * 1e9 / fps_;
+    if (!(offset < static_cast<double>(last_offset_ns))) return std::nullopt;
+    return static_cast<std::int64_t>(offset);
+  }
   const std::uint64_t n = recording_->frames();
-  const std::uint64_t k = sequence % n;
-  return recording_->timestamp_ns(k) - recording_->timestamp_ns(0) +
-         static_cast<std::int64_t>(sequence / n) * lap_ns_;
+  const std::int64_t into_lap =
+      recording_->timestamp_ns(sequence % n) - recording_->timestamp_ns(0);
+  std::int64_t laps_ns = 0;
+  std::int64_t offset = 0;
+  if (__builtin_mul_overflow(static_cast<std::int64_t>(sequence / n), lap_ns_, &laps_ns) ||
+      __builtin_add_overflow(laps_ns, into_lap, &offset) || offset > last_offset_ns)
+    return std::nullopt;
+  return offset;
 }
 
 bool FileCamera::in_flat_field_pause(std::int64_t offset) const {
@@ -114,13 +128,12 @@ bool FileCamera::in_flat_field_pause(std::int64_t offset) const {
   return offset >= period && offset % period < static_cast<std::int64_t>(f.flat_field_ms * 1e6);
 }
 
-void FileCamera::plan_next() {
+void FileCamera::plan_next(std::int64_t offset) {
   const FileCameraFaults& f = options_.faults;
   const std::uint64_t number = sequence_ + 1;
   Planned p;
   p.ready = true;
-  p.exposure_ns =
-      options_.pacing == Pacing::unpaced ? clock_.now_ns() : start_ns_ + offset_ns(sequence_);
+  p.exposure_ns = options_.pacing == Pacing::unpaced ? clock_.now_ns() : start_ns_ + offset;
   p.deliver_ns = std::max(p.exposure_ns, stalled_until_ns_);
   if (every(f.stall_every, number)) {
     p.deliver_ns =
@@ -158,8 +171,10 @@ NextStatus FileCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
   while (true) {
     if (!streaming_ || (!options_.loop && sequence_ >= recording_->frames()))
       return NextStatus::lost;
-    if (!planned_.ready) plan_next();
-    if (in_flat_field_pause(offset_ns(sequence_))) {
+    const std::optional<std::int64_t> offset = offset_ns(sequence_);
+    if (!offset) return NextStatus::lost;  // the stream's time is spent
+    if (!planned_.ready) plan_next(*offset);
+    if (in_flat_field_pause(*offset)) {
       ++sequence_;
       ++counters_.dropped;
       planned_.ready = false;

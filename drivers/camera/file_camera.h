@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -73,9 +74,9 @@ class FileCamera final : public Camera {
     std::int64_t jitter_ns = 0;
   };
 
-  std::int64_t offset_ns(std::uint64_t sequence) const;
+  std::optional<std::int64_t> offset_ns(std::uint64_t sequence) const;
   bool in_flat_field_pause(std::int64_t offset) const;
-  void plan_next();
+  void plan_next(std::int64_t offset);
   void fill(CameraFrame& frame);
 
   FileCameraOptions options_;

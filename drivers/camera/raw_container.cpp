@@ -96,37 +96,59 @@ void RawContainer::read_header() {
   if (const auto v = read_le<std::uint32_t>(map_ + at_version); v != version)
     fail("container version " + std::to_string(v) + ", this build reads version 1");
   const auto header = read_le<std::uint32_t>(map_ + at_header_bytes);
-  if (header < header_bytes || header > map_bytes_)
-    fail("bad header size " + std::to_string(header));
+  // Records start 8-byte aligned, so a 16-bit frame is read in place without a misaligned load.
+  if (header < header_bytes || header > map_bytes_ || header % 8 != 0)
+    fail("bad header size " + std::to_string(header) + " (byte 12): at least " +
+         std::to_string(header_bytes) + ", a multiple of 8, within the file's " +
+         std::to_string(map_bytes_) + " bytes");
   const auto fourcc = read_le<std::uint32_t>(map_ + at_fourcc);
   const std::optional<PixelFormat> format = pixel_format_of(fourcc);
   if (!format || *format == PixelFormat::mjpeg)
     fail("pixel format \"" + fourcc_text(fourcc) + "\" is not a fixed-size raw format");
+  const auto width = read_le<std::uint32_t>(map_ + at_width);
+  const auto height = read_le<std::uint32_t>(map_ + at_height);
+  if (width == 0 || height == 0 || width > max_frame_side || height > max_frame_side)
+    fail("bad frame size " + std::to_string(width) + "x" + std::to_string(height) +
+         " (bytes 16 and 20): each side 1 to " + std::to_string(max_frame_side));
   layout_.format = *format;
-  layout_.width = static_cast<int>(read_le<std::uint32_t>(map_ + at_width));
-  layout_.height = static_cast<int>(read_le<std::uint32_t>(map_ + at_height));
+  layout_.width = static_cast<int>(width);
+  layout_.height = static_cast<int>(height);
   layout_.stride = read_le<std::uint32_t>(map_ + at_stride);
-  if (layout_.width <= 0 || layout_.height <= 0 || layout_.width > 16384 || layout_.height > 16384)
-    fail("bad frame size " + std::to_string(layout_.width) + "x" + std::to_string(layout_.height));
-  if (layout_.stride < static_cast<std::uint32_t>(layout_.width) * bytes_per_pixel(*format))
+  if (layout_.stride < width * bytes_per_pixel(*format))
     fail("line stride " + std::to_string(layout_.stride) + " is shorter than a line");
+  const bool pairs = *format == PixelFormat::yuyv || *format == PixelFormat::uyvy;
+  if (pairs && width % 2 != 0)
+    fail(to_string(*format) + " shares chroma between pixel pairs: width " + std::to_string(width) +
+         " is odd");
+  if (bytes_per_pixel(*format) == 2 && layout_.stride % 2 != 0)
+    fail("line stride " + std::to_string(layout_.stride) + " splits a 16-bit pixel");
+  // A frame is handed on as a V4L2 buffer is, whose size is 32-bit.
+  if (layout_.frame_bytes() > std::numeric_limits<std::uint32_t>::max())
+    fail("frame size " + std::to_string(layout_.frame_bytes()) +
+         " (stride × height) exceeds 4 GiB");
   if (read_le<std::uint64_t>(map_ + at_frame_bytes) != layout_.frame_bytes())
     fail("frame size in the header disagrees with stride × height");
   has_timestamps_ = (read_le<std::uint32_t>(map_ + at_flags) & flag_timestamps) != 0;
   nominal_fps_ = read_le<std::uint32_t>(map_ + at_fps_millihertz) / 1000.0;
   record_bytes_ = record_bytes(layout_.frame_bytes(), has_timestamps_);
   records_ = map_ + header;
-  const std::size_t room = map_bytes_ - header;
+  // The count is compared with the records the file holds, never multiplied: a count near 2^64
+  // would wrap the product to something small.
+  const std::size_t whole_records = (map_bytes_ - header) / record_bytes_;
   const auto count = read_le<std::uint64_t>(map_ + at_count);
   unfinished_ = count == count_unfinished;
-  frames_ = unfinished_ ? room / record_bytes_ : static_cast<std::size_t>(count);
-  if (!unfinished_ && room < frames_ * record_bytes_) {
-    fail("truncated: frame " + std::to_string(room / record_bytes_ + 1) + " of " +
-         std::to_string(frames_) + " is cut short (the file ends at byte " +
-         std::to_string(map_bytes_) + ")");
+  if (!unfinished_ && count > whole_records) {
+    fail("truncated: frame " + std::to_string(whole_records + 1) + " of " + std::to_string(count) +
+         " is cut short (the file ends at byte " + std::to_string(map_bytes_) +
+         "; the frame count is at byte 40)");
   }
-  for (std::size_t k = 1; has_timestamps_ && k < frames_; ++k) {
-    if (timestamp_ns(k) < timestamp_ns(k - 1))
+  frames_ = unfinished_ ? whole_records : static_cast<std::size_t>(count);
+  for (std::size_t k = 0; has_timestamps_ && k < frames_; ++k) {
+    const std::int64_t stamp = timestamp_ns(k);
+    if (stamp < 0 || stamp > max_timestamp_ns)
+      fail("frame " + std::to_string(k + 1) + ": timestamp " + std::to_string(stamp) +
+           " ns is outside 0 to 2^60 ns");
+    if (k > 0 && stamp < timestamp_ns(k - 1))
       fail("frame " + std::to_string(k + 1) + ": timestamp runs backwards");
   }
 }
@@ -139,6 +161,12 @@ const std::uint8_t* RawContainer::frame(std::size_t k) const {
 
 std::int64_t RawContainer::timestamp_ns(std::size_t k) const {
   return static_cast<std::int64_t>(read_le<std::uint64_t>(records_ + k * record_bytes_));
+}
+
+void RawContainer::forget_through(std::size_t k) const {
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t end = static_cast<std::size_t>(records_ - map_) + (k + 1) * record_bytes_;
+  ::madvise(const_cast<std::uint8_t*>(map_), end / page * page, MADV_DONTNEED);
 }
 
 RawContainerWriter::RawContainerWriter(const std::filesystem::path& file, const FrameLayout& layout,

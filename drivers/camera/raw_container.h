@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "drivers/camera/pixel_format.h"
+#include "drivers/camera/camera.h"
 
 namespace rgbt::drivers {
 
@@ -21,8 +21,9 @@ struct FrameLayout {
 };
 
 // A read-only view of a container file. Throws std::runtime_error naming the file (and the
-// frame, where one is at fault) for a wrong magic, an unknown version or format, a truncated
-// header or frame, and timestamps that run backwards.
+// field or frame at fault) for a wrong magic, an unknown version or format, sizes out of range,
+// a frame count the file cannot hold, and timestamps out of range or running backwards. Every
+// frame it serves lies inside the mapping.
 class RawContainer {
  public:
   explicit RawContainer(const std::filesystem::path& file);
@@ -38,6 +39,9 @@ class RawContainer {
   bool unfinished() const { return unfinished_; }
   const std::uint8_t* frame(std::size_t k) const;
   std::int64_t timestamp_ns(std::size_t k) const;  // only when has_timestamps()
+  // Lets the kernel drop the pages of frames up to k from memory (read from the file again if
+  // asked for): one pass over a recording larger than memory keeps about a frame resident.
+  void forget_through(std::size_t k) const;
 
  private:
   void read_header();

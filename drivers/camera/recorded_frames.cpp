@@ -1,14 +1,17 @@
-// Decoding an image folder (and its timestamps) into memory; choosing folder or container.
+// Decoding an image folder (and its timestamps) frame by frame or into memory; choosing folder
+// or container.
 #include "drivers/camera/recorded_frames.h"
 
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string>
 
 #include "base/image_folder.h"
+#include "base/image_header.h"
 
 namespace rgbt::drivers {
 namespace fs = std::filesystem;
@@ -42,6 +45,9 @@ std::vector<std::int64_t> read_timestamps(const fs::path& file, std::size_t fram
     if (error != std::errc{} || end != line.data() + line.size())
       throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": \"" + line +
                                "\" is not a timestamp in nanoseconds");
+    if (value < 0 || value > max_timestamp_ns)
+      throw std::runtime_error(file.string() + ":" + std::to_string(number) + ": timestamp " +
+                               line + " ns is outside 0 to 2^60 ns");
     if (!stamps.empty() && value < stamps.back())
       throw std::runtime_error(file.string() + ":" + std::to_string(number) +
                                ": timestamp runs backwards");
@@ -55,30 +61,51 @@ std::vector<std::int64_t> read_timestamps(const fs::path& file, std::size_t fram
 
 }  // namespace
 
-ImageFolderFrames::ImageFolderFrames(const fs::path& folder) : images_(images_in(folder)) {
-  for (std::size_t k = 0; k < images_.size(); ++k) {
-    const cv::Mat image = cv::imread(images_[k].string(), cv::IMREAD_UNCHANGED);
-    if (image.empty())
-      throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + ": cannot decode");
-    const PixelFormat format = format_of(image, images_[k]);
-    if (k == 0) {
-      layout_ = {image.cols, image.rows, format,
-                 static_cast<std::uint32_t>(image.cols * image.elemSize())};
-      pixels_.reserve(layout_.frame_bytes() * images_.size());
-    } else if (image.cols != layout_.width || image.rows != layout_.height ||
-               format != layout_.format) {
-      throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + " is " +
-                               std::to_string(image.cols) + "x" + std::to_string(image.rows) + " " +
-                               to_string(format) + ", the sequence started " +
-                               std::to_string(layout_.width) + "x" +
-                               std::to_string(layout_.height) + " " + to_string(layout_.format));
-    }
-    for (int row = 0; row < image.rows; ++row) {
-      const std::uint8_t* line = image.ptr<std::uint8_t>(row);
-      pixels_.insert(pixels_.end(), line, line + layout_.stride);
-    }
-  }
+ImageFolderReader::ImageFolderReader(const fs::path& folder) : images_(images_in(folder)) {
+  decode(0);
   timestamps_ = read_timestamps(folder / timestamps_file_name, images_.size());
+}
+
+const cv::Mat& ImageFolderReader::decode(std::size_t k) {
+  if (!image_.empty() && k == decoded_) return image_;
+  // Checked before decoding: OpenCV would allocate up to 2^30 pixels for what a header claims.
+  if (const auto claimed = base::image_header_size(images_[k]);
+      claimed && (claimed->width > max_frame_side || claimed->height > max_frame_side)) {
+    throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + " claims " +
+                             std::to_string(claimed->width) + "x" +
+                             std::to_string(claimed->height) + " pixels, each side at most " +
+                             std::to_string(max_frame_side));
+  }
+  image_ = cv::imread(images_[k].string(), cv::IMREAD_UNCHANGED);
+  if (image_.empty())
+    throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + ": cannot decode");
+  const PixelFormat format = format_of(image_, images_[k]);
+  if (k == 0) {
+    layout_ = {image_.cols, image_.rows, format,
+               static_cast<std::uint32_t>(image_.cols * image_.elemSize())};
+  } else if (image_.cols != layout_.width || image_.rows != layout_.height ||
+             format != layout_.format) {
+    throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + " is " +
+                             std::to_string(image_.cols) + "x" + std::to_string(image_.rows) + " " +
+                             to_string(format) + ", the sequence started " +
+                             std::to_string(layout_.width) + "x" + std::to_string(layout_.height) +
+                             " " + to_string(layout_.format));
+  }
+  if (!image_.isContinuous()) image_ = image_.clone();
+  decoded_ = k;
+  return image_;
+}
+
+ImageFolderFrames::ImageFolderFrames(const fs::path& folder) {
+  ImageFolderReader images(folder);
+  layout_ = images.layout();
+  count_ = images.frames();
+  pixels_.resize(layout_.frame_bytes() * count_);
+  for (std::size_t k = 0; k < count_; ++k) {
+    const cv::Mat& image = images.decode(k);
+    std::memcpy(pixels_.data() + k * layout_.frame_bytes(), image.data, layout_.frame_bytes());
+  }
+  timestamps_ = images.timestamps();
 }
 
 CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,17 +25,39 @@ class RecordedFrames {
   virtual double nominal_fps() const = 0;  // 0 when the recording does not say
 };
 
-// The images of a folder sorted by name (base::image_files_in): colour as BGR24, 8-bit grey as
-// GREY, 16-bit grey as Y16. The optional `timestamps.txt` beside them holds one capture time
-// in nanoseconds per line, one line per image.
+// The images of a folder sorted by name (base::image_files_in), decoded one at a time: colour
+// as BGR24, 8-bit grey as GREY, 16-bit grey as Y16. The optional `timestamps.txt` beside them
+// holds one capture time in nanoseconds per line, one line per image.
+class ImageFolderReader {
+ public:
+  // Decodes the first image for the layout and reads the timestamps. Throws std::runtime_error
+  // naming the file (and frame or line) for no images, an unreadable first image, and a
+  // malformed or mis-counted timestamps file.
+  explicit ImageFolderReader(const std::filesystem::path& folder);
+
+  const FrameLayout& layout() const { return layout_; }
+  std::size_t frames() const { return images_.size(); }
+  bool has_timestamps() const { return !timestamps_.empty(); }
+  const std::vector<std::int64_t>& timestamps() const { return timestamps_; }
+  // Frame k, its lines back to back (layout().stride apart); throws naming the file and frame
+  // for an image that cannot be decoded or whose size or type differs from the first.
+  const cv::Mat& decode(std::size_t k);
+
+ private:
+  std::vector<std::filesystem::path> images_;
+  FrameLayout layout_;
+  cv::Mat image_;
+  std::size_t decoded_ = 0;  // the frame in image_
+  std::vector<std::int64_t> timestamps_;
+};
+
+// An image folder decoded once into memory, so replay decodes nothing per frame.
 class ImageFolderFrames final : public RecordedFrames {
  public:
-  // Throws std::runtime_error naming the file and frame for an unreadable image, one whose size
-  // or type differs from the first, and a malformed or mis-counted timestamps file.
   explicit ImageFolderFrames(const std::filesystem::path& folder);
 
   const FrameLayout& layout() const override { return layout_; }
-  std::size_t frames() const override { return images_.size(); }
+  std::size_t frames() const override { return count_; }
   const std::uint8_t* frame(std::size_t k) const override {
     return pixels_.data() + k * layout_.frame_bytes();
   }
@@ -43,8 +66,8 @@ class ImageFolderFrames final : public RecordedFrames {
   double nominal_fps() const override { return 0.0; }
 
  private:
-  std::vector<std::filesystem::path> images_;
   FrameLayout layout_;
+  std::size_t count_ = 0;
   std::vector<std::uint8_t> pixels_;  // every frame, back to back
   std::vector<std::int64_t> timestamps_;
 };
@@ -58,6 +81,7 @@ class RawContainerFrames final : public RecordedFrames {
   bool has_timestamps() const override { return container_.has_timestamps(); }
   std::int64_t timestamp_ns(std::size_t k) const override { return container_.timestamp_ns(k); }
   double nominal_fps() const override { return container_.nominal_fps(); }
+  void forget_through(std::size_t k) const { container_.forget_through(k); }
 
  private:
   RawContainer container_;

@@ -15,12 +15,13 @@ namespace {
 
 fs::path aside(const fs::path& to) { return fs::path(to.string() + ".partial"); }
 
+// One image decoded at a time, so memory holds a frame whatever the folder's length.
 ConversionSummary folder_to_container(const fs::path& from, const fs::path& to, double fps) {
-  const ImageFolderFrames images(from);
+  ImageFolderReader images(from);
   {
     RawContainerWriter writer(aside(to), images.layout(), images.has_timestamps(), fps);
     for (std::size_t k = 0; k < images.frames(); ++k)
-      writer.append(images.frame(k), images.has_timestamps() ? images.timestamp_ns(k) : 0);
+      writer.append(images.decode(k).data, images.has_timestamps() ? images.timestamps()[k] : 0);
     writer.finish();
   }
   fs::rename(aside(to), to);
@@ -32,8 +33,9 @@ std::string image_name(const fs::path& folder, std::size_t k) {
   return rgbt234_image_name(k + 1, name == "visible" ? "v" : name == "infrared" ? "i" : "");
 }
 
-// The frame as an image PNG can hold: BGR, 8-bit grey or 16-bit grey.
-cv::Mat storable(const RecordedFrames& recording, std::size_t k) {
+// The frame as an image PNG can hold: BGR, 8-bit grey or 16-bit grey; `bgr` is the buffer for
+// the formats that need converting.
+cv::Mat storable(const RecordedFrames& recording, std::size_t k, cv::Mat& bgr) {
   const FrameLayout& layout = recording.layout();
   auto* data = const_cast<std::uint8_t*>(recording.frame(k));
   switch (layout.format) {
@@ -43,11 +45,10 @@ cv::Mat storable(const RecordedFrames& recording, std::size_t k) {
       return cv::Mat(layout.height, layout.width, CV_16UC1, data, layout.stride);
     case PixelFormat::bgr24:
       return cv::Mat(layout.height, layout.width, CV_8UC3, data, layout.stride);
-    default: {
-      cv::Mat bgr(layout.height, layout.width, CV_8UC3);
+    default:
+      bgr.create(layout.height, layout.width, CV_8UC3);
       to_bgr(recorded_frame(recording, k), bgr);
       return bgr;
-    }
   }
 }
 
@@ -56,18 +57,18 @@ ConversionSummary container_to_folder(const fs::path& from, const fs::path& to) 
   const fs::path partial = aside(to);
   fs::remove_all(partial);
   fs::create_directories(partial);
+  std::ofstream stamps;
+  if (recording.has_timestamps()) stamps.open(partial / timestamps_file_name);
+  cv::Mat bgr;
   for (std::size_t k = 0; k < recording.frames(); ++k) {
     const fs::path image = partial / image_name(to, k);
-    if (!cv::imwrite(image.string(), storable(recording, k)))
+    if (!cv::imwrite(image.string(), storable(recording, k, bgr)))
       throw std::runtime_error(image.string() + ": cannot write frame " + std::to_string(k + 1));
+    if (recording.has_timestamps()) stamps << recording.timestamp_ns(k) << "\n";
+    recording.forget_through(k);
   }
-  if (recording.has_timestamps()) {
-    std::ofstream stamps(partial / timestamps_file_name);
-    for (std::size_t k = 0; k < recording.frames(); ++k)
-      stamps << recording.timestamp_ns(k) << "\n";
-    if (!stamps.flush())
-      throw std::runtime_error((partial / timestamps_file_name).string() + ": cannot write");
-  }
+  if (recording.has_timestamps() && !stamps.flush())
+    throw std::runtime_error((partial / timestamps_file_name).string() + ": cannot write");
   fs::rename(partial, to);
   const PixelFormat format = recording.layout().format;
   const bool lossy = format == PixelFormat::yuyv || format == PixelFormat::uyvy;

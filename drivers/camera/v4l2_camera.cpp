@@ -28,6 +28,25 @@ v4l2_buffer mmap_buffer(int index = 0) {
 
 bool is_compressed(PixelFormat format) { return format == PixelFormat::mjpeg; }
 
+// What is wrong with a granted format that no frame of it could be read safely; empty when it is
+// sound. A driver is trusted no further than its frames can be checked.
+std::string misfit(const v4l2_pix_format& pix, PixelFormat format) {
+  const std::string size = std::to_string(pix.width) + "x" + std::to_string(pix.height);
+  if (pix.width == 0 || pix.height == 0 || pix.width > max_frame_side ||
+      pix.height > max_frame_side)
+    return "a frame of " + size + " (each side 1 to " + std::to_string(max_frame_side) + ")";
+  if (is_compressed(format)) return pix.sizeimage == 0 ? "an image size of 0 bytes" : "";
+  if ((format == PixelFormat::yuyv || format == PixelFormat::uyvy) && pix.width % 2 != 0)
+    return "an odd width, " + size + ", for " + to_string(format) + "'s pixel pairs";
+  if (pix.bytesperline < std::uint64_t{pix.width} * bytes_per_pixel(format))
+    return "lines of " + std::to_string(pix.bytesperline) + " bytes, shorter than " +
+           std::to_string(pix.width) + " pixels of " + to_string(format);
+  if (pix.sizeimage < std::uint64_t{pix.bytesperline} * pix.height)
+    return "an image size of " + std::to_string(pix.sizeimage) + " bytes, less than " +
+           std::to_string(pix.height) + " lines of " + std::to_string(pix.bytesperline);
+  return "";
+}
+
 }  // namespace
 
 V4l2Camera::V4l2Camera(V4l2Io& io) : io_(io) {}
@@ -86,6 +105,10 @@ void V4l2Camera::open_and_negotiate() {
   granted_.height = static_cast<int>(format.fmt.pix.height);
   bytes_per_line_ = format.fmt.pix.bytesperline;
   image_size_ = format.fmt.pix.sizeimage;
+  if (const std::string wrong = misfit(format.fmt.pix, requested_.format); !wrong.empty()) {
+    errno = EINVAL;
+    fail("VIDIOC_S_FMT granted " + wrong);
+  }
   v4l2_streamparm rate{};
   rate.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   rate.parm.capture.timeperframe = {1, static_cast<std::uint32_t>(requested_.fps)};
@@ -112,6 +135,11 @@ void V4l2Camera::map_buffers() {
     v4l2_buffer buffer = mmap_buffer(i);
     if (xioctl(VIDIOC_QUERYBUF, &buffer) < 0) {
       throw std::runtime_error(requested_.device + ": VIDIOC_QUERYBUF: " + std::strerror(errno));
+    }
+    if (buffer.length < image_size_) {
+      throw std::runtime_error(requested_.device + ": VIDIOC_QUERYBUF: buffer " +
+                               std::to_string(i) + " holds " + std::to_string(buffer.length) +
+                               " bytes, less than an image of " + std::to_string(image_size_));
     }
     void* address = io_.mmap(buffer.length, fd_, static_cast<off_t>(buffer.m.offset));
     if (address == MAP_FAILED) {
@@ -168,7 +196,10 @@ NextStatus V4l2Camera::next(std::int64_t deadline_ns, CameraFrame& frame) {
     account(buffer.sequence);
     const bool broken = (buffer.flags & V4L2_BUF_FLAG_ERROR) != 0;
     const bool short_frame = !is_compressed(granted_.format) && buffer.bytesused < image_size_;
-    if (broken || short_frame || buffer.index >= static_cast<std::uint32_t>(buffer_count_)) {
+    const bool foreign = buffer.index >= static_cast<std::uint32_t>(buffer_count_);
+    // A driver claiming more bytes than the buffer holds would send a reader past its end.
+    const bool overfull = !foreign && buffer.bytesused > mappings_[buffer.index].length;
+    if (broken || short_frame || foreign || overfull) {
       ++counters_.dropped;
       xioctl(VIDIOC_QBUF, &buffer);
       continue;

@@ -173,6 +173,39 @@ PY
       fail "took an unknown fault"
     expect_in 'unknown fault "stall"' "$work/err.txt"
     ;;
+  convert-overflowing-count)
+    # 320x240 GREY records are 75 × 1024 bytes: 10 + 2^54 of them wrap around 2^64 to the 10
+    # the file holds, and 2^63 of them to 0.
+    "$rig" make-sequence --out "$work/seq" --frames 10 >/dev/null || fail "make-sequence"
+    "$rig" convert "$work/seq/infrared" "$work/ir.rgbtraw" >/dev/null || fail "convert exited $?"
+    for count in 18014398509481994 9223372036854775808; do
+      python3 -c "import struct,sys; f=open(sys.argv[1],'r+b'); f.seek(40); f.write(struct.pack('<Q', int(sys.argv[2])))" \
+        "$work/ir.rgbtraw" "$count" || fail "writing the count"
+      "$rig" convert "$work/ir.rgbtraw" "$work/out" 2>"$work/err.txt" && fail "converted count $count"
+      expect_in "ir.rgbtraw: truncated: frame 11 of $count is cut short" "$work/err.txt"
+      expect_in "the frame count is at byte 40" "$work/err.txt"
+      [ ! -e "$work/out" ] && [ ! -e "$work/out.partial" ] || fail "a refused conversion left output"
+      "$rig" camera-test --device "$work/ir.rgbtraw" --seconds 1 >"$work/out.txt" 2>"$work/err.txt" &&
+        fail "camera-test served count $count: $(cat "$work/out.txt")"
+      expect_in "frame 11 of $count is cut short" "$work/err.txt"
+    done
+    ;;
+  convert-streams)
+    # 150 frames of 640x480 BGR are 138 MB: converting either way holds about one at a time.
+    "$rig" make-sequence --out "$work/seq" --frames 150 --width 640 --height 480 >/dev/null ||
+      fail "make-sequence"
+    python3 - "$rig" "$work" <<'PY' || fail "convert held more than a frame at a time"
+import os, subprocess, sys
+rig, work = sys.argv[1], sys.argv[2]
+for source, target in ((f"{work}/seq/visible", f"{work}/v.rgbtraw"), (f"{work}/v.rgbtraw", f"{work}/back")):
+    child = subprocess.Popen([rig, "convert", source, target], stdout=subprocess.DEVNULL)
+    _, status, usage = os.wait4(child.pid, 0)
+    peak_mb = usage.ru_maxrss / 1024
+    print(f"convert {source} -> {target}: peak RSS {peak_mb:.0f} MB")
+    if status != 0 or peak_mb > 80:
+        sys.exit(1)
+PY
+    ;;
   run-sim-virtual)
     "$rig" run --virtual-clock --seconds 12 --width 320 --height 240 --stats "$work/stats.json" \
       >"$work/out.txt" 2>"$work/status.txt" || fail "run exited $?"

@@ -4,10 +4,12 @@
 
 #include <fstream>
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "base/atomic_file.h"
 #include "base/image_folder.h"
+#include "base/image_header.h"
 #include "base/input_error.h"
 #include "base/json.h"
 #include "tests/unit/test_data.h"
@@ -95,6 +97,22 @@ TEST(ImageFolder, ListsImagesByNameLeavingOutHiddenAndOtherFiles) {
   for (const auto& file : image_files_in(folder)) names.push_back(file.filename().string());
   EXPECT_EQ(names,
             (std::vector<std::string>{"00001v.PNG", "00002v.png", "00003v.jpg", "00005v.pgm"}));
+}
+
+TEST(ImageHeader, ReadsThePngAndJpegSizeWithoutDecoding) {
+  const std::filesystem::path folder = test::scratch_folder();
+  for (const char* name : {"a.png", "a.jpg"}) {
+    cv::imwrite((folder / name).string(), cv::Mat(24, 40, CV_8UC3, cv::Scalar::all(90)));
+    const std::optional<ImageSize> size = image_header_size(folder / name);
+    ASSERT_TRUE(size) << name;
+    EXPECT_EQ(size->width, 40u) << name;
+    EXPECT_EQ(size->height, 24u) << name;
+  }
+  std::ofstream(folder / "b.png") << "\x89PNG but then nothing";
+  EXPECT_FALSE(image_header_size(folder / "b.png"));
+  std::ofstream(folder / "c.jpg") << "\xff\xd8\xff\xe0\x00";  // a segment cut short
+  EXPECT_FALSE(image_header_size(folder / "c.jpg"));
+  EXPECT_FALSE(image_header_size(folder / "absent.png"));
 }
 
 TEST(ImageFolder, AMissingFolderIsAnInputErrorNamingIt) {

@@ -288,6 +288,30 @@ TEST(FileCamera, NamesTheFileAndFrameThatIsBad) {
   EXPECT_NE(configure_error(dir / "absent").find("absent"), std::string::npos);
 }
 
+// A PNG's header claiming 100000x100000 pixels, with no pixels behind it: refused before OpenCV
+// would allocate for it, naming the file and the frame. Timestamps beyond 2^60 ns too.
+TEST(FileCamera, RefusesAnImageClaimingAHugeSizeAndAnAbsurdTimestamp) {
+  const std::filesystem::path dir = test::scratch_folder() / "huge";
+  std::filesystem::create_directories(dir);
+  cv::imwrite((dir / "00001v.png").string(), cv::Mat(24, 32, CV_8UC3, cv::Scalar::all(5)));
+  cv::imwrite((dir / "00002v.png").string(), cv::Mat(24, 32, CV_8UC3, cv::Scalar::all(5)));
+  std::ofstream(dir / timestamps_file_name) << "100\n9223372036854775807\n";
+  EXPECT_NE(configure_error(dir).find("timestamps.txt:2: timestamp 9223372036854775807 ns is "
+                                      "outside 0 to 2^60 ns"),
+            std::string::npos)
+      << configure_error(dir);
+  std::filesystem::remove(dir / timestamps_file_name);
+  {
+    std::fstream png(dir / "00002v.png", std::ios::in | std::ios::out | std::ios::binary);
+    png.seekp(16);
+    png.write("\x00\x01\x86\xa0\x00\x01\x86\xa0", 8);  // IHDR: 100000 x 100000
+  }
+  EXPECT_NE(configure_error(dir).find("00002v.png: frame 2 claims 100000x100000 pixels, each side "
+                                      "at most 16384"),
+            std::string::npos)
+      << configure_error(dir);
+}
+
 TEST(FileCamera, ParsesFaultsAndNamesABadKey) {
   const FileCameraFaults f = parse_faults("drop_every=4,stall_ms=12.5,seed=9,flat_field_ms=500");
   EXPECT_EQ(f.drop_every, 4);

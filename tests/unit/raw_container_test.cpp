@@ -117,6 +117,77 @@ TEST(RawContainer, RefusesForeignAndInconsistentFiles) {
             std::string::npos);
 }
 
+std::string le64(std::uint64_t value) {
+  std::string bytes(8, '\0');
+  for (std::size_t i = 0; i < 8; ++i) bytes[i] = static_cast<char>(value >> (8 * i));
+  return bytes;
+}
+
+// Records of exactly 1024 bytes: 10 + 2^54 of them multiply to 10 × 1024 modulo 2^64, what the
+// file holds, and 2^63 to 0. Both counts are refused, naming the file and the field.
+TEST(RawContainer, RefusesAFrameCountWhoseSizeWrapsAround) {
+  const FrameLayout grey{32, 32, PixelFormat::grey, 32};
+  const std::filesystem::path file = test::scratch_folder() / "wraps.rgbtraw";
+  {
+    RawContainerWriter writer(file, grey, false, 0.0);
+    const std::vector<std::uint8_t> pixels(grey.frame_bytes(), 9);
+    for (int k = 0; k < 10; ++k) writer.append(pixels.data(), 0);
+    writer.finish();
+  }
+  for (const std::uint64_t count : {(std::uint64_t{1} << 54) + 10, std::uint64_t{1} << 63}) {
+    overwrite(file, 40, le64(count));
+    EXPECT_NE(open_error(file).find("wraps.rgbtraw: truncated: frame 11 of " +
+                                    std::to_string(count) + " is cut short"),
+              std::string::npos)
+        << open_error(file);
+    EXPECT_NE(open_error(file).find("the frame count is at byte 40"), std::string::npos);
+    FileCamera camera;
+    CameraConfig config;
+    config.device = file.string();
+    EXPECT_THROW(camera.configure(config), std::runtime_error);
+  }
+}
+
+TEST(RawContainer, RefusesFieldsThatWouldReadOutOfPlace) {
+  const std::filesystem::path file = written(2, true);
+  overwrite(file, 12, std::string("\x41\0\0\0", 4));  // header size 65: frames misaligned
+  EXPECT_NE(open_error(file).find("bad header size 65 (byte 12)"), std::string::npos)
+      << open_error(file);
+
+  written(2, true);
+  overwrite(file, 16, std::string("\xa0\x86\x01\0", 4));  // width 100000
+  EXPECT_NE(
+      open_error(file).find("bad frame size 100000x4 (bytes 16 and 20): each side 1 to 16384"),
+      std::string::npos)
+      << open_error(file);
+
+  written(2, true);
+  overwrite(file, 24, std::string("\x19\0\0\0", 4));  // stride 25 splits a Y16 pixel
+  EXPECT_NE(open_error(file).find("line stride 25 splits a 16-bit pixel"), std::string::npos)
+      << open_error(file);
+
+  written(2, true);
+  overwrite(file, 64, le64(std::uint64_t{1} << 63));  // frame 1 stamped at a negative time
+  EXPECT_NE(open_error(file).find("frame 1: timestamp -9223372036854775808 ns is outside"),
+            std::string::npos)
+      << open_error(file);
+}
+
+// A finished container of no frames is well-formed; a camera has nothing to pace from it.
+TEST(RawContainer, AnEmptyRecordingIsRefusedByTheCamera) {
+  const std::filesystem::path file = written(0, true);
+  EXPECT_EQ(RawContainer(file).frames(), 0u);
+  FileCamera camera;
+  CameraConfig config;
+  config.device = file.string();
+  try {
+    camera.configure(config);
+    FAIL() << "an empty recording was served";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("no frames to serve"), std::string::npos);
+  }
+}
+
 TEST(RawContainer, ServesThroughTheFileCameraWithoutCopying) {
   const std::filesystem::path file = written(3, true);
   rt::VirtualClock clock;

@@ -121,6 +121,35 @@ TEST(V4l2Camera, RefusesADriverThatGrantsOneBuffer) {
   EXPECT_EQ(io.open_descriptors(), 0);
 }
 
+// A driver that grants lines shorter than its pixels, or an odd width for YUYV's pixel pairs,
+// would have every conversion read past its buffer: refused at negotiation, naming what it granted.
+TEST(V4l2Camera, RefusesAFormatNoFrameOfWhichCouldBeRead) {
+  FakeV4l2Faults short_lines;
+  short_lines.line_padding = -8;
+  FakeV4l2Io io(device, short_lines);
+  V4l2Camera camera(io);
+  try {
+    camera.configure(config());
+    FAIL() << "lines shorter than the pixels were accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(
+        std::string(error.what())
+            .find("VIDIOC_S_FMT granted lines of 1272 bytes, shorter than 640 pixels of YUYV"),
+        std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(io.open_descriptors(), 0);
+  FakeV4l2Io odd_io(device);
+  V4l2Camera odd(odd_io);
+  try {
+    odd.configure(config(641, 480));
+    FAIL() << "an odd YUYV width was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("an odd width, 641x480, for YUYV"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(V4l2Camera, NamesAMissingDevice) {
   FakeV4l2Io io(device);
   V4l2Camera camera(io);

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Builds the fuzz targets with clang, libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer
+# in build/fuzz, then runs each for a bounded time from its seed corpus (docs/robustness.md).
+# Fails on any crash, leak or sanitizer report, and leaves the input that caused it in
+# build/fuzz/findings/TARGET/.
+#
+#   scripts/fuzz.sh [--seconds N] [TARGET…]     (default 30 s each, every target)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds=30
+if [ "${1:-}" = "--seconds" ]; then
+  seconds=$2
+  shift 2
+fi
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  targets=(rig_config calibration_file raw_container box_rows session_folder v4l2_negotiation)
+fi
+
+build=build/fuzz
+sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# The tree's warning set is GCC's (some of its flags clang does not know): warnings are the
+# ordinary build's job, so here they are not errors.
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++ -DRGBT_FUZZ=ON -DRGBT_WARNINGS_AS_ERRORS=OFF \
+  -DRGBT_COUNT_ALLOCATIONS=OFF \
+  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link $sanitizers -Wno-unknown-warning-option" \
+  -DCMAKE_EXE_LINKER_FLAGS="$sanitizers" >/dev/null
+cmake --build "$build" --target "${targets[@]/#/fuzz_}"
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+status=0
+for target in "${targets[@]}"; do
+  corpus="$build/corpus/$target"  # what this run adds; the seeds stay as they are
+  findings="$build/findings/$target"
+  mkdir -p "$corpus" "$findings"
+  echo "fuzz: $target for ${seconds}s"
+  if ! "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="$findings/" -print_final_stats=1 "$corpus" "tests/fuzz/corpus/$target" \
+    >"$build/$target.log" 2>&1; then
+    echo "fuzz: $target FAILED: $(ls "$findings")" >&2
+    grep -m 5 -E "ERROR|runtime error|SUMMARY" "$build/$target.log" >&2 || true
+    status=1
+  fi
+  grep -E "^stat::number_of_executed_units|^cov:|#[0-9]+.*DONE" "$build/$target.log" | tail -2 || true
+done
+exit $status

@@ -52,9 +52,12 @@ void to_bgr(const CameraFrame& frame, cv::Mat& bgr) {
       return cv::cvtColor(packed_view(frame, CV_8UC1), bgr, cv::COLOR_GRAY2BGR);
     case PixelFormat::mjpeg: {
       // OpenCV's JPEG decoder allocates its output: the one conversion that does.
-      const cv::Mat encoded(1, static_cast<int>(frame.bytes), CV_8UC1,
-                            const_cast<std::uint8_t*>(frame.data));
-      const cv::Mat decoded = cv::imdecode(encoded, cv::IMREAD_COLOR);
+      // OpenCV asserts on an empty buffer: a driver's empty frame is corrupt data like any other.
+      const cv::Mat decoded = frame.bytes == 0
+                                  ? cv::Mat()
+                                  : cv::imdecode(cv::Mat(1, static_cast<int>(frame.bytes), CV_8UC1,
+                                                         const_cast<std::uint8_t*>(frame.data)),
+                                                 cv::IMREAD_COLOR);
       if (decoded.size() != bgr.size()) {
         throw std::runtime_error("frame " + std::to_string(frame.sequence) +
                                  ": corrupt MJPEG data");

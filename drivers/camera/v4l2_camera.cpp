@@ -195,7 +195,8 @@ NextStatus V4l2Camera::next(std::int64_t deadline_ns, CameraFrame& frame) {
     // A bad frame still used up its sequence number: account first, so it is not counted twice.
     account(buffer.sequence);
     const bool broken = (buffer.flags & V4L2_BUF_FLAG_ERROR) != 0;
-    const bool short_frame = !is_compressed(granted_.format) && buffer.bytesused < image_size_;
+    const bool short_frame =
+        is_compressed(granted_.format) ? buffer.bytesused == 0 : buffer.bytesused < image_size_;
     const bool foreign = buffer.index >= static_cast<std::uint32_t>(buffer_count_);
     // A driver claiming more bytes than the buffer holds would send a reader past its end.
     const bool overfull = !foreign && buffer.bytesused > mappings_[buffer.index].length;

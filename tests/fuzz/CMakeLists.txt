@@ -20,9 +20,7 @@ foreach(entry IN LISTS fuzz_targets)
     continue()
   endif()
   target_sources(${program} PRIVATE replay_main.cpp)
-  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
-    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
-  endif()
-  add_test(NAME fuzz-replay.${target} COMMAND ${program} ${inputs})
+  add_test(NAME fuzz-replay.${target}
+           COMMAND ${program} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
 endforeach()

@@ -3,7 +3,6 @@
 // and converts its frames as camera-test and replay do.
 #include <algorithm>
 #include <cstdlib>
-#include <limits>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
@@ -53,8 +52,8 @@ void serve(const std::string& file, drivers::FileCameraOptions options) {
   const std::size_t asks = std::min<std::size_t>(2 * camera.frames() + 2, 40);
   for (std::size_t k = 0; k < asks; ++k) {
     drivers::CameraFrame frame;
-    if (camera.next(std::numeric_limits<std::int64_t>::max(), frame) != drivers::NextStatus::frame)
-      continue;
+    // A deadline, as the rig loop gives one: with every frame dropped, no frame ever comes.
+    if (camera.next(clock.now_ns() + 1'000'000'000, frame) != drivers::NextStatus::frame) continue;
     if (frame.format == drivers::PixelFormat::y16 || frame.format == drivers::PixelFormat::grey)
       thermal.convert(frame, grey);
     else

@@ -27,10 +27,7 @@ int main(int argc, char** argv) {
   std::size_t inputs = 0;
   for (int i = 1; i < argc; ++i) {
     const fs::path path = argv[i];
-    if (!fs::exists(path)) {
-      std::cerr << path.string() << ": no such corpus\n";
-      return 1;
-    }
+    if (!fs::exists(path)) continue;  // a target with no crash found has no crashes folder
     std::vector<fs::path> files;
     if (fs::is_directory(path)) {
       for (const fs::directory_entry& entry : fs::directory_iterator(path))
@@ -45,5 +42,6 @@ int main(int argc, char** argv) {
     }
   }
   std::cout << inputs << " inputs replayed without a crash\n";
-  return 0;
+  if (inputs == 0) std::cerr << "no inputs: a corpus folder named is missing or empty\n";
+  return inputs > 0 ? 0 : 1;
 }

@@ -120,7 +120,7 @@ void RawContainer::read_header() {
   if (pairs && width % 2 != 0)
     fail(to_string(*format) + " shares chroma between pixel pairs: width " + std::to_string(width) +
          " is odd");
-  if (bytes_per_pixel(*format) == 2 && layout_.stride % 2 != 0)
+  if (*format == PixelFormat::y16 && layout_.stride % 2 != 0)
     fail("line stride " + std::to_string(layout_.stride) + " splits a 16-bit pixel");
   // A frame is handed on as a V4L2 buffer is, whose size is 32-bit.
   if (layout_.frame_bytes() > std::numeric_limits<std::uint32_t>::max())

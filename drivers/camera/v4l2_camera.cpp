@@ -41,6 +41,8 @@ std::string misfit(const v4l2_pix_format& pix, PixelFormat format) {
   if (pix.bytesperline < std::uint64_t{pix.width} * bytes_per_pixel(format))
     return "lines of " + std::to_string(pix.bytesperline) + " bytes, shorter than " +
            std::to_string(pix.width) + " pixels of " + to_string(format);
+  if (format == PixelFormat::y16 && pix.bytesperline % 2 != 0)
+    return "lines of " + std::to_string(pix.bytesperline) + " bytes, which split a 16-bit pixel";
   if (pix.sizeimage < std::uint64_t{pix.bytesperline} * pix.height)
     return "an image size of " + std::to_string(pix.sizeimage) + " bytes, less than " +
            std::to_string(pix.height) + " lines of " + std::to_string(pix.bytesperline);

@@ -52,8 +52,8 @@ void serve(const std::string& file, drivers::FileCameraOptions options) {
   const std::size_t asks = std::min<std::size_t>(2 * camera.frames() + 2, 40);
   for (std::size_t k = 0; k < asks; ++k) {
     drivers::CameraFrame frame;
-    // A deadline, as the rig loop gives one: with every frame dropped, no frame ever comes.
-    if (camera.next(clock.now_ns() + 1'000'000'000, frame) != drivers::NextStatus::frame) continue;
+    // A deadline of a cycle, as the rig loop gives: with every frame dropped, none ever comes.
+    if (camera.next(clock.now_ns() + 10'000'000, frame) != drivers::NextStatus::frame) continue;
     if (frame.format == drivers::PixelFormat::y16 || frame.format == drivers::PixelFormat::grey)
       thermal.convert(frame, grey);
     else

@@ -85,14 +85,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   rgbt::fuzz::FuzzBytes in(data, size);
   drivers::CameraConfig asked;
   asked.device = device;
-  // Sizes up to 2047 keep a case fast; the driver's own clamp is fuzzed through max_width.
-  asked.width = in.take<std::int16_t>() % 2048;
-  asked.height = in.take<std::int16_t>() % 2048;
+  // Sizes up to 511 keep a case fast (the fake fills every buffer it grants); the driver's own
+  // clamp is fuzzed through max_width, and larger sizes through the misreported ones.
+  asked.width = in.take<std::int16_t>() % 512;
+  asked.height = in.take<std::int16_t>() % 512;
   asked.format = formats[in.take<std::uint8_t>() % formats.size()];
   asked.fps = in.take<std::int8_t>();
   asked.buffers = in.take<std::int8_t>();
   drivers::FakeV4l2Faults faults;
-  faults.max_width = in.take<std::int16_t>() % 2048;
+  faults.max_width = in.take<std::int16_t>() % 512;
   faults.width_multiple = in.take<std::int8_t>();
   faults.line_padding = in.take<std::int8_t>();
   faults.max_buffers = in.take<std::uint8_t>() % 40;

@@ -72,6 +72,8 @@ TEST(FrameConversion, MjpegDecodesAndACorruptFrameIsAnError) {
   f.data = garbage.data();
   f.bytes = 100;
   EXPECT_THROW(to_bgr(f, bgr), std::runtime_error);
+  f.bytes = 0;  // an empty buffer, on which cv::imdecode asserts (found by fuzzing)
+  EXPECT_THROW(to_bgr(f, bgr), std::runtime_error);
 }
 
 TEST(FrameConversion, AShortFrameOrAWrongBufferIsAnError) {

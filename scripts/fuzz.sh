@@ -36,9 +36,11 @@ for target in "${targets[@]}"; do
   corpus="$build/corpus/$target"  # what this run adds; the seeds stay as they are
   findings="$build/findings/$target"
   mkdir -p "$corpus" "$findings"
+  seeds=("tests/fuzz/corpus/$target")
+  [ -d "tests/fuzz/crashes/$target" ] && seeds+=("tests/fuzz/crashes/$target")
   echo "fuzz: $target for ${seconds}s"
   if ! "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -artifact_prefix="$findings/" -print_final_stats=1 "$corpus" "tests/fuzz/corpus/$target" \
+    -artifact_prefix="$findings/" -print_final_stats=1 "$corpus" "${seeds[@]}" \
     >"$build/$target.log" 2>&1; then
     echo "fuzz: $target FAILED: $(ls "$findings")" >&2
     grep -m 5 -E "ERROR|runtime error|SUMMARY" "$build/$target.log" >&2 || true

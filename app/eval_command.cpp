@@ -33,10 +33,10 @@ void run_eval(const EvalOptions& options) {
     dataset_options.protocol = eval::protocol_from_string(options.protocol);
   if (!options.attributes.empty()) dataset_options.attributes = options.attributes;
   if (!options.sequences.empty()) dataset_options.sequences = options.sequences;
-  eval::Dataset dataset = eval::load_dataset(options.dataset, dataset_options);
-  for (eval::SequenceTruth& sequence : dataset.sequences)
-    if (is_session(sequence.directory))
-      keep_first_frames(sequence, complete_frames(sequence.directory, "eval"));
+  dataset_options.first_frames = [](const std::filesystem::path& sequence) -> std::size_t {
+    return is_session(sequence) ? complete_frames(sequence, "eval") : 0;
+  };
+  const eval::Dataset dataset = eval::load_dataset(options.dataset, dataset_options);
 
   std::vector<eval::TrackerReport> reports;
   for (const std::string& argument : options.results) {

@@ -47,7 +47,7 @@ void replay(const ReplayOptions& options) {
   if (session && frames == 0)
     throw std::runtime_error(folder.string() + ": the session holds no complete frame");
   eval::Protocol protocol = eval::Protocol::rgbt234;
-  const Box start = eval::initial_box(folder, eval::load_sequence_truth(folder, protocol));
+  const Box start = eval::initial_box(folder, eval::load_sequence_truth(folder, protocol, frames));
   const bool virtual_time = !options.realtime;
   rt::VirtualClock virtual_clock(1'000'000'000);
   rt::Clock& base = virtual_time ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();

@@ -209,11 +209,6 @@ std::size_t complete_frames(const fs::path& session, const std::string& reader) 
   return contents.complete;
 }
 
-void keep_first_frames(eval::SequenceTruth& truth, std::size_t frames) {
-  for (std::vector<Box>* boxes : {&truth.visible, &truth.infrared})
-    if (boxes->size() > frames) boxes->resize(frames);
-}
-
 std::string repair_session(const fs::path& folder) {
   if (!is_session(folder))
     throw base::InputError(folder / "session.yaml", 0,

@@ -8,9 +8,6 @@
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include "eval/dataset.h"
-
 namespace rgbt::app {
 
 // The five text files that hold one line per frame; a frame is complete when its line is in
@@ -46,9 +43,6 @@ SessionContents read_session(const std::filesystem::path& folder);
 // For readers (replay, track, eval): a session's complete frames, with a note on stderr naming
 // what an interruption left past them. Writes nothing.
 std::size_t complete_frames(const std::filesystem::path& session, const std::string& reader);
-
-// A session's ground truth (its tracker's boxes) cut to its complete frames.
-void keep_first_frames(eval::SequenceTruth& truth, std::size_t frames);
 
 // Held by whoever writes a session (capture, repair) for as long as it writes: an exclusive
 // flock on SESSION/.capture.lock, which holds the holder's pid. A second writer is refused.

@@ -39,8 +39,8 @@ TrackingOutcome run_tracking_job(const TrackingJob& job) {
   const bool session = is_session(job.sequence);
   const std::size_t available =
       session ? std::min(files.frames(), complete_frames(job.sequence, "track")) : files.frames();
-  outcome.truth = eval::load_sequence_truth(job.sequence, outcome.protocol);
-  if (session && outcome.truth) keep_first_frames(*outcome.truth, available);
+  outcome.truth =
+      eval::load_sequence_truth(job.sequence, outcome.protocol, session ? available : 0);
   const Box start = eval::initial_box(job.sequence, outcome.truth);
   const std::unique_ptr<Tracker> tracker = make_tracker(job.tracker, job.options);
   check_inputs(job.tracker, tracker->uses(), files);

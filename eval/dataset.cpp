@@ -162,13 +162,17 @@ Protocol protocol_from_string(const std::string& name) {
 
 std::size_t SequenceTruth::frames() const { return std::max(visible.size(), infrared.size()); }
 
-SequenceTruth load_rgbt234_sequence(const fs::path& directory) {
+SequenceTruth load_rgbt234_sequence(const fs::path& directory, std::size_t first_frames) {
   SequenceTruth truth;
   truth.name = directory.filename().string();
   truth.directory = directory;
   truth.visible = read_boxes(directory / "visible.txt");
   const bool infrared = fs::is_regular_file(directory / "infrared.txt");
   if (infrared) truth.infrared = read_boxes(directory / "infrared.txt");
+  if (first_frames > 0) {
+    for (std::vector<Box>* boxes : {&truth.visible, &truth.infrared})
+      if (boxes->size() > first_frames) boxes->resize(first_frames);
+  }
   check_truth(truth, directory / "visible.txt", infrared ? directory / "infrared.txt" : fs::path());
   return truth;
 }
@@ -188,10 +192,11 @@ std::optional<Protocol> detect_protocol(const fs::path& annotations) {
   return std::nullopt;
 }
 
-std::optional<SequenceTruth> load_sequence_truth(const fs::path& directory, Protocol& protocol) {
+std::optional<SequenceTruth> load_sequence_truth(const fs::path& directory, Protocol& protocol,
+                                                 std::size_t first_frames) {
   if (fs::is_regular_file(directory / "visible.txt")) {
     protocol = Protocol::rgbt234;
-    return load_rgbt234_sequence(directory);
+    return load_rgbt234_sequence(directory, first_frames);
   }
   if (fs::is_regular_file(directory / "groundTruth_v.txt")) {
     protocol = Protocol::gtot;
@@ -232,7 +237,9 @@ Dataset load_dataset(const fs::path& directory, const DatasetOptions& options) {
        sequence_names(directory, annotations, dataset.protocol, options)) {
     switch (dataset.protocol) {
       case Protocol::rgbt234:
-        dataset.sequences.push_back(load_rgbt234_sequence(annotations / name));
+        dataset.sequences.push_back(load_rgbt234_sequence(
+            annotations / name,
+            options.first_frames ? options.first_frames(annotations / name) : 0));
         break;
       case Protocol::gtot:
         dataset.sequences.push_back(load_gtot_sequence(annotations / name));

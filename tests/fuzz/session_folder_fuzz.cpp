@@ -89,7 +89,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     refused_or_read([&] { rgbt::base::image_files_in(root / band); });
     refused_or_read([&] { rgbt::drivers::ImageFolderFrames frames(root / band); });
   }
-  refused_or_read([&] { rgbt::app::complete_frames(root); });
+  refused_or_read([&] { rgbt::app::read_session(root); });
   refused_or_read([&] {
     rgbt::eval::Protocol protocol = rgbt::eval::Protocol::rgbt234;
     rgbt::eval::initial_box(root, rgbt::eval::load_sequence_truth(root, protocol));

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -50,5 +51,15 @@ std::filesystem::path fresh_scratch_folder();
 
 // Writes `bytes` to `file`, replacing it.
 void write_bytes(const std::filesystem::path& file, std::string_view bytes);
+
+// Runs one read of fuzzed input: a refusal with a message is the reader's answer to bad input;
+// only a crash or a sanitizer report is a finding.
+template <typename Read>
+void refused_or_read(Read read) {
+  try {
+    read();
+  } catch (const std::exception&) {
+  }
+}
 
 }  // namespace rgbt::fuzz

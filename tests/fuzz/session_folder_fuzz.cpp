@@ -65,15 +65,6 @@ void build(const fs::path& root, rgbt::fuzz::FuzzBytes& in) {
   }
 }
 
-template <typename Read>
-void refused_or_read(Read read) {
-  try {
-    read();
-  } catch (const std::exception&) {
-    // A refusal with a message is the reader's answer to bad input; only a crash is a finding.
-  }
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -86,15 +77,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // a name the file system refuses: no folder to read
   }
   for (const char* band : {"visible", "infrared"}) {
-    refused_or_read([&] { rgbt::base::image_files_in(root / band); });
-    refused_or_read([&] { rgbt::drivers::ImageFolderFrames frames(root / band); });
+    rgbt::fuzz::refused_or_read([&] { rgbt::base::image_files_in(root / band); });
+    rgbt::fuzz::refused_or_read([&] { rgbt::drivers::ImageFolderFrames frames(root / band); });
   }
-  refused_or_read([&] { rgbt::app::read_session(root); });
-  refused_or_read([&] {
+  rgbt::fuzz::refused_or_read([&] { rgbt::app::read_session(root); });
+  rgbt::fuzz::refused_or_read([&] {
     rgbt::eval::Protocol protocol = rgbt::eval::Protocol::rgbt234;
     rgbt::eval::initial_box(root, rgbt::eval::load_sequence_truth(root, protocol));
   });
-  refused_or_read([&] {
+  rgbt::fuzz::refused_or_read([&] {
     const rgbt::eval::SequenceFiles files = rgbt::eval::find_sequence_files(root);
     for (std::size_t k = 0; k < std::min<std::size_t>(files.frames(), 2); ++k)
       rgbt::eval::decode_frame(files, k);

@@ -11,6 +11,7 @@
 #include "app/simulated_rig.h"
 #include "base/atomic_file.h"
 #include "base/image_folder.h"
+#include "base/image_header.h"
 #include "base/json.h"
 #include "calibration/alignment_estimator.h"
 #include "calibration/collimator_target.h"
@@ -40,6 +41,7 @@ std::string size_text(const cv::Mat& image) {
 }
 
 cv::Mat read_image(const fs::path& file) {
+  base::refuse_oversized_image(file);
   cv::Mat image = cv::imread(file.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   if (image.empty()) throw std::runtime_error(file.string() + ": cannot decode the image");
   return image;

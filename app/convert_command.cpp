@@ -35,8 +35,9 @@ void add_convert_command(CLI::App& app) {
   command->add_option("SRC", options->from, "Image folder or raw container")->required();
   command->add_option("DST", options->to, "Raw container or image folder (must not exist)")
       ->required();
-  command->add_option("--fps", options->fps,
-                      "Nominal rate to record in a new container (0: unknown)");
+  command
+      ->add_option("--fps", options->fps, "Nominal rate to record in a new container (0: unknown)")
+      ->check(within(recorded_fps));
   command->callback([options] { convert(*options); });
 }
 

@@ -42,6 +42,8 @@ inline const Range frame_side_px{32, 4096, "32: the tracker's patch grid; 4096: 
 // V4L2 buffers asked for: streaming needs 2, and the kernel hands out at most 32 (VIDEO_MAX_FRAME).
 inline const Range camera_buffers{2, 32, "2: V4L2 streaming; 32: VIDEO_MAX_FRAME"};
 inline const Range camera_fps{1, 1000, "whole frames per second, as V4L2 asks for them"};
+// The nominal rate a raw container records: 0 says the recording does not know it.
+inline const Range recorded_fps{0, 1000, "0: unknown; else frames per second"};
 // A pinhole lens's field of view lies strictly between nothing and a half-turn.
 inline const Range field_of_view_deg{0, 180, "a pinhole lens", true, true};
 inline const Range probability{0, 1, "a probability"};

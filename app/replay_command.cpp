@@ -141,11 +141,14 @@ void add_replay_command(CLI::App& app) {
       ->excludes(realtime);
   command->add_option("--out", options->out,
                       "Write boxes.txt, turntable.txt and gpio-trace.txt here");
-  command->add_option("--stats", options->stats, "Write the summary as JSON to this file");
+  command->add_option("--stats", options->stats, "Write the summary as JSON to this file")
+      ->check(in_existing_folder());
   command->add_option("--fps", options->fps, "Frame rate of a sequence without timestamps")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(within(camera_fps));
   command->add_option("--hfov", options->hfov_deg, "The CCD's horizontal field of view, degrees")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(within(field_of_view_deg));
   command->add_option("--tracker", options->tracker, "Tracker to run")->capture_default_str();
   command->callback([options] { replay(*options); });
 }

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "base/atomic_file.h"
+#include "base/image_header.h"
 #include "base/input_error.h"
 #include "base/json.h"
 #include "drivers/camera/recorded_frames.h"
@@ -34,6 +35,7 @@ std::string frame_kind(const cv::Mat& image) {
 // The session's first frame of a band must be kept as this run's slots keep theirs: readers take
 // a band's frames as one size and type.
 void check_same_frames(const fs::path& image, const cv::Mat& slot) {
+  base::refuse_oversized_image(image);
   const cv::Mat first = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
   if (first.empty()) throw base::InputError(image, 0, "cannot decode; nothing was written");
   if (first.size() != slot.size() || first.type() != slot.type())

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <fstream>
+#include <string>
+
+#include "base/input_error.h"
 
 namespace rgbt::base {
 namespace {
@@ -58,6 +61,15 @@ std::optional<ImageSize> image_header_size(const std::filesystem::path& file) {
   if (const std::optional<ImageSize> png = png_size(in)) return png;
   in.clear();
   return jpeg_size(in);
+}
+
+void refuse_oversized_image(const std::filesystem::path& file) {
+  const std::optional<ImageSize> claimed = image_header_size(file);
+  if (claimed && (claimed->width > max_image_side || claimed->height > max_image_side))
+    throw InputError(file, 0,
+                     "claims " + std::to_string(claimed->width) + "x" +
+                         std::to_string(claimed->height) + " pixels, each side at most " +
+                         std::to_string(max_image_side));
 }
 
 }  // namespace rgbt::base

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base/image_folder.h"
+#include "base/image_header.h"
 #include "base/input_error.h"
 
 namespace rgbt::eval {
@@ -23,6 +24,7 @@ std::vector<fs::path> images_in(const fs::path& directory,
 }
 
 cv::Mat decode(const fs::path& file, int flags) {
+  base::refuse_oversized_image(file);
   cv::Mat image = cv::imread(file.string(), flags);
   if (image.empty()) throw base::InputError(file, 0, "cannot decode image");
   return image;

@@ -6,13 +6,13 @@
 #include <numbers>
 #include <string>
 
+#include "base/image_header.h"
 #include "drivers/camera/pixel_format.h"
 
 namespace rgbt::drivers {
 
-// The largest frame side the rig takes from a driver or a file, so a damaged header or a
-// misbehaving driver cannot ask for gigabytes.
-inline constexpr std::uint32_t max_frame_side = 16384;
+// The largest frame side the rig takes from a driver or a file (base/image_header.h).
+inline constexpr std::uint32_t max_frame_side = base::max_image_side;
 // Timestamps are CLOCK_MONOTONIC nanoseconds: a recorded one lies within 0 to 2^60 (36 years of
 // uptime), which keeps every span, lap and offset a replay computes from them inside 64 bits.
 inline constexpr std::int64_t max_timestamp_ns = std::int64_t{1} << 60;

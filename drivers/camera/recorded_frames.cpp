@@ -73,14 +73,7 @@ ImageFolderReader::ImageFolderReader(const fs::path& folder, std::size_t first_f
 
 const cv::Mat& ImageFolderReader::decode(std::size_t k) {
   if (!image_.empty() && k == decoded_) return image_;
-  // Checked before decoding: OpenCV would allocate up to 2^30 pixels for what a header claims.
-  if (const auto claimed = base::image_header_size(images_[k]);
-      claimed && (claimed->width > max_frame_side || claimed->height > max_frame_side)) {
-    throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + " claims " +
-                             std::to_string(claimed->width) + "x" +
-                             std::to_string(claimed->height) + " pixels, each side at most " +
-                             std::to_string(max_frame_side));
-  }
+  base::refuse_oversized_image(images_[k]);
   image_ = cv::imread(images_[k].string(), cv::IMREAD_UNCHANGED);
   if (image_.empty())
     throw std::runtime_error(images_[k].string() + ": " + frame_text(k) + ": cannot decode");

@@ -9,6 +9,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "base/image_header.h"
+
 namespace rgbt::drivers::sim {
 namespace fs = std::filesystem;
 
@@ -126,6 +128,8 @@ void Scene::load_pairs() {
   int filled = 0;
   for (std::size_t k = 0; filled < width; k = (k + 1) % visible_files.size()) {
     const fs::path infrared = folder / "infrared" / visible_files[k].filename();
+    base::refuse_oversized_image(visible_files[k]);
+    base::refuse_oversized_image(infrared);
     const cv::Mat colour = cv::imread(visible_files[k].string(), cv::IMREAD_COLOR);
     const cv::Mat grey = cv::imread(infrared.string(), cv::IMREAD_GRAYSCALE);
     if (colour.empty() || grey.empty() || colour.size() != grey.size())

@@ -605,13 +605,23 @@ PY
                 "camera-test --device fake --width 0|--width: 0 is outside [32, 4096]" \
                 "camera-test --device fake --fps -5|--fps: -5 is outside [1, 1000]" \
                 "track --sequence $work --jobs 0|--jobs: 0 is outside [1, 256]" \
-                "align --visible a.png --infrared b.png --search 0|--search: 0 is outside [1, 64]"; do
+                "align --visible a.png --infrared b.png --search 0|--search: 0 is outside [1, 64]" \
+                "replay $work --fps 0|--fps: 0 is outside [1, 1000]" \
+                "replay $work --hfov 180|--hfov: 180 is outside (0, 180)" \
+                "replay $work --stats $work/nowhere/st.json|--stats: the folder $work/nowhere does not exist" \
+                "convert $work/a $work/b.rgbtraw --fps -1|--fps: -1 is outside [0, 1000]"; do
       # shellcheck disable=SC2086
       timeout 20 "$rig" ${args%%|*} >"$work/out.txt" 2>"$work/err.txt"
       [ $? -ne 0 ] || fail "${args%%|*} was not refused"
       expect_in "${args#*|}" "$work/err.txt"
     done
     [ -e "$work/s" ] && fail "make-sequence --frames 0 wrote a sequence"
+    # An image whose header claims a side over 16384 px is refused before it is decoded.
+    "$rig" make-sequence --out "$work/big" --frames 3 >/dev/null || fail "make-sequence"
+    printf '\x00\x01\x86\xa0\x00\x01\x86\xa0' |
+      dd of="$work/big/visible/00002v.png" bs=1 seek=16 conv=notrunc status=none
+    "$rig" track --tracker kcf --sequence "$work/big" >/dev/null 2>"$work/err.txt" && fail "tracked a 100000x100000 frame"
+    expect_in "00002v.png: claims 100000x100000 pixels, each side at most 16384" "$work/err.txt"
     check_refused "--stats: the folder $work/nowhere does not exist" --cycles 3 --stats "$work/nowhere/st.json"
     [ -e "$work/nowhere" ] && fail "--stats created its folder"
     "$rig" run --virtual-clock --cycles 3 --width 32 --height 32 >"$work/out.txt" 2>&1 ||

@@ -115,6 +115,25 @@ TEST(ImageHeader, ReadsThePngAndJpegSizeWithoutDecoding) {
   EXPECT_FALSE(image_header_size(folder / "absent.png"));
 }
 
+TEST(ImageHeader, AnImageClaimingASideOverTheLimitIsRefusedBeforeDecoding) {
+  const std::filesystem::path folder = test::scratch_folder();
+  cv::imwrite((folder / "a.png").string(), cv::Mat(24, 40, CV_8UC3, cv::Scalar::all(90)));
+  EXPECT_NO_THROW(refuse_oversized_image(folder / "a.png"));
+  {
+    std::fstream png(folder / "a.png", std::ios::in | std::ios::out | std::ios::binary);
+    png.seekp(16);
+    png.write("\x00\x00\x00\x28\x00\x00\x40\x01", 8);  // IHDR: 40 x 16385
+  }
+  try {
+    refuse_oversized_image(folder / "a.png");
+    ADD_FAILURE() << "a 40x16385 header was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a.png: claims 40x16385 pixels, each side at most 16384"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ImageFolder, AMissingFolderIsAnInputErrorNamingIt) {
   const std::filesystem::path folder = test::scratch_folder() / "absent";
   try {

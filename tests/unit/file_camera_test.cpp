@@ -306,7 +306,7 @@ TEST(FileCamera, RefusesAnImageClaimingAHugeSizeAndAnAbsurdTimestamp) {
     png.seekp(16);
     png.write("\x00\x01\x86\xa0\x00\x01\x86\xa0", 8);  // IHDR: 100000 x 100000
   }
-  EXPECT_NE(configure_error(dir).find("00002v.png: frame 2 claims 100000x100000 pixels, each side "
+  EXPECT_NE(configure_error(dir).find("00002v.png: claims 100000x100000 pixels, each side "
                                       "at most 16384"),
             std::string::npos)
       << configure_error(dir);

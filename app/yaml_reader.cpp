@@ -2,8 +2,10 @@
 // sections key by key.
 #include "app/yaml_reader.h"
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 
 namespace rgbt::app {
 
@@ -31,6 +33,43 @@ void Reader::section(const YAML::Node& node, const std::string& path,
   }
 }
 
+namespace {
+
+// A document marker: `---` or `...` at the start of a line, alone or before a space.
+bool is_marker(std::string_view line, std::string_view marker) {
+  return line.substr(0, 3) == marker &&
+         (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+}
+
+// The line where content of a second document starts, 0 for none. Found in the text rather than
+// by yaml-cpp 0.7's LoadAll, which never returns on some malformed input (a fuzzed case is
+// tests/fuzz/crashes/rig_config/timeout-loadall).
+int second_document_line(std::string_view text) {
+  bool content = false;    // the first document has begun
+  bool separated = false;  // a marker closed it
+  int number = 0;
+  for (std::size_t start = 0; start < text.size(); ++number) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view line = text.substr(start, end - start);
+    start = end + 1;
+    if (is_marker(line, "---") || is_marker(line, "...")) {
+      separated = content || line[0] == '.';
+      const std::string_view rest = line.substr(std::min<std::size_t>(4, line.size()));
+      if (separated && rest.find_first_not_of(" \t\r") != std::string_view::npos &&
+          rest[rest.find_first_not_of(" \t\r")] != '#')
+        return number + 1;
+      continue;
+    }
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos || line[first] == '#') continue;
+    if (separated) return number + 1;
+    content = true;
+  }
+  return 0;
+}
+
+}  // namespace
+
 YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& what,
                           std::string* text) {
   std::error_code error;
@@ -50,12 +89,11 @@ YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& 
                              std::to_string(max_yaml_file_bytes / 1024) + " KiB: " + what +
                              " is a few kilobytes");
   if (text != nullptr) *text = content;
+  if (const int line = second_document_line(content); line > 0)
+    throw std::runtime_error(file.string() + ":" + std::to_string(line) +
+                             ": a second YAML document: " + what + " is one document");
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(content);
-    if (documents.size() > 1)
-      throw std::runtime_error(file.string() + ":" + std::to_string(documents[1].Mark().line + 1) +
-                               ": a second YAML document: " + what + " is one document");
-    return documents.empty() ? YAML::Node() : documents.front();
+    return YAML::Load(content);
   } catch (const YAML::ParserException& e) {
     throw std::runtime_error(file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

@@ -157,14 +157,15 @@ void drop_byte_order_mark(std::string& first_line) {
   if (first_line.starts_with("\xEF\xBB\xBF")) first_line.erase(0, 3);
 }
 
-std::vector<ResultRow> read_result_rows(const std::filesystem::path& file, Sizes sizes) {
+std::vector<ResultRow> read_result_rows(const std::filesystem::path& file, Sizes sizes,
+                                        std::size_t first_rows) {
   std::ifstream in(file);
   if (!in) throw base::InputError(file, 0, "cannot open file");
   std::vector<ResultRow> rows;
   std::string line;
   int line_number = 0;
   int first_blank = 0;
-  while (std::getline(in, line)) {
+  while ((first_rows == 0 || rows.size() < first_rows) && std::getline(in, line)) {
     if (++line_number == 1) drop_byte_order_mark(line);
     if (is_blank(line)) {
       if (first_blank == 0) first_blank = line_number;
@@ -179,8 +180,9 @@ std::vector<ResultRow> read_result_rows(const std::filesystem::path& file, Sizes
   return rows;
 }
 
-std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes) {
-  const std::vector<ResultRow> rows = read_result_rows(file, sizes);
+std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes,
+                            std::size_t first_rows) {
+  const std::vector<ResultRow> rows = read_result_rows(file, sizes, first_rows);
   std::vector<Box> boxes;
   boxes.reserve(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -26,12 +26,15 @@ enum class Sizes { non_negative, any };
 // tabs; NaN is a frame without a box, which the metrics score as a miss, as the toolkits do.
 // Hex, inf and numbers beyond a double's range are errors naming the line, as is a negative
 // size unless `sizes` allows it. A leading UTF-8 byte-order mark is skipped. Blank lines are
-// allowed only at the end of the file.
+// allowed only at the end of the file. A nonzero `first_rows` reads no line past that many rows:
+// what an interrupted capture left after its complete frames (a torn last line) is not read.
 std::vector<ResultRow> read_result_rows(const std::filesystem::path& file,
-                                        Sizes sizes = Sizes::non_negative);
+                                        Sizes sizes = Sizes::non_negative,
+                                        std::size_t first_rows = 0);
 
-// A file of boxes only (a special code is an error naming the line).
-std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes = Sizes::non_negative);
+// A file of boxes only (a special code is an error naming the line); `first_rows` as above.
+std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes = Sizes::non_negative,
+                            std::size_t first_rows = 0);
 
 // Ground truth written as corners x1 y1 x2 y2 (GTOT): width = x2 - x1, height = y2 - y1; a
 // corner pair out of order is an error naming the line.

@@ -166,13 +166,10 @@ SequenceTruth load_rgbt234_sequence(const fs::path& directory, std::size_t first
   SequenceTruth truth;
   truth.name = directory.filename().string();
   truth.directory = directory;
-  truth.visible = read_boxes(directory / "visible.txt");
+  truth.visible = read_boxes(directory / "visible.txt", Sizes::non_negative, first_frames);
   const bool infrared = fs::is_regular_file(directory / "infrared.txt");
-  if (infrared) truth.infrared = read_boxes(directory / "infrared.txt");
-  if (first_frames > 0) {
-    for (std::vector<Box>* boxes : {&truth.visible, &truth.infrared})
-      if (boxes->size() > first_frames) boxes->resize(first_frames);
-  }
+  if (infrared)
+    truth.infrared = read_boxes(directory / "infrared.txt", Sizes::non_negative, first_frames);
   check_truth(truth, directory / "visible.txt", infrared ? directory / "infrared.txt" : fs::path());
   return truth;
 }

@@ -53,7 +53,7 @@ struct DatasetOptions {
 Dataset load_dataset(const std::filesystem::path& directory, const DatasetOptions& options = {});
 
 // Reads one sequence folder in the RGBT234 layout (visible.txt, optional infrared.txt); a nonzero
-// `first_frames` keeps only that many rows of each band, before the bands are compared.
+// `first_frames` reads only that many rows of each band, before the bands are compared.
 SequenceTruth load_rgbt234_sequence(const std::filesystem::path& directory,
                                     std::size_t first_frames = 0);
 

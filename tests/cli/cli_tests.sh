@@ -417,13 +417,14 @@ PY
       head -n 57 "$work/d/s/$f" >"$work/cut" && cat "$work/cut" >"$work/d/s/$f"
     done
     printf '12.3' >>"$work/d/s/turntable.txt"
+    printf '31,40,2' >>"$work/d/s/infrared.txt"  # a box row cut short: no reader may read it
     cp "$work/d/s/visible/00001v.png" "$work/d/s/visible/.partial-00061v.png"
     before=$(tree_sum "$work/d/s")
     kept=$(frames_sum "$work/d/s" 57)
     "$rig" replay "$work/d/s" --out "$work/r" >"$work/out.txt" 2>"$work/err.txt" ||
       fail "replay exited $?"
     expect_in "replayed $work/d/s (57 frames" "$work/out.txt"
-    expect_in "replay takes its 57 complete frames and leaves out a torn line of turntable.txt, 3 lines of visible.txt, visible/00058v.png" "$work/err.txt"
+    expect_in "replay takes its 57 complete frames and leaves out a torn line of turntable.txt, 3 lines of visible.txt, a torn line of infrared.txt, visible/00058v.png" "$work/err.txt"
     [ "$(wc -l <"$work/r/boxes.txt")" -eq 57 ] || fail "replay did not track the 57 frames"
     "$rig" track --tracker csrt-rgbt --sequence "$work/d/s" --out "$work/res/s.txt" \
       >"$work/out.txt" 2>"$work/err.txt" || fail "track exited $?"
@@ -435,11 +436,11 @@ PY
     expect_in "1 sequences in $work/d" "$work/out.txt"
     capture_sim --out "$work/d/s" --append --seconds 1 >/dev/null 2>"$work/err.txt" &&
       fail "appended to an interrupted session"
-    expect_in "interrupted: a torn line of turntable.txt, 3 lines of visible.txt" "$work/err.txt"
+    expect_in "interrupted: a torn line of turntable.txt, 3 lines of visible.txt, a torn line of infrared.txt" "$work/err.txt"
     expect_in "\`rgbt-rig session repair $work/d/s\` removes them; nothing was written" "$work/err.txt"
     [ "$(tree_sum "$work/d/s")" = "$before" ] || fail "a reader or the refused append wrote"
     "$rig" session repair "$work/d/s" >"$work/out.txt" || fail "repair exited $?"
-    expect_in "kept 57 complete frames; removed a torn line of turntable.txt, 3 lines of visible.txt" "$work/out.txt"
+    expect_in "kept 57 complete frames; removed a torn line of turntable.txt, 3 lines of visible.txt, a torn line of infrared.txt" "$work/out.txt"
     for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
       [ "$(wc -l <"$work/d/s/$f")" -eq 57 ] && [ -z "$(tail -c 1 "$work/d/s/$f")" ] ||
         fail "$f is not 57 whole lines"

@@ -94,10 +94,17 @@ const cv::Mat& ImageFolderReader::decode(std::size_t k) {
   return image_;
 }
 
-ImageFolderFrames::ImageFolderFrames(const fs::path& folder, std::size_t first_frames) {
+ImageFolderFrames::ImageFolderFrames(const fs::path& folder, std::size_t first_frames,
+                                     std::size_t max_bytes) {
   ImageFolderReader images(folder, first_frames);
   layout_ = images.layout();
   count_ = images.frames();
+  if (count_ > max_bytes / layout_.frame_bytes())
+    throw std::runtime_error(folder.string() + ": " + std::to_string(count_) + " frames of " +
+                             std::to_string(layout_.width) + "x" + std::to_string(layout_.height) +
+                             " are more than the " + std::to_string(max_bytes >> 20) +
+                             " MiB a folder is decoded into; `rgbt-rig convert " + folder.string() +
+                             " FILE.rgbtraw` makes a raw container, which is read from disk");
   pixels_.resize(layout_.frame_bytes() * count_);
   for (std::size_t k = 0; k < count_; ++k) {
     const cv::Mat& image = images.decode(k);

@@ -52,10 +52,17 @@ class ImageFolderReader {
   std::vector<std::int64_t> timestamps_;
 };
 
+// An image folder decoded once into memory, so replay decodes nothing per frame: at most 4 GiB,
+// 4,500 frames of 640×480 colour, the longest RGBT234 sequence four times over.
+inline constexpr std::size_t max_decoded_folder_bytes = std::size_t{4} << 30;
+
 // An image folder decoded once into memory, so replay decodes nothing per frame.
 class ImageFolderFrames final : public RecordedFrames {
  public:
-  explicit ImageFolderFrames(const std::filesystem::path& folder, std::size_t first_frames = 0);
+  // A folder whose frames decode to more than `max_bytes` is refused, pointing at a raw container,
+  // which is mapped from disk rather than held.
+  explicit ImageFolderFrames(const std::filesystem::path& folder, std::size_t first_frames = 0,
+                             std::size_t max_bytes = max_decoded_folder_bytes);
 
   const FrameLayout& layout() const override { return layout_; }
   std::size_t frames() const override { return count_; }

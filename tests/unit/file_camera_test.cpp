@@ -288,6 +288,26 @@ TEST(FileCamera, NamesTheFileAndFrameThatIsBad) {
   EXPECT_NE(configure_error(dir / "absent").find("absent"), std::string::npos);
 }
 
+// Replay holds a folder decoded in memory; one that would not fit its bound is refused, pointing
+// at a raw container, rather than decoded until memory runs out.
+TEST(FileCamera, AFolderTooLongToHoldDecodedIsRefused) {
+  const std::filesystem::path dir = test::scratch_folder() / "long";
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"00001v.png", "00002v.png", "00003v.png"})
+    cv::imwrite((dir / name).string(), cv::Mat(24, 32, CV_8UC3, cv::Scalar::all(5)));
+  constexpr std::size_t frame = 32 * 24 * 3;
+  EXPECT_EQ(ImageFolderFrames(dir, 0, 3 * frame).frames(), 3u);
+  try {
+    ImageFolderFrames too_long(dir, 0, 3 * frame - 1);
+    ADD_FAILURE() << "three frames held in room for two";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("3 frames of 32x24 are more than"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("FILE.rgbtraw` makes a raw container"), std::string::npos)
+        << e.what();
+  }
+}
+
 // A PNG's header claiming 100000x100000 pixels, with no pixels behind it: refused before OpenCV
 // would allocate for it, naming the file and the frame. Timestamps beyond 2^60 ns too.
 TEST(FileCamera, RefusesAnImageClaimingAHugeSizeAndAnAbsurdTimestamp) {

@@ -35,6 +35,12 @@ frames_sum() {
 # Every file of a folder and its bytes, the writers' lock aside.
 tree_sum() { (cd "$1" && find . -type f ! -name .capture.lock | sort | xargs -r sha256sum); }
 capture_sim() { "$rig" capture --virtual-clock --width 320 --height 240 "$@"; }
+# config_refused NAME TEXT EXPECTED: `config --check` refuses a file holding TEXT with EXPECTED.
+config_refused() {
+  printf '%b' "$2" >"$work/$1"
+  "$rig" config --check "$work/$1" 2>"$work/err.txt" && fail "config --check took $1: $2"
+  expect_in "$3" "$work/err.txt"
+}
 
 case "$case_name" in
   eval-rgbt234)
@@ -536,18 +542,10 @@ PY
     expect_in "rig.yaml: valid (rig: hardware" "$work/out.txt"
     [ -e /etc/rgbt-rig/calibration.yaml ] ||
       expect_in "warning: calibration.file /etc/rgbt-rig/calibration.yaml does not exist yet" "$work/err.txt"
-    printf 'loop:\n  period_ms: 33\n  perod: 3\n' >"$work/a.yaml"
-    "$rig" config --check "$work/a.yaml" 2>"$work/err.txt" && fail "took an unknown key"
-    expect_in 'a.yaml:3: unknown key "loop.perod" (known: period_ms' "$work/err.txt"
-    printf 'turntable:\n  microsteps: lots\n' >"$work/b.yaml"
-    "$rig" config --check "$work/b.yaml" 2>"$work/err.txt" && fail "took a word for a number"
-    expect_in 'b.yaml:2: turntable.microsteps: "lots" is not an integer' "$work/err.txt"
-    printf 'gpio:\n  step: {chip: gpiochip0, ofset: 3}\n' >"$work/c.yaml"
-    "$rig" config --check "$work/c.yaml" 2>"$work/err.txt" && fail "took a misspelt line key"
-    expect_in 'c.yaml:2: unknown key "gpio.step.ofset"' "$work/err.txt"
-    printf 'loop: [1, 2\n' >"$work/d.yaml"
-    "$rig" config --check "$work/d.yaml" 2>"$work/err.txt" && fail "took broken YAML"
-    expect_in "d.yaml:2:" "$work/err.txt"
+    config_refused a.yaml 'loop:\n  period_ms: 33\n  perod: 3\n' 'a.yaml:3: unknown key "loop.perod" (known: period_ms'
+    config_refused b.yaml 'turntable:\n  microsteps: lots\n' 'b.yaml:2: turntable.microsteps: "lots" is not an integer'
+    config_refused c.yaml 'gpio:\n  step: {chip: gpiochip0, ofset: 3}\n' 'c.yaml:2: unknown key "gpio.step.ofset"'
+    config_refused d.yaml 'loop: [1, 2\n' "d.yaml:2:"
     "$rig" run --config "$config/sim.yaml" --virtual-clock --seconds 2 --width 320 --height 240 \
       >"$work/out.txt" 2>/dev/null || fail "run --config sim.yaml exited $?"
     expect_in "cycles 60 in 2.0 s" "$work/out.txt"
@@ -555,12 +553,8 @@ PY
   config-check-ranges)
     # What `run` refuses, `config --check` refuses with the same words, and it reads the files
     # the configuration names.
-    printf 'servo: {kp: -5}\n' >"$work/kp.yaml"
-    "$rig" config --check "$work/kp.yaml" 2>"$work/err.txt" && fail "took kp -5"
-    expect_in 'kp.yaml:1: servo.kp: -5 is outside (0, 100]' "$work/err.txt"
-    printf 'sim: {width: 0}\n' >"$work/w.yaml"
-    "$rig" config --check "$work/w.yaml" 2>"$work/err.txt" && fail "took sim.width 0"
-    expect_in 'w.yaml:1: sim.width: 0 is outside [32, 4096]' "$work/err.txt"
+    config_refused kp.yaml 'servo: {kp: -5}\n' 'kp.yaml:1: servo.kp: -5 is outside (0, 100]'
+    config_refused w.yaml 'sim: {width: 0}\n' 'w.yaml:1: sim.width: 0 is outside [32, 4096]'
     printf 'tracker: nosuch\n' >"$work/t.yaml"
     "$rig" config --check "$work/t.yaml" 2>"$work/check.txt" && fail "config --check took tracker nosuch"
     "$rig" run --config "$work/t.yaml" --virtual-clock --cycles 5 2>"$work/run.txt" &&
@@ -579,12 +573,8 @@ PY
     timeout 10 "$rig" config --check /dev/zero 2>"$work/err.txt"
     [ $? -eq 1 ] || fail "config --check /dev/zero did not stop with an error"
     expect_in '/dev/zero: cannot read the configuration: not a regular file' "$work/err.txt"
-    printf 'loop:\n  period_ms: 33\n  period_ms: 50\n' >"$work/dup.yaml"
-    "$rig" config --check "$work/dup.yaml" 2>"$work/err.txt" && fail "took a repeated key"
-    expect_in 'dup.yaml:3: key "loop.period_ms" given twice (first on line 2)' "$work/err.txt"
-    printf 'tracker: sgt\n---\ntracker: kcf\n' >"$work/two.yaml"
-    "$rig" config --check "$work/two.yaml" 2>"$work/err.txt" && fail "took a second document"
-    expect_in 'two.yaml:3: a second YAML document' "$work/err.txt"
+    config_refused dup.yaml 'loop:\n  period_ms: 33\n  period_ms: 50\n' 'dup.yaml:3: key "loop.period_ms" given twice (first on line 2)'
+    config_refused two.yaml 'tracker: sgt\n---\ntracker: kcf\n' 'two.yaml:3: a second YAML document'
     ;;
   run-number-ranges)
     # Each refused before anything runs, with the option, the range and why.

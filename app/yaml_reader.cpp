@@ -41,6 +41,12 @@ bool is_marker(std::string_view line, std::string_view marker) {
          (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
 }
 
+// Whether a line holds anything beyond blanks and a comment.
+bool has_content(std::string_view line) {
+  const std::size_t first = line.find_first_not_of(" \t\r");
+  return first != std::string_view::npos && line[first] != '#';
+}
+
 // The line where content of a second document starts, 0 for none. Found in the text rather than
 // by yaml-cpp 0.7's LoadAll, which never returns on some malformed input (a fuzzed case is
 // tests/fuzz/crashes/rig_config/timeout-loadall).
@@ -54,14 +60,10 @@ int second_document_line(std::string_view text) {
     start = end + 1;
     if (is_marker(line, "---") || is_marker(line, "...")) {
       separated = content || line[0] == '.';
-      const std::string_view rest = line.substr(std::min<std::size_t>(4, line.size()));
-      if (separated && rest.find_first_not_of(" \t\r") != std::string_view::npos &&
-          rest[rest.find_first_not_of(" \t\r")] != '#')
-        return number + 1;
+      if (separated && has_content(line.substr(3))) return number + 1;
       continue;
     }
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string_view::npos || line[first] == '#') continue;
+    if (!has_content(line)) continue;
     if (separated) return number + 1;
     content = true;
   }

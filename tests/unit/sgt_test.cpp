@@ -186,8 +186,9 @@ std::array<BoxPatches, max_modalities> true_box_patches(const Sequence& s, std::
 // The real TNO pairs, the CCD band replaced by noise from frame 6, weighed at the true box (so
 // that the track's own drift plays no part; sgt_weights_test.cpp tracks rendered frames end to
 // end): on every frame of the fault the noisy band weighs less than the thermal one and under ¾
-// of its own weight before the fault. TNO's thermal band with noise is not caught: its small,
-// blurred target already changes as much from frame to frame (docs/sgt.md, open).
+// of its own weight before the fault. TNO's thermal band with noise is not caught this way: its
+// small, blurred target already changes as much from frame to frame. The separability guard
+// catches it (the next test; docs/sgt.md).
 TEST(ModalityWeights, ANoisyCcdBandOfARealPairLosesWeight) {
   RGBT_REQUIRE_SHARED_DATA(tno, "tno");
   PatchWeights all{};
@@ -211,6 +212,35 @@ TEST(ModalityWeights, ANoisyCcdBandOfARealPairLosesWeight) {
       EXPECT_LT(ccd, weights.weight(1)) << name << " frame " << i + 1;
       EXPECT_LT(ccd, 0.75f * before) << name << " frame " << i + 1;
     }
+  }
+}
+
+// The real TNO tree pairs, tracked end to end up to the camera's pan (frame 9), one band replaced
+// by uniform noise from frame 3: from the frame after the fault the noisy band weighs under half
+// the other, and the box stays on the person. Before the separability guard the noisy thermal
+// band kept 0.35 against the CCD's 0.52–0.72, as much as a clean one.
+TEST(Sgt, ANoisyBandOfARealPairLosesWeightAndTheTrackFollowsTheOther) {
+  RGBT_REQUIRE_SHARED_DATA(tree, "tno/tno_tree");
+  constexpr std::size_t fault = 2;
+  constexpr std::size_t pan = 9;
+  for (const int noisy : {0, 1}) {
+    Sequence s = load(tree);
+    for (std::size_t i = fault; i < pan; ++i) {
+      cv::Mat& band = noisy == 0 ? s.frames[i].visible : s.frames[i].infrared;
+      cv::RNG(static_cast<std::uint64_t>(i)).fill(band, cv::RNG::UNIFORM, 0, 256);
+    }
+    SgtTracker tracker;
+    tracker.init(s.frames[0], s.truth.visible[0]);
+    double overlap = 0.0;
+    for (std::size_t i = 1; i < pan; ++i) {
+      const Box box = tracker.update(s.frames[i]).box;
+      if (i < fault) continue;
+      overlap += eval::overlap_with_truth(s.truth, i, box) / static_cast<double>(pan - fault);
+      if (i == fault) continue;
+      EXPECT_LT(tracker.modality_weight(noisy), 0.5 * tracker.modality_weight(1 - noisy))
+          << "band " << noisy << " noisy, frame " << i + 1;
+    }
+    EXPECT_GT(overlap, 0.5) << "band " << noisy << " noisy";
   }
 }
 

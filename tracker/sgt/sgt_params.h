@@ -81,6 +81,12 @@ struct SgtParams {
   // A modality whose region has less grey-level spread than this (standard deviation) is
   // treated as blind: a covered lens, a flat-field pause, a saturated sensor.
   double blind_contrast = 4.0;
+  // A band that cannot tell the box from what surrounds it gives nothing to track: its weight is
+  // scaled down in proportion as the squared distance between the mean unit patch histograms of
+  // the shrunk box and of the background ring around the box (0 … 2) falls below this. A region
+  // of uniform noise measures at most 0.04 in either band; 0.1 is two and a half times that
+  // (docs/sgt.md, "The separability guard").
+  double separable_distance = 0.1;
 
   // The learned parts, each of which can be switched off to measure what it does (ablations):
   // off, ŝ is the seeds q, r^m is 1, and the SVM and weights learn on every frame.

@@ -115,6 +115,10 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   std::fill(raw_.begin(), raw_.end(), 0.0f);
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   const RegionBox box = to_region(box_);
+  separability_.fill(0.0);
+  weigh_modalities();
+  separate_bands(box);
+  separability_at_start_ = separability_;
   describe(box, raw_.data());
   modality_->reset(active_count(), box_patches(raw_.data()));
   take_modality_weights();
@@ -135,6 +139,7 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   build_regions(frames, predicted.x + predicted.w / 2.0, predicted.y + predicted.h / 2.0);
   fold_classifier();
   const Candidate best = search_scale(search_translation(to_region(predicted)));
+  separate_bands(best.box);
   describe(best.box, raw_.data());
   weigh(raw_.data(), psi_.data());
   const float confidence = svm_->confidence(psi_.data());
@@ -193,13 +198,51 @@ void SgtTracker::build_regions(const FrameSet& frames, double centre_x, double c
   weigh_modalities();
 }
 
-// r^m, scaled down to 0 as the region's contrast falls from the blind threshold to half of it;
-// then the weight r^m ŝ_i of every descriptor entry.
+// Each band's separability at the box found in this frame, for its learning and the next
+// search. Measured where the box was expected instead, a band that lost the target by a jump
+// (tno_duine's missing frames) was taken for a blind one, and the track went to the other band.
+void SgtTracker::separate_bands(const RegionBox& box) {
+  for (std::size_t m = 0; m < max_modalities; ++m)
+    separability_[m] = contrast_[m] > 0.0 ? separability(m, box) : 0.0;
+  weigh_modalities();
+}
+
+// The squared distance between the mean unit patch histograms of the shrunk box (seeds 1) and of
+// the background ring outside the box (seeds 0): near 0 when the band shows no target, as noise,
+// a lens cap or a target gone cold do.
+double SgtTracker::separability(std::size_t m, const RegionBox& box) {
+  using Histogram = Eigen::Matrix<Real, Eigen::Dynamic, 1, Eigen::ColMajor, max_feature_rows, 1>;
+  float* raw = surround_raw_.data() + m * node_count * RegionFeatures::max_bins;
+  regions_[m].describe_with_surround(box, raw);
+  const int rows = regions_[m].bins_per_patch();
+  const Eigen::Map<const FeatureMatrix> nodes(raw, rows, node_count);
+  Histogram core = Histogram::Zero(rows);
+  Histogram ring = Histogram::Zero(rows);
+  for (int n = 0; n < node_count; ++n) {
+    const Real norm = nodes.col(n).norm();
+    if (norm <= 0) continue;
+    if (seeds_(n) == 1.0f) core += nodes.col(n) / norm;
+    if (seeds_(n) == 0.0f) ring += nodes.col(n) / norm;
+  }
+  const Real core_norm = core.norm();
+  const Real ring_norm = ring.norm();
+  if (core_norm <= 0 || ring_norm <= 0) return 0.0;
+  return (core / core_norm - ring / ring_norm).squaredNorm();
+}
+
+// r^m, scaled down to 0 as the region's contrast falls from the blind threshold to half of it
+// and in proportion as the band's separability falls below `separable_distance`; then the weight
+// r^m ŝ_i of every descriptor entry.
 void SgtTracker::weigh_modalities() {
   const double blind = params_.blind_contrast;
   for (std::size_t m = 0; m < max_modalities; ++m) {
-    const double reliability = std::clamp((contrast_[m] - blind / 2.0) / (blind / 2.0), 0.0, 1.0);
-    effective_weight_[m] = active_[m] ? reconstruction_weight_[m] * reliability : 0.0;
+    const double lit = std::clamp((contrast_[m] - blind / 2.0) / (blind / 2.0), 0.0, 1.0);
+    // A band is judged against the separability it had on the first frame, where the box is
+    // given: one that never showed the target apart (tno_duine's CCD before the person comes
+    // into view) is left to the reconstruction rule.
+    const double floor = std::min(params_.separable_distance, separability_at_start_[m] / 2.0);
+    const double separable = floor > 0.0 ? std::min(1.0, separability_[m] / floor) : 1.0;
+    effective_weight_[m] = active_[m] ? reconstruction_weight_[m] * lit * separable : 0.0;
     const int bins_m = regions_[m].bins_per_patch();
     for (int i = 0; i < patch_count; ++i) {
       const float weight =

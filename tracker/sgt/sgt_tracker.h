@@ -27,7 +27,8 @@ class SgtTracker final : public Tracker {
   TrackResult update(const FrameSet& frames) override;
   std::optional<LearnedWeights> learned_weights() const override;
 
-  // The weight Ψ gives each modality now (r^m times its reliability): 0 visible, 1 infrared.
+  // The weight Ψ gives each modality now (r^m times the flat-image and separability guards):
+  // 0 visible, 1 infrared.
   double modality_weight(int m) const { return effective_weight_[static_cast<std::size_t>(m)]; }
   const PatchWeights& patch_weights() const { return patch_weight_; }
   // Whether the last update passed the confidence gate and learned.
@@ -40,6 +41,8 @@ class SgtTracker final : public Tracker {
   };
 
   void build_regions(const FrameSet& frames, double centre_x, double centre_y);
+  void separate_bands(const RegionBox& box);
+  double separability(std::size_t m, const RegionBox& box);
   void weigh_modalities();
   void describe(const RegionBox& box, float* raw) const;
   void weigh(const float* raw, float* psi) const;
@@ -69,6 +72,8 @@ class SgtTracker final : public Tracker {
   std::array<double, max_modalities> reconstruction_weight_{};  // r^m from the graph model
   std::array<double, max_modalities> effective_weight_{};
   std::array<double, max_modalities> contrast_{};
+  std::array<double, max_modalities> separability_{};  // at the last box found
+  std::array<double, max_modalities> separability_at_start_{};
   std::unique_ptr<GraphModel> graph_;
   std::unique_ptr<ModalityWeights> modality_;
   std::unique_ptr<StructuredSvm> svm_;

@@ -24,6 +24,8 @@ if(RGBT_BUILD_RIG)
   find_package(yaml-cpp REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+  # The console's HTTP server and the `ctl` client (docs/console.md: why cpp-httplib).
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
 else()

@@ -1,9 +1,30 @@
 # The rgbt-rig executable: the composition root; its subcommands form a library the tests share.
+
+# The console's web files, compiled in as bytes: the binary serves them and nothing else.
+set(console_asset_files index.html console.js console.css)
+list(TRANSFORM console_asset_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/console/assets/
+     OUTPUT_VARIABLE console_asset_paths)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp
+          -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/console/assets "-DFILES=${console_asset_files}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_console_assets.cmake
+  DEPENDS ${console_asset_paths} ${PROJECT_SOURCE_DIR}/cmake/embed_console_assets.cmake
+  COMMENT "Embedding the console's web files"
+  VERBATIM)
+
 add_library(rgbt_app STATIC
   calibrate_command.cpp
   calibration_file.cpp
   camera_commands.cpp
   capture_thread.cpp
+  console/console.cpp
+  console/console_settings.cpp
+  console/console_status.cpp
+  console/ctl_command.cpp
+  console/view_encoder.cpp
+  console/view_frames.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp
   convert_command.cpp
   demo_command.cpp
   hardware_rig.cpp
@@ -28,7 +49,7 @@ add_library(rgbt_app STATIC
 )
 target_include_directories(rgbt_app PUBLIC ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
 target_link_libraries(rgbt_app PUBLIC rgbt_eval rgbt_tracker rgbt_base rgbt_rt rgbt_drivers rgbt_calibration
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp PkgConfig::HTTPLIB)
 target_compile_definitions(rgbt_app PRIVATE
   RGBT_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data" RGBT_VERSION="${PROJECT_VERSION}")
 rgbt_target_defaults(rgbt_app)

@@ -16,6 +16,7 @@ CLI::Validator in_existing_folder();
 void add_calibration_commands(CLI::App& app);
 void add_camera_commands(CLI::App& app);
 void add_convert_command(CLI::App& app);
+void add_ctl_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_demo_command(CLI::App& app);

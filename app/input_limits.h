@@ -61,5 +61,9 @@ inline const Range fifo_priority{0, 99, "0: none; SCHED_FIFO's priorities are 1-
 inline const Range cpu_number{-1, 1023, "-1: any; a CPU set holds 1024"};
 inline const Range run_seconds{0, 31 * 24 * 3600.0, "0: until stopped; at most 31 days"};
 inline const Range run_cycles{1, 1e12, "at least one cycle"};
+// The console's TCP port (`--console`, `console.port`); 0 in the configuration: no console.
+inline const Range console_port{0, 65535, "0: no console; else a TCP port"};
+// A console token shorter than this could be guessed over the network in reasonable time.
+inline constexpr std::size_t min_console_token_chars = 16;
 
 }  // namespace rgbt::app

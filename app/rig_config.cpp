@@ -124,6 +124,33 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
              {"drift_max_motion_px", r.value(c.drift_max_motion_px, {0, 100, "pixels"})}});
 }
 
+// A token is sent in headers and compared byte by byte: printable, no spaces, long enough.
+void check_console_token(Reader& r, const YAML::Node& n, const std::string& token) {
+  if (token.size() < min_console_token_chars)
+    r.fail(n, "console.token: " + std::to_string(token.size()) + " characters; at least " +
+                  std::to_string(min_console_token_chars) + " (a shorter token can be guessed)");
+  for (const char ch : token)
+    if (ch <= ' ' || ch > '~')
+      r.fail(n, "console.token: printable ASCII without spaces only (it travels in a header)");
+}
+
+void read_console_settings(Reader& r, const YAML::Node& n, ConsoleSettings& c) {
+  r.section(n, "console",
+            {{"address", r.value(c.address)},
+             {"port", r.value(c.port, console_port)},
+             {"view_fps", r.value(c.view_fps, {0, 30, "frames a second; a camera's rate", true})},
+             {"view_width", r.value(c.view_width, {64, 4096, "pixels"})},
+             {"max_viewers", r.value(c.max_viewers, {1, 64, "streams at once"})},
+             {"jog_rate_deg_s", r.value(c.jog_rate_deg_s, rate_deg_s)},
+             {"token",
+              [&r, &c](const YAML::Node& t) {
+                r.value(c.token)(t);
+                check_console_token(r, t, c.token);
+              }},
+             {"token_file", r.value(c.token_file)},
+             {"read_only_without_token", r.value(c.read_only_without_token)}});
+}
+
 void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
   std::vector<Field> gpio = {
       {"consumer", r.value(c.gpio.consumer)},
@@ -155,8 +182,10 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
           r.section(n, "start_box",
                     {{"x", r.value(c.start_box.x, {1, 4096, "1-based pixels"})},
                      {"y", r.value(c.start_box.y, {1, 4096, "1-based pixels"})},
-                     {"w", r.value(c.start_box.w, {0, 4096, "pixels; 0: the centre"})},
-                     {"h", r.value(c.start_box.h, {0, 4096, "pixels; 0: the centre"})}});
+                     {"w", r.value(c.start_box.w,
+                                   {0, 4096, "pixels; 0: wait for the operator's target"})},
+                     {"h", r.value(c.start_box.h,
+                                   {0, 4096, "pixels; 0: wait for the operator's target"})}});
         }},
        {"loop",
         [&](const YAML::Node& n) {
@@ -262,7 +291,8 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                      {"collimator_row", r.value(c.sim.collimator_row, fraction)}});
         }},
        {"calibration",
-        [&](const YAML::Node& n) { read_calibration_settings(r, n, c.calibration); }}});
+        [&](const YAML::Node& n) { read_calibration_settings(r, n, c.calibration); }},
+       {"console", [&](const YAML::Node& n) { read_console_settings(r, n, c.console); }}});
 }
 
 std::string number(double v) {

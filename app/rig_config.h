@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "app/console/console_settings.h"
 #include "app/rig_loop.h"
 #include "calibration/alignment_check.h"
 #include "calibration/collimator_target.h"
@@ -57,7 +58,7 @@ struct RigConfig {
   rt::RtRequest capture_rt;  // the two capture threads
   rt::RtRequest step_rt;     // the turntable's step thread
   std::string tracker = "sgt";
-  Box start_box;  // hardware: where to start tracking (x, y, w, h); zero: the frame's centre
+  Box start_box;  // hardware: where to start tracking (x, y, w, h); zero: idle until a target
   drivers::CameraConfig visible;
   drivers::CameraConfig infrared;
   drivers::ThermalMapping thermal_mapping;
@@ -68,6 +69,7 @@ struct RigConfig {
   drivers::ServoConfig servo;
   SimSettings sim;
   CalibrationSettings calibration;
+  ConsoleSettings console;
   std::string text;  // the file as read, kept with a capture session
 };
 

@@ -51,23 +51,25 @@ const char* RigLoop::safety_check(std::int64_t now_ns) {
 void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record) {
   record.paired = ir != nullptr && std::abs(ir->timestamp_ns - v.timestamp_ns) <= config_.skew_ns;
   record.visible_sequence = v.sequence;
+  record.truth_visible = v.truth.visible;
+  record.truth = {v.truth.x, v.truth.y, v.truth.w, v.truth.h};
   if (!record.paired) {
     ++unpaired_;  // the tracker sees registered pairs only
     // Nothing seen this cycle: the servo holds its rate briefly and then stops the table, as for
     // a target lost from view; a table left at its last rate would run to its limit.
-    if (*record.safety == '\0')
+    if (*record.safety == '\0' && !idle_)
       table_.set_rate(servo_.update({}, table_.angle_deg(), table_.angle_deg(), clock_.now_ns()));
     return;
   }
   record.infrared_sequence = ir->sequence;
   paired_sequence_ = v.sequence;
+  if (idle_) return;  // the table is the operator's, or holds
   const FrameSet pair{v.image, ir->image};
   TrackResult result;
   const std::int64_t tracking_from = rt::monotonic_ns();
   if (!started_) {
-    const Box truth{v.truth.x, v.truth.y, v.truth.w, v.truth.h};
     if (!has_start_box_ && !v.truth.visible) return;  // nothing to start from yet
-    result.box = has_start_box_ ? start_box_ : truth;
+    result.box = has_start_box_ ? start_box_ : record.truth;
     result.confidence = 1.0;
     tracker_.init(pair, result.box);
     started_ = true;
@@ -92,9 +94,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   seen.exposure_ns = v.timestamp_ns;
   record.centre_error_px = std::abs(seen.target_px - seen.image_centre_px);
   record.table_at_exposure_deg = table_.angle_at(v.timestamp_ns);
-  record.truth_visible = v.truth.visible;
-  if (v.truth.visible)
-    record.overlap = eval::overlap(result.box, {v.truth.x, v.truth.y, v.truth.w, v.truth.h});
+  if (v.truth.visible) record.overlap = eval::overlap(result.box, record.truth);
   if (*record.safety == '\0') {
     table_.set_rate(
         servo_.update(seen, record.table_at_exposure_deg, table_.angle_deg(), clock_.now_ns()));
@@ -136,6 +136,22 @@ RigLoop::Pair RigLoop::closest_pair(const CapturedFrame* ccd, const CapturedFram
   return best;
 }
 
+// The operator's command, at the start of a cycle. Taking the table from the tracker (stop, jog,
+// home) leaves it idle until the next target; a new target restarts the tracker on its box.
+void RigLoop::apply(const LoopCommand& command) {
+  const bool retarget = command.kind == LoopCommandKind::target;
+  idle_ = !retarget;
+  started_ = false;
+  if (retarget) {
+    start_box_ = command.box;
+    has_start_box_ = true;
+  }
+  if (command.kind == LoopCommandKind::stop_tracking || command.kind == LoopCommandKind::stop_table)
+    table_.stop();
+  if (command.kind == LoopCommandKind::jog) table_.set_rate(command.rate_deg_s);
+  if (command.kind == LoopCommandKind::home) table_.home();
+}
+
 std::uint64_t RigLoop::recent_misses() const {
   std::uint64_t n = 0;
   for (const std::uint8_t m : missed_) n += m;
@@ -153,6 +169,8 @@ bool RigLoop::cycle() {
   record.lateness_ns = start.lateness_ns;
   record.skipped = start.skipped;
   record.compute_ns = loop_.last_compute_ns();
+  LoopCommand command;
+  while (commands_ != nullptr && commands_->receive(command)) apply(command);
   if (pump_) {
     visible_.pump(start.deadline_ns);
     infrared_.pump(start.deadline_ns);
@@ -168,6 +186,8 @@ bool RigLoop::cycle() {
   const bool degraded = recent_misses() >= config_.degrade_after && loop_.cycles() % 2 == 1;
   if (v != nullptr && fresh && !degraded) track(*v, ir, record);
   record.table_deg = table_.angle_deg();
+  record.idle = idle_;
+  if (view_ != nullptr && v != nullptr && fresh) view_->show(*v, ir, record);
   loop_.done();
   if (!records_.push(record)) ++records_dropped_;
   return true;

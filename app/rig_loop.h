@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "app/capture_thread.h"
+#include "app/loop_command.h"
 #include "calibration/drift_monitor.h"
 #include "drivers/turntable/turntable.h"
 #include "drivers/turntable/visual_servo.h"
@@ -48,6 +49,7 @@ struct CycleRecord {
   std::uint64_t skipped = 0;
   bool paired = false;
   bool tracked = false;
+  bool idle = false;  // no target: waiting for one, or the operator drives the table
   Box box;
   double confidence = 0.0;
   double visible_weight = 0.0;
@@ -57,6 +59,7 @@ struct CycleRecord {
   double table_at_exposure_deg = 0.0;
   double centre_error_px = 0.0;
   bool truth_visible = false;  // simulation only: the true box and its overlap with the track
+  Box truth;
   double overlap = 0.0;
   std::uint64_t visible_sequence = 0;
   std::uint64_t infrared_sequence = 0;
@@ -73,6 +76,15 @@ class PairTap {
                      const CycleRecord& record) = 0;
 };
 
+// Takes the newest frames of every cycle that has them, tracked or not, without blocking (the
+// console's live view). `infrared` is null when the cycle has no thermal frame.
+class ViewTap {
+ public:
+  virtual ~ViewTap() = default;
+  virtual void show(const CapturedFrame& visible, const CapturedFrame* infrared,
+                    const CycleRecord& record) = 0;
+};
+
 class RigLoop {
  public:
   RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrared, Tracker& tracker,
@@ -87,7 +99,14 @@ class RigLoop {
     has_start_box_ = true;
   }
 
+  // Tracks nothing until a target command comes (the hardware rig without a start box).
+  void start_idle() { idle_ = true; }
+
   void tap(PairTap* tap) { tap_ = tap; }
+  void view(ViewTap* view) { view_ = view; }
+  // The operator's commands, taken at the start of each cycle.
+  void take_commands(LoopCommandQueue* commands) { commands_ = commands; }
+
   // Estimates the pairs' residual misalignment every so many cycles, inside the cycle.
   void watch_alignment(calibration::DriftMonitor* monitor) { drift_ = monitor; }
   // Runs one cycle; false once a recorded stream has ended.
@@ -112,6 +131,7 @@ class RigLoop {
   void track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record);
   void watch_drift(const CapturedFrame& v, const CapturedFrame& ir, CycleRecord& record);
   const char* safety_check(std::int64_t now_ns);
+  void apply(const LoopCommand& command);
 
   rt::Clock& clock_;
   CaptureThread& visible_;
@@ -123,6 +143,9 @@ class RigLoop {
   rt::PeriodicLoop loop_;
   bool pump_ = false;
   PairTap* tap_ = nullptr;
+  ViewTap* view_ = nullptr;
+  LoopCommandQueue* commands_ = nullptr;
+  bool idle_ = false;
   calibration::DriftMonitor* drift_ = nullptr;
   bool started_ = false;
   bool has_start_box_ = false;

@@ -10,6 +10,7 @@
 
 #include "app/calibration_file.h"
 #include "app/commands.h"
+#include "app/console/console.h"
 #include "app/hardware_rig.h"
 #include "app/loop_runner.h"
 #include "app/rig_alignment.h"
@@ -32,6 +33,7 @@ struct RunOptions {
   rt::RtRequest rt;
   SessionOptions session;  // capture only
   StartupCheck check;
+  std::string console;  // ADDR:PORT; empty: the configuration's console section
 };
 
 // The configuration in force: the file's (or the defaults), then what the command line says;
@@ -47,6 +49,7 @@ RigConfig configuration(const RunOptions& o) {
   if (o.rt.fifo_priority > 0) c.rt.fifo_priority = o.rt.fifo_priority;
   if (o.rt.lock_memory) c.rt.lock_memory = true;
   if (o.rt.cpu >= 0) c.rt.cpu = o.rt.cpu;
+  if (!o.console.empty()) parse_console_listen(o.console, c.console);
   if (c.text.empty()) c.text = "# the embedded defaults (rig: sim)\n";
   return c;
 }
@@ -82,11 +85,17 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drift.tolerance_px = config.calibration.policy.tolerance_px;
   std::optional<calibration::DriftMonitor> monitor;  // its buffers only when it is used
   if (drift.every > 0) loop.watch_alignment(&monitor.emplace(drift));
-  if (!config.simulated) {
-    const int w = ccd.granted().width;
-    const int h = ccd.granted().height;
-    const Box centre{w * 3.0 / 8.0 + 1.0, h * 3.0 / 8.0 + 1.0, w / 4.0, h / 4.0};
-    loop.start_from(config.start_box.w > 0 ? config.start_box : centre);
+  // The hardware rig without a start box waits for the operator's target.
+  if (!config.simulated && config.start_box.w > 0) loop.start_from(config.start_box);
+  if (!config.simulated && config.start_box.w <= 0) loop.start_idle();
+  std::unique_ptr<Console> console;
+  if (config.console.enabled()) {
+    console =
+        std::make_unique<Console>(config.console, table, ccd.granted().width, ccd.granted().height);
+    loop.view(&console->view());
+    loop.take_commands(&console->commands());
+    std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
+              << std::endl;
   }
   std::unique_ptr<SessionRecorder> recorder;
   if (recording) {
@@ -105,6 +114,12 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drive.rt = config.rt;
   drive.capture_rt = config.capture_rt;
   drive.recorder = recorder.get();
+  if (console) {
+    drive.on_record = [&console, &loop](const CycleRecord& record) {
+      console->observe(record, {loop.timing().misses(),
+                                loop.camera_drops() + loop.records_dropped(), loop.unpaired()});
+    };
+  }
   const LoopReport report = drive_loop(loop, visible, thermal, table, loop_clock, drive);
   if (recorder) {
     recorder->finish();
@@ -198,6 +213,9 @@ void add_loop_options(CLI::App* command, RunOptions& options) {
                     "Measure the alignment with the collimator before starting, and compare");
   command->add_flag("--force", options.check.force,
                     "Track even when the alignment check fails (recorded in the session)");
+  command->add_option("--console", options.console,
+                      "Serve the operator's console at ADDR:PORT (docs/console.md); port 0: any "
+                      "free one, printed");
 }
 
 }  // namespace

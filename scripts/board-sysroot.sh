@@ -17,6 +17,7 @@ root=${2:-build/sysroot-$arch}
 # libraries the cross compiler links from the sysroot.
 packages=(libc6-dev libstdc++-12-dev linux-libc-dev libeigen3-dev libopencv-dev
           libopencv-contrib-dev libgpiod-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+          libcpp-httplib-dev
           libgtest-dev libgmock-dev libbenchmark-dev)
 stamp=$root/.board-sysroot
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$arch ${packages[*]}" ]; then

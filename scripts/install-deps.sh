@@ -8,8 +8,10 @@ packages=(
   libeigen3-dev libopencv-dev libopencv-contrib-dev
   libgpiod-dev linux-libc-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libcpp-httplib-dev  # the console's HTTP server and `rgbt-rig ctl` (docs/console.md)
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-yaml  # tests/cli: session.yaml read back as YAML
+  chromium chromium-driver python3-selenium  # tests/cli: the console in a real browser
   qemu-system-x86 busybox-static libelf1 xz-utils  # scripts/kernel-rig.sh: the kernel's drivers
 )
 

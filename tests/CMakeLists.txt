@@ -37,8 +37,9 @@ if(NOT RGBT_BUILD_RIG)
   return()
 endif()
 
-rgbt_test_program(rgbt_unit_tests GTest::gtest_main rgbt_app
+rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB"
   unit/base_test.cpp
+  unit/console_test.cpp
   unit/box_file_test.cpp
   unit/closed_loop_test.cpp
   unit/frame_conversion_test.cpp
@@ -67,7 +68,7 @@ add_subdirectory(fuzz)
 # Its own process: it replaces the global allocator to count every allocation. Sanitizers
 # bring allocators of their own, so the asan preset leaves it out (RGBT_COUNT_ALLOCATIONS=OFF).
 if(RGBT_COUNT_ALLOCATIONS)
-  rgbt_test_program(rgbt_allocation_test GTest::gtest_main rgbt_app unit/allocation_test.cpp
+  rgbt_test_program(rgbt_allocation_test GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB" unit/allocation_test.cpp
                     unit/test_data.cpp)
   gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
 endif()
@@ -85,12 +86,19 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
                  calibrate-sim calibrate-offline align-pair
                  capture-append-refused capture-lock capture-segments session-interrupted
-                 session-repair-refuses run-sighup symlink-loop)
+                 session-repair-refuses run-sighup symlink-loop console-ctl)
   add_test(NAME cli.${cli_case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh ${cli_case}
                    $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
   set_tests_properties(cli.${cli_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+# The console in headless Chromium through WebDriver (Debian's chromium, chromium-driver and
+# python3-selenium; skipped without them), by Debian's own Python, which has the bindings; its
+# screenshot is left in the build tree as the test's artefact.
+add_test(NAME cli.console-browser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/console_browser_test.py
+                 $<TARGET_FILE:rgbt-rig> ${CMAKE_BINARY_DIR}/console-screenshot.png)
+set_tests_properties(cli.console-browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # Builds a Release tree of its own for the package: minutes, not seconds.
 add_test(NAME cli.package-deb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh package-deb

@@ -152,6 +152,7 @@ void Turntable::latch_fault(const char* why) {
   speed_ = 0.0;
   step_high_ = false;
   gpio_.make_safe();
+  rate_.store(0.0, std::memory_order_release);
   stop_reason_.store(why, std::memory_order_release);
 }
 

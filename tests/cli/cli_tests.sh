@@ -501,6 +501,41 @@ PY
     expect_in "simulated rig, sgt, 320x240, real time" "$work/out.txt"
     expect_in "loop lateness p50" "$work/out.txt"
     ;;
+  console-ctl)
+    # The console of a running rig, driven by `ctl` and curl as an operator's script would.
+    "$rig" run --seconds 60 --width 320 --height 240 --console 127.0.0.1:0 >"$work/out.txt" \
+      2>"$work/err.txt" &
+    pid=$!
+    for _ in $(seq 100); do grep -q "^console: " "$work/out.txt" && break; sleep 0.1; done
+    line=$(grep "^console: " "$work/out.txt") || { kill "$pid"; fail "no console line"; }
+    url=$(sed -E 's/^console: ([^ ]+) .*/\1/' <<<"$line")
+    token_file=$(sed -E 's/.*\(token: (.*)\)$/\1/' <<<"$line")
+    trap 'kill "$pid" 2>/dev/null; rm -rf "$work" "$token_file"' EXIT
+    [ "$(stat -c %a "$token_file")" = 600 ] || fail "$token_file: mode $(stat -c %a "$token_file")"
+    ctl() { "$rig" ctl "$url" "$@"; }
+    ctl estop 2>"$work/ctl.txt" && fail "an e-stop without the token was taken"
+    expect_in "rgbt-rig: ctl: 401: missing or wrong token" "$work/ctl.txt"
+    ctl status --token wrong-token-0123456789 2>"$work/ctl.txt" && fail "a wrong token read"
+    ctl target visible 300 10 40 40 --token-file "$token_file" 2>"$work/ctl.txt" &&
+      fail "a box outside the frame was taken"
+    expect_in "ctl: 400: /api/target: box: [300,10,40,40] does not lie inside the 320x240 frame" \
+      "$work/ctl.txt"
+    ctl target visible 120 90 40 60 --token-file "$token_file" >"$work/target.json" ||
+      fail "target: $(cat "$work/target.json")"
+    expect_in '"target":[120,90,40,60]' "$work/target.json"
+    curl -s --max-time 2 "${url}stream/visible?token=$(cat "$token_file")" -o "$work/stream.bin"
+    expect_in "Content-Type: image/jpeg" "$work/stream.bin"
+    ctl estop --token-file "$token_file" >/dev/null || fail "estop"
+    sleep 0.5
+    ctl status --token-file "$token_file" >"$work/status.json" || fail "status"
+    expect_in '"state":"e-stop"' "$work/status.json"
+    expect_in '"hold":"e-stop command"' "$work/status.json"
+    ctl jog left --token-file "$token_file" 2>"$work/ctl.txt" && fail "jogged while e-stopped"
+    expect_in "the table is held: e-stop command" "$work/ctl.txt"
+    kill -INT "$pid"
+    wait "$pid" || fail "run exited $? after SIGINT"
+    expect_in "turntable stopped: e-stop command (latched until reset)" "$work/out.txt"
+    ;;
   symlink-loop)
     ln -s loop "$work/loop"
     capture_sim --out "$work/loop/s" --seconds 1 >/dev/null 2>"$work/err.txt" &&

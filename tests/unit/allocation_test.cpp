@@ -1,6 +1,7 @@
 // Proves the per-frame paths allocate nothing: every operator new and malloc of the process is
 // counted while SGT's update() runs on real sequences (Eigen's own guard armed too) and while a
-// camera streams and converts frames.
+// camera streams and converts frames; with the console attached and a viewer watching, those of
+// the loop's thread (the console's own threads allocate as they please).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,7 +9,9 @@
 #include <cstdlib>
 #include <new>
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 
+#include "app/console/console.h"
 #include "app/rig_loop.h"
 #include "app/simulated_rig.h"
 #include "drivers/camera/fake_v4l2_io.h"
@@ -20,6 +23,9 @@
 #include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
 #include "tracker/sgt/sgt_tracker.h"
+
+// Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
+#include <httplib.h>
 
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -33,9 +39,13 @@ namespace {
 
 std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
+std::atomic<std::thread::id> counted_thread{};  // none: every thread's allocations count
 
 void note_allocation() {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (!counting.load(std::memory_order_relaxed)) return;
+  const std::thread::id only = counted_thread.load(std::memory_order_relaxed);
+  if (only == std::thread::id{} || only == std::this_thread::get_id())
+    allocations.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace
@@ -253,9 +263,10 @@ namespace rgbt::app {
 namespace {
 
 // The whole rig loop on the simulated rig, on a virtual clock so the cameras render and the
-// turntable steps on this thread too: 1,000 cycles of pairing, registering the misaligned thermal
-// camera, SGT, servo, stepping and watching the alignment.
-TEST(RigLoopAllocations, NoneOverAThousandCycles) {
+// turntable steps on this thread too: `cycles` cycles of pairing, registering the misaligned
+// thermal camera, SGT, servo, stepping and watching the alignment; with `console`, also taking
+// its commands and copying every cycle's frames into the live view while a viewer watches.
+void expect_no_allocations_over(int cycles, bool console) {
   rt::VirtualClock clock(1'000'000'000);
   RigConfig config = default_rig_config();
   config.sim.width = 320;
@@ -284,26 +295,65 @@ TEST(RigLoopAllocations, NoneOverAThousandCycles) {
   RigLoop loop(sim.rig(), visible, thermal, tracker, sim.table(), servo, {});
   loop.pump_cameras_in_loop(true);
   loop.watch_alignment(&monitor);
+  ConsoleSettings settings;
+  settings.port = ConsoleSettings::any_free_port;
+  settings.token = "allocation-test-token";
+  settings.view_fps = 30;  // a view copy every cycle
+  std::optional<Console> attached;
+  std::atomic<int> views_seen{0};
+  std::atomic<bool> done{false};
+  std::thread viewer;
+  if (console) {
+    attached.emplace(settings, sim.table(), 320, 240);
+    loop.view(&attached->view());
+    loop.take_commands(&attached->commands());
+    viewer = std::thread([&] {
+      httplib::Client client("127.0.0.1", attached->port());
+      client.Get("/stream/visible?token=" + settings.token, [&](const char*, std::size_t) {
+        views_seen.fetch_add(1);
+        return !done.load();
+      });
+    });
+    while (views_seen.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    counted_thread = std::this_thread::get_id();
+  }
   CycleRecord record;
   for (int k = 0; k < 30; ++k) {  // start-up: the tracker's first frame, the first records
     loop.cycle();
     while (loop.records().pop(record)) {
     }
   }
+  const int views_before = views_seen.load();
   allocations = 0;
   counting = true;
   Eigen::internal::set_is_malloc_allowed(false);
   int tracked = 0;
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < cycles; ++k) {
     ASSERT_TRUE(loop.cycle());
     while (loop.records().pop(record)) tracked += record.tracked ? 1 : 0;
+    // Real time for the console's encoder to take views while the virtual clock runs flat out.
+    if (console) std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   Eigen::internal::set_is_malloc_allowed(true);
   counting = false;
+  counted_thread = std::thread::id{};
   EXPECT_EQ(allocations.load(), 0);
-  EXPECT_EQ(tracked, 1000);
-  EXPECT_GE(monitor.state().estimates, 100u);
+  EXPECT_EQ(tracked, cycles);
+  EXPECT_GE(monitor.state().estimates, static_cast<std::uint64_t>(cycles / 10));
   EXPECT_TRUE(monitor.state().known);
+  if (console) {
+    EXPECT_GT(views_seen.load() - views_before, 10);  // the viewer saw the loop's frames
+    done = true;
+    viewer.join();
+  }
+}
+
+TEST(RigLoopAllocations, NoneOverAThousandCycles) { expect_no_allocations_over(1000, false); }
+
+// 300 cycles: the loop's path with the console differs from the above by the view's copy and the
+// command ring alone, each taken every cycle here.
+TEST(RigLoopAllocations, NoneOnTheLoopsThreadWithAConsoleViewerWatching) {
+  expect_no_allocations_over(300, true);
 }
 
 }  // namespace

@@ -61,6 +61,18 @@ TEST(RigConfigValidation, RefusesEachValueOutOfRangeNamingLineKeyAndRange) {
       {"loop: {rt: {fifo_priority: 120}}\n", "1: loop.rt.fifo_priority: 120 is outside [0, 99]"},
       {"calibration: {sweep_deg: [0, .inf]}\n",
        "1: calibration.sweep_deg: \".inf\" is not a finite number"},
+      {"console: {port: 70000}\n", "1: console.port: 70000 is outside [0, 65535]"},
+      {"console:\n  view_fps: 0\n", "2: console.view_fps: 0 is outside (0, 30]"},
+      {"console: {view_width: 10}\n", "1: console.view_width: 10 is outside [64, 4096]"},
+      {"console: {max_viewers: 0}\n", "1: console.max_viewers: 0 is outside [1, 64]"},
+      {"console: {jog_rate_deg_s: -1}\n", "1: console.jog_rate_deg_s: -1 is outside (0, 3600]"},
+      {"console:\n  token: short\n",
+       "2: console.token: 5 characters; at least 16 (a shorter token can be guessed)"},
+      {"console: {token: \"with a space in it ok\"}\n",
+       "1: console.token: printable ASCII without spaces only"},
+      {"console: {read_only_without_token: maybe}\n",
+       "1: console.read_only_without_token: \"maybe\" is not true or false"},
+      {"console: {prt: 8080}\n", "1: unknown key \"console.prt\""},
   };
   for (const BadConfig& c : cases) {
     SCOPED_TRACE(c.yaml);

@@ -179,6 +179,7 @@ TEST(Turntable, EstopStopsWithinOneStepPeriodAndLatches) {
   EXPECT_LE(static_cast<double>(enable_off - pressed), period);
   EXPECT_EQ(rig.table.state(), TurntableState::fault);
   EXPECT_EQ(rig.table.stop_reason(), "e-stop input");
+  EXPECT_EQ(rig.table.rate_deg_s(), 0.0);  // stopped, and read as stopped
   // Released, still latched: no motion, no ENABLE, until reset and enable.
   rig.run_for(1.0);
   rig.table.enable();

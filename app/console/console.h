@@ -1,0 +1,82 @@
+// The operator's console, served by the running rig on its own threads: the compiled-in page,
+// the live view of both bands and their blend (MJPEG), the loop's status (JSON and server-sent
+// events), and the calls that retarget the tracker, stop it, jog, stop and home the table, and
+// latch and clear the software e-stop (docs/console.md). State-changing calls need the token.
+// The loop never waits for it: frames come through ViewFrames, commands go through a
+// LoopCommandQueue, the e-stop straight to the turntable's own lock-free mailbox.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "app/console/console_settings.h"
+#include "app/console/console_status.h"
+#include "app/console/view_encoder.h"
+#include "app/console/view_frames.h"
+#include "app/loop_command.h"
+#include "drivers/turntable/turntable.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace rgbt::app {
+
+// The token the settings give (console.token, or console.token_file when it exists), else a new
+// one written 0600 to console.token_file or, without one, beside the rig's runtime files; `where`
+// says which, for the operator.
+std::string console_token(const ConsoleSettings& settings, int port, std::string& where);
+// a and b equal, in a time that depends on their lengths only, not on where they differ.
+bool same_token(const std::string& a, const std::string& b);
+
+class Console {
+ public:
+  // Listens at once; throws std::runtime_error "console: cannot listen on ADDR:PORT" when it
+  // cannot. `width` × `height` is the CCD's frame, which boxes must lie in.
+  Console(const ConsoleSettings& settings, drivers::Turntable& table, int width, int height);
+  ~Console();
+  Console(const Console&) = delete;
+  Console& operator=(const Console&) = delete;
+
+  ViewTap& view() { return frames_; }
+  LoopCommandQueue& commands() { return commands_; }
+  // The drain thread, once a record.
+  void observe(const CycleRecord& record, const LoopCounters& counters) {
+    status_.observe(record, counters);
+  }
+
+  int port() const { return port_; }
+  std::string url() const;
+  const std::string& token() const { return token_; }
+  const std::string& token_where() const { return token_where_; }
+
+ private:
+  void routes();
+  void stream_route(const char* path, ViewBand band);
+  void event_route();
+  void command_routes();
+  nlohmann::json status_json() const;
+  bool take_viewer(bool stream);
+  void release_viewer(bool stream);
+
+  ConsoleSettings settings_;
+  drivers::Turntable& table_;
+  const int width_;
+  const int height_;
+  ViewFrames frames_;
+  ConsoleStatus status_;
+  LoopCommandQueue commands_;
+  ViewEncoder encoder_;
+  std::string token_;
+  std::string token_where_;
+  std::atomic<int> viewers_{0};
+  std::atomic<int> streams_{0};
+  std::atomic<bool> stopping_{false};
+  std::unique_ptr<httplib::Server> server_;
+  int port_ = 0;
+  std::thread listener_;
+};
+
+}  // namespace rgbt::app

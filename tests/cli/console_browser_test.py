@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""The console end to end in a real browser: headless Chromium through WebDriver against
+`rgbt-rig run --console` on the simulated rig in real time. Exit 77 when Chromium, its driver or
+Selenium is absent. Usage: console_browser_test.py RGBT_RIG SCREENSHOT.png"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+
+try:
+    from selenium import webdriver
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+except ImportError:
+    print("SKIPPED: python3-selenium is not installed (scripts/install-deps.sh)")
+    sys.exit(77)
+
+rig, screenshot = sys.argv[1], sys.argv[2]
+if not shutil.which("chromium") or not shutil.which("chromedriver"):
+    print("SKIPPED: chromium and chromium-driver are not installed (scripts/install-deps.sh)")
+    sys.exit(77)
+
+
+def fail(why):
+    print("FAIL: " + why, file=sys.stderr)
+    sys.exit(1)
+
+
+def api(url, path, token, body=None):
+    """The console's answer to one call, as (status, JSON)."""
+    request = urllib.request.Request(url + path.lstrip("/"), method="GET" if body is None else "POST",
+                                     data=None if body is None else json.dumps(body).encode())
+    if token:
+        request.add_header("Authorization", "Bearer " + token)
+    try:
+        with urllib.request.urlopen(request, timeout=5) as answer:
+            return answer.status, json.load(answer)
+    except urllib.error.HTTPError as error:
+        return error.code, json.load(error)
+
+
+def wait_for(what, check, seconds=10.0):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if check():
+            return
+        time.sleep(0.1)
+    fail("waited %.0f s for %s" % (seconds, what))
+
+
+work = tempfile.mkdtemp()
+token_file = os.path.join(work, "console.token")
+config = os.path.join(work, "rig.yaml")
+with open(config, "w") as f:
+    f.write("sim: {width: 320, height: 240}\nconsole: {token_file: %s}\n" % token_file)
+out = open(os.path.join(work, "out.txt"), "w+")
+run = subprocess.Popen([rig, "run", "--config", config, "--seconds", "120", "--console",
+                        "127.0.0.1:0"], stdout=out, stderr=subprocess.DEVNULL)
+browser = None
+try:
+    line = ""
+
+    def console_line():
+        global line
+        out.seek(0)
+        line = next((l for l in out.read().splitlines() if l.startswith("console: ")), "")
+        return line != ""
+
+    wait_for("the console's line", console_line)
+    url = re.match(r"console: (\S+) ", line).group(1)
+    token = open(token_file).read().strip()
+
+    options = webdriver.ChromeOptions()
+    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1400,900",
+                     "--disable-dev-shm-usage"):
+        options.add_argument(argument)
+    browser = webdriver.Chrome(options=options)
+    browser.get(url + "#token=" + token)
+    wait_for("the status panel", lambda: "Hz" in browser.find_element(By.ID, "status").text)
+
+    # Both streams show pictures that change from one read to the next.
+    for band in ("visible", "infrared"):
+        image = browser.find_element(By.ID, band)
+        wait_for(band + " picture", lambda: image.size["width"] > 100)
+        first = image.screenshot_as_png
+        time.sleep(1.0)
+        if image.screenshot_as_png == first:
+            fail(band + ": the stream's picture did not change in 1 s")
+
+    # Take the target from the tracker, then give it back by dragging the simulator's true box
+    # on the CCD band.
+    browser.find_element(By.ID, "track-stop").click()
+    wait_for("tracking to stop", lambda: api(url, "/api/status", token)[1]["tracker"]["state"] == "idle")
+    status = api(url, "/api/status", token)[1]
+    box = status["tracker"]["truth_box"]
+    image = browser.find_element(By.ID, "visible")
+    scale = image.size["width"] / status["frame"]["width"]
+    centre = (image.size["width"] / 2, image.size["height"] / 2)
+    start = ((box[0] - 1) * scale - centre[0], (box[1] - 1) * scale - centre[1])
+    ActionChains(browser, duration=0).move_to_element_with_offset(image, int(start[0]), int(start[1])) \
+        .click_and_hold().move_by_offset(int(box[2] * scale / 2), int(box[3] * scale / 2)) \
+        .move_by_offset(int(box[2] * scale / 2), int(box[3] * scale / 2)).release().perform()
+    wait_for("tracking on the dragged box",
+             lambda: api(url, "/api/status", token)[1]["tracker"]["state"] == "tracking")
+    overlaps = []
+    for _ in range(40):  # 4 s
+        tracker = api(url, "/api/status", token)[1]["tracker"]
+        if "overlap_with_truth" in tracker:
+            overlaps.append(tracker["overlap_with_truth"])
+        time.sleep(0.1)
+    success = sum(o > 0.5 for o in overlaps) / max(len(overlaps), 1)
+    print("tracking success after the drag: %.1f%% of %d samples" % (100 * success, len(overlaps)))
+    if len(overlaps) < 20 or success < 0.95:
+        fail("tracking success %.1f%% of %d samples, below 95%%" % (100 * success, len(overlaps)))
+
+    # A control call without the token is refused and changes nothing.
+    code, answer = api(url, "/api/estop", None, {})
+    if code != 401:
+        fail("an e-stop without the token got %d %s" % (code, answer))
+    if api(url, "/api/status", token)[1]["table"]["state"] == "e-stop":
+        fail("an e-stop without the token latched")
+
+    # The e-stop button stops the table and the page says so.
+    browser.find_element(By.ID, "estop").click()
+    wait_for("the page to read e-stop and its reason",
+             lambda: "e-stop command" in browser.find_element(By.ID, "status").text)
+    table = api(url, "/api/status", token)[1]["table"]
+    if table["state"] != "e-stop" or table["rate_deg_s"] != 0:
+        fail("after the e-stop the table reads %s" % table)
+    browser.save_screenshot(screenshot)
+    print("console screenshot: " + screenshot)
+finally:
+    if browser is not None:
+        browser.quit()
+    run.terminate()
+    run.wait(timeout=20)
+    shutil.rmtree(work, ignore_errors=True)

@@ -1,0 +1,336 @@
+// The operator's console against the simulated rig's loop on a virtual clock, through real HTTP:
+// the token on every state-changing call (and on reads unless configured otherwise), each call's
+// refusals naming the field, a target taken at the next cycle, jogs refused at a soft limit, the
+// e-stop latched until cleared, the viewer limit, live JPEG streams and the status feed, and only
+// the compiled-in files served.
+#include "app/console/console.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "tests/unit/rig_bench.h"
+#include "tests/unit/test_data.h"
+
+// Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
+#include <httplib.h>
+
+namespace rgbt::app {
+namespace {
+
+const std::string token = "test-token-0123456789";
+
+ConsoleSettings test_settings() {
+  ConsoleSettings s;
+  s.port = ConsoleSettings::any_free_port;
+  s.token = token;
+  return s;
+}
+
+struct ConsoleBench {
+  explicit ConsoleBench(const ConsoleSettings& settings = test_settings(),
+                        const RigConfig& config = Bench::small())
+      : bench(config),
+        console(settings, bench.sim.table(), 160, 120),
+        client("127.0.0.1", console.port()) {
+    bench.loop->view(&console.view());
+    bench.loop->take_commands(&console.commands());
+    client.set_read_timeout(5, 0);
+  }
+  std::vector<CycleRecord> cycles(int n) {
+    std::vector<CycleRecord> records = bench.cycles(n);
+    for (const CycleRecord& r : records) console.observe(r, {});
+    return records;
+  }
+  httplib::Result post(const std::string& path, const std::string& body = "{}",
+                       const std::string& with = token) {
+    return client.Post(path, {{"Authorization", "Bearer " + with}}, body, "application/json");
+  }
+  nlohmann::json status() {
+    const httplib::Result r = client.Get("/api/status", {{"Authorization", "Bearer " + token}});
+    EXPECT_EQ(r->status, 200);
+    return nlohmann::json::parse(r->body);
+  }
+  Bench bench;
+  Console console;
+  httplib::Client client;
+};
+
+std::string error_of(const httplib::Result& r) {
+  return r ? nlohmann::json::parse(r->body).value("error", std::string()) : "no answer";
+}
+
+const char* const state_changing_calls[] = {"/api/target",     "/api/track/stop", "/api/table/jog",
+                                            "/api/table/stop", "/api/table/home", "/api/estop",
+                                            "/api/estop/clear"};
+
+TEST(Console, WithoutTheTokenNoCallChangesAnything) {
+  ConsoleBench b;
+  b.cycles(5);
+  const std::string wrong = token.substr(0, token.size() - 1) + "X";  // differs in the last byte
+  for (const char* path : state_changing_calls) {
+    SCOPED_TRACE(path);
+    const std::string body = R"({"band":"visible","box":[10,10,20,20],"direction":"right"})";
+    EXPECT_EQ(b.client.Post(path, body, "application/json")->status, 401);
+    EXPECT_EQ(b.post(path, body, wrong)->status, 401);
+    EXPECT_EQ(b.post(path, body, "")->status, 401);
+    // A token in the query is for views only: a call must carry it in its header.
+    EXPECT_EQ(
+        b.client.Post(std::string(path) + "?token=" + token, body, "application/json")->status,
+        401);
+  }
+  const std::vector<CycleRecord> after = b.cycles(5);
+  EXPECT_TRUE(after.back().tracked);
+  EXPECT_FALSE(after.back().idle);
+  EXPECT_NE(after.back().box.x, 10.0);
+  EXPECT_NE(b.bench.sim.table().state(), drivers::TurntableState::fault);
+}
+
+TEST(Console, ReadingNeedsTheTokenUnlessTheConfigurationSaysNot) {
+  ConsoleBench b;
+  b.cycles(2);
+  EXPECT_EQ(b.client.Get("/api/status")->status, 401);
+  EXPECT_EQ(b.client.Get("/stream/visible")->status, 401);
+  EXPECT_EQ(b.client.Get("/events")->status, 401);
+  EXPECT_EQ(b.client.Get("/api/status?token=" + token)->status, 200);
+  ConsoleSettings open = test_settings();
+  open.read_only_without_token = true;
+  ConsoleBench viewer(open);
+  viewer.cycles(2);
+  EXPECT_EQ(viewer.client.Get("/api/status")->status, 200);
+  EXPECT_EQ(viewer.client.Post("/api/estop", "{}", "application/json")->status, 401);
+}
+
+TEST(Console, ARefusedTargetNamesWhatIsWrong) {
+  ConsoleBench b;
+  b.cycles(3);
+  const std::pair<const char*, const char*> cases[] = {
+      {"{", "/api/target: the body:1: column 2: invalid JSON"},
+      {"[1,2]", "/api/target: the body: expected a JSON object"},
+      {R"({"box":[1,1,10,10]})", "band: missing (visible or infrared)"},
+      {R"({"band":"uv","box":[1,1,10,10]})", "band: \"uv\" is not visible or infrared"},
+      {R"({"band":"visible"})", "box: missing"},
+      {R"({"band":"visible","box":[1,1,10]})", "box: [1,1,10] is not [x, y, w, h], four numbers"},
+      {R"({"band":"visible","box":[1,1,"w",10]})", "is not [x, y, w, h]"},
+      {R"({"band":"infrared","box":[5,5,0,10]})", "box: [5,5,0,10] has no size"},
+      {R"({"band":"visible","box":[5,5,10,-1]})", "has no size"},
+      {R"({"band":"visible","box":[155,5,10,10]})",
+       "box: [155,5,10,10] does not lie inside the 160x120 frame"},
+      {R"({"band":"visible","box":[0,5,10,10]})", "does not lie inside"},
+      {R"({"band":"visible","box":[5,115,10,10]})", "does not lie inside"},
+  };
+  for (const auto& [body, error] : cases) {
+    SCOPED_TRACE(body);
+    const httplib::Result r = b.post("/api/target", body);
+    EXPECT_EQ(r->status, 400);
+    EXPECT_NE(error_of(r).find(error), std::string::npos) << error_of(r);
+  }
+  EXPECT_NE(b.cycles(1).back().box.x, 5.0);  // still on the first target
+}
+
+TEST(Console, ATargetRestartsTrackingOnItsBoxAtTheNextCycle) {
+  ConsoleBench b;
+  b.cycles(5);
+  EXPECT_EQ(b.post("/api/track/stop")->status, 200);
+  const CycleRecord stopped = b.cycles(1).back();
+  EXPECT_TRUE(stopped.idle);
+  EXPECT_FALSE(stopped.tracked);
+  EXPECT_EQ(b.status()["tracker"]["state"], "idle");
+  EXPECT_EQ(b.post("/api/target", R"({"band":"infrared","box":[20,30,40,50]})")->status, 200);
+  const CycleRecord next = b.cycles(1).back();
+  EXPECT_TRUE(next.tracked);
+  EXPECT_FALSE(next.idle);
+  EXPECT_EQ(next.box.x, 20.0);
+  EXPECT_EQ(next.box.y, 30.0);
+  EXPECT_EQ(next.box.w, 40.0);
+  EXPECT_EQ(next.box.h, 50.0);
+  EXPECT_EQ(b.status()["tracker"]["box"], nlohmann::json({20, 30, 40, 50}));
+}
+
+TEST(Console, AJogPastASoftLimitIsRefused) {
+  RigConfig config = Bench::small();
+  config.turntable.soft_max_deg = 2.0;
+  ConsoleBench b(test_settings(), config);
+  b.cycles(2);
+  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"up"})")->status, 400);
+  EXPECT_NE(error_of(b.post("/api/table/jog", R"({"direction":"up"})"))
+                .find("direction: \"up\" is not left or right"),
+            std::string::npos);
+  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"right"})")->status, 200);
+  b.cycles(60);  // 2 s at 10 deg/s: braked onto the limit
+  EXPECT_NEAR(b.bench.sim.table().angle_deg(), 2.0, 0.05);
+  EXPECT_TRUE(b.cycles(1).back().idle);  // the operator's table, not the tracker's
+  const httplib::Result further = b.post("/api/table/jog", R"({"direction":"right"})");
+  EXPECT_EQ(further->status, 409);
+  EXPECT_NE(error_of(further).find("its soft limit turntable.soft_max_deg"), std::string::npos)
+      << error_of(further);
+  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"left"})")->status, 200);
+  b.cycles(10);
+  EXPECT_LT(b.bench.sim.table().angle_deg(), 1.9);
+  EXPECT_EQ(b.post("/api/table/stop")->status, 200);
+  b.cycles(15);
+  EXPECT_NEAR(b.bench.sim.table().rate_deg_s(), 0.0, 1e-9);
+}
+
+TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
+  ConsoleBench b;
+  b.cycles(5);
+  EXPECT_EQ(error_of(b.post("/api/estop/clear")), "/api/estop/clear: no e-stop is latched");
+  EXPECT_EQ(b.post("/api/estop")->status, 200);
+  const std::vector<CycleRecord> held = b.cycles(30);
+  EXPECT_STREQ(held.back().safety, "e-stop command");
+  EXPECT_FALSE(b.bench.sim.rig().gpio().level(drivers::GpioLine::enable));
+  const nlohmann::json status = b.status();
+  EXPECT_EQ(status["table"]["state"], "e-stop");
+  EXPECT_EQ(status["hold"], "e-stop command");
+  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"left"})")->status, 409);
+  EXPECT_EQ(b.post("/api/table/home")->status, 409);
+  EXPECT_EQ(b.bench.sim.table().state(), drivers::TurntableState::fault);  // still latched
+  EXPECT_EQ(b.post("/api/estop/clear")->status, 200);
+  const std::vector<CycleRecord> cleared = b.cycles(3);
+  EXPECT_STREQ(cleared.back().safety, "");
+  EXPECT_TRUE(b.bench.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_NE(b.status()["table"]["state"], "e-stop");
+}
+
+// The JPEG parts of a multipart stream's bytes.
+std::vector<std::string> jpegs_in(const std::string& bytes) {
+  std::vector<std::string> parts;
+  const std::string length = "Content-Length: ";
+  for (std::size_t at = bytes.find(length); at != std::string::npos;
+       at = bytes.find(length, at + 1)) {
+    const std::size_t size = std::stoul(bytes.substr(at + length.size()));
+    const std::size_t from = bytes.find("\r\n\r\n", at) + 4;
+    if (from + size > bytes.size()) break;
+    parts.push_back(bytes.substr(from, size));
+  }
+  return parts;
+}
+
+TEST(Console, StreamsCarryFreshJpegsToAtMostMaxViewers) {
+  ConsoleSettings one = test_settings();
+  one.max_viewers = 1;
+  one.view_fps = 30;
+  ConsoleBench b(one);
+  std::string bytes;
+  std::string content_type;
+  std::atomic<bool> watched{false};
+  std::thread viewer([&] {
+    httplib::Client c("127.0.0.1", b.console.port());
+    c.Get(
+        "/stream/blend?token=" + token,
+        [&](const httplib::Response& r) {
+          content_type = r.get_header_value("Content-Type");
+          return true;
+        },
+        [&](const char* data, std::size_t n) {
+          bytes.append(data, n);
+          return jpegs_in(bytes).size() < 4;
+        });
+    watched = true;
+  });
+  for (int k = 0; k < 3000 && !watched; ++k) {
+    b.cycles(1);
+    if (k == 10) {
+      EXPECT_EQ(b.client.Get("/stream/visible?token=" + token)->status, 503);
+      EXPECT_EQ(b.client.Get("/events?token=" + token)->status, 503);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  viewer.join();
+  EXPECT_EQ(content_type, "multipart/x-mixed-replace; boundary=rgbtframe");
+  const std::vector<std::string> parts = jpegs_in(bytes);
+  ASSERT_GE(parts.size(), 4u);
+  for (const std::string& jpeg : parts) EXPECT_EQ(jpeg.substr(0, 2), "\xff\xd8");
+  EXPECT_NE(parts[2], parts[3]);  // the scene moved between two views
+  for (int k = 0; k < 100 && b.status()["viewers"] != 0; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(b.status()["viewers"], 0);  // the place is free again
+}
+
+TEST(Console, TheEventFeedCarriesTheStatus) {
+  ConsoleBench b;
+  b.cycles(40);
+  std::string bytes;
+  b.client.Get("/events", {{"Authorization", "Bearer " + token}},
+               [&](const char* data, std::size_t n) {
+                 bytes.append(data, n);
+                 return bytes.find("\n\n") == std::string::npos;
+               });
+  ASSERT_EQ(bytes.rfind("event: status\ndata: ", 0), 0u) << bytes;
+  const nlohmann::json status = nlohmann::json::parse(bytes.substr(20, bytes.find("\n\n") - 20));
+  EXPECT_NEAR(status["loop_hz"].get<double>(), 30.0, 0.1);
+  EXPECT_EQ(status["tracker"]["state"], "tracking");
+  for (const char* key :
+       {"lateness_us", "compute_us", "misses", "drops", "unpaired", "table", "alignment", "hold"})
+    EXPECT_TRUE(status.contains(key)) << key;
+}
+
+TEST(Console, ServesOnlyTheCompiledInFiles) {
+  ConsoleBench b;
+  const httplib::Result page = b.client.Get("/");
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("<title>rgbt-rig console</title>"), std::string::npos);
+  EXPECT_EQ(b.client.Get("/console.js")->get_header_value("Content-Type"),
+            "text/javascript; charset=utf-8");
+  for (const char* path :
+       {"/index.html", "/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt",
+        "/app/console/assets/index.html", "/etc/passwd", "/console.js/../../README.md"}) {
+    SCOPED_TRACE(path);
+    EXPECT_EQ(b.client.Get(path)->status, 404);
+  }
+}
+
+TEST(Console, BoundsBodiesAndHeaders) {
+  ConsoleBench b;
+  EXPECT_EQ(b.post("/api/target", std::string(10'000, ' '))->status, 413);
+  httplib::Headers many{{"Authorization", "Bearer " + token}};
+  for (int k = 0; k < 100; ++k) many.emplace("X-Padding-" + std::to_string(k), "x");
+  EXPECT_EQ(b.client.Get("/api/status", many)->status, 431);
+}
+
+TEST(Console, ATokenIsGeneratedOwnerOnlyWhenNoneIsConfigured) {
+  ConsoleSettings s;
+  s.token_file = (test::scratch_folder() / "console.token").string();
+  std::string where;
+  const std::string made = console_token(s, 8080, where);
+  EXPECT_EQ(where, s.token_file);
+  EXPECT_EQ(made.size(), 32u);
+  struct stat info {};
+  ASSERT_EQ(::stat(s.token_file.c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0600u);
+  std::string line;
+  std::getline(std::ifstream(s.token_file) >> std::ws, line);
+  EXPECT_EQ(line, made);
+  EXPECT_EQ(console_token(s, 8080, where), made);  // kept across restarts
+  ::chmod(s.token_file.c_str(), 0644);
+  EXPECT_THROW(console_token(s, 8080, where), std::runtime_error);
+  ConsoleSettings generated;
+  EXPECT_NE(console_token(generated, 1, where), console_token(generated, 1, where));
+}
+
+TEST(Console, TokensCompareWhole) {
+  EXPECT_TRUE(same_token(token, token));
+  EXPECT_FALSE(same_token(token, token + "x"));
+  EXPECT_FALSE(same_token(token, token.substr(0, 5)));
+  EXPECT_FALSE(same_token(token, "X" + token.substr(1)));
+  EXPECT_FALSE(same_token("", token));
+}
+
+TEST(ConsoleSettings, TheListenAddressIsAddrColonPort) {
+  ConsoleSettings s;
+  parse_console_listen("0.0.0.0:8080", s);
+  EXPECT_EQ(s.address, "0.0.0.0");
+  EXPECT_EQ(s.port, 8080);
+  parse_console_listen("127.0.0.1:0", s);
+  EXPECT_EQ(s.port, ConsoleSettings::any_free_port);
+  for (const char* bad : {"8080", ":8080", "localhost:http", "127.0.0.1:70000", "1.2.3.4:"})
+    EXPECT_THROW(parse_console_listen(bad, s), std::invalid_argument) << bad;
+}
+
+}  // namespace
+}  // namespace rgbt::app

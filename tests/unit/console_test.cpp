@@ -31,6 +31,9 @@ ConsoleSettings test_settings() {
   return s;
 }
 
+// A call's HTTP status; -1 when there was no answer (a test fails, not crashes).
+int status_of(const httplib::Result& r) { return r ? r->status : -1; }
+
 struct ConsoleBench {
   explicit ConsoleBench(const ConsoleSettings& settings = test_settings(),
                         const RigConfig& config = Bench::small())
@@ -52,13 +55,26 @@ struct ConsoleBench {
   }
   nlohmann::json status() {
     const httplib::Result r = client.Get("/api/status", {{"Authorization", "Bearer " + token}});
-    EXPECT_EQ(r->status, 200);
-    return nlohmann::json::parse(r->body);
+    EXPECT_EQ(status_of(r), 200);
+    return r ? nlohmann::json::parse(r->body) : nlohmann::json::object();
   }
   Bench bench;
   Console console;
   httplib::Client client;
 };
+
+// The status a view answers with, without reading on: a stream let through would never end.
+int view_status(httplib::Client& client, const std::string& path) {
+  int status = -1;
+  client.Get(
+      path,
+      [&status](const httplib::Response& r) {
+        status = r.status;
+        return false;
+      },
+      [](const char*, std::size_t) { return false; });
+  return status;
+}
 
 std::string error_of(const httplib::Result& r) {
   return r ? nlohmann::json::parse(r->body).value("error", std::string()) : "no answer";
@@ -75,12 +91,12 @@ TEST(Console, WithoutTheTokenNoCallChangesAnything) {
   for (const char* path : state_changing_calls) {
     SCOPED_TRACE(path);
     const std::string body = R"({"band":"visible","box":[10,10,20,20],"direction":"right"})";
-    EXPECT_EQ(b.client.Post(path, body, "application/json")->status, 401);
-    EXPECT_EQ(b.post(path, body, wrong)->status, 401);
-    EXPECT_EQ(b.post(path, body, "")->status, 401);
+    EXPECT_EQ(status_of(b.client.Post(path, body, "application/json")), 401);
+    EXPECT_EQ(status_of(b.post(path, body, wrong)), 401);
+    EXPECT_EQ(status_of(b.post(path, body, "")), 401);
     // A token in the query is for views only: a call must carry it in its header.
     EXPECT_EQ(
-        b.client.Post(std::string(path) + "?token=" + token, body, "application/json")->status,
+        status_of(b.client.Post(std::string(path) + "?token=" + token, body, "application/json")),
         401);
   }
   const std::vector<CycleRecord> after = b.cycles(5);
@@ -93,16 +109,16 @@ TEST(Console, WithoutTheTokenNoCallChangesAnything) {
 TEST(Console, ReadingNeedsTheTokenUnlessTheConfigurationSaysNot) {
   ConsoleBench b;
   b.cycles(2);
-  EXPECT_EQ(b.client.Get("/api/status")->status, 401);
-  EXPECT_EQ(b.client.Get("/stream/visible")->status, 401);
-  EXPECT_EQ(b.client.Get("/events")->status, 401);
-  EXPECT_EQ(b.client.Get("/api/status?token=" + token)->status, 200);
+  EXPECT_EQ(status_of(b.client.Get("/api/status")), 401);
+  EXPECT_EQ(view_status(b.client, "/stream/visible"), 401);
+  EXPECT_EQ(view_status(b.client, "/events"), 401);
+  EXPECT_EQ(status_of(b.client.Get("/api/status?token=" + token)), 200);
   ConsoleSettings open = test_settings();
   open.read_only_without_token = true;
   ConsoleBench viewer(open);
   viewer.cycles(2);
-  EXPECT_EQ(viewer.client.Get("/api/status")->status, 200);
-  EXPECT_EQ(viewer.client.Post("/api/estop", "{}", "application/json")->status, 401);
+  EXPECT_EQ(status_of(viewer.client.Get("/api/status")), 200);
+  EXPECT_EQ(status_of(viewer.client.Post("/api/estop", "{}", "application/json")), 401);
 }
 
 TEST(Console, ARefusedTargetNamesWhatIsWrong) {
@@ -126,7 +142,7 @@ TEST(Console, ARefusedTargetNamesWhatIsWrong) {
   for (const auto& [body, error] : cases) {
     SCOPED_TRACE(body);
     const httplib::Result r = b.post("/api/target", body);
-    EXPECT_EQ(r->status, 400);
+    EXPECT_EQ(status_of(r), 400);
     EXPECT_NE(error_of(r).find(error), std::string::npos) << error_of(r);
   }
   EXPECT_NE(b.cycles(1).back().box.x, 5.0);  // still on the first target
@@ -135,12 +151,12 @@ TEST(Console, ARefusedTargetNamesWhatIsWrong) {
 TEST(Console, ATargetRestartsTrackingOnItsBoxAtTheNextCycle) {
   ConsoleBench b;
   b.cycles(5);
-  EXPECT_EQ(b.post("/api/track/stop")->status, 200);
+  EXPECT_EQ(status_of(b.post("/api/track/stop")), 200);
   const CycleRecord stopped = b.cycles(1).back();
   EXPECT_TRUE(stopped.idle);
   EXPECT_FALSE(stopped.tracked);
   EXPECT_EQ(b.status()["tracker"]["state"], "idle");
-  EXPECT_EQ(b.post("/api/target", R"({"band":"infrared","box":[20,30,40,50]})")->status, 200);
+  EXPECT_EQ(status_of(b.post("/api/target", R"({"band":"infrared","box":[20,30,40,50]})")), 200);
   const CycleRecord next = b.cycles(1).back();
   EXPECT_TRUE(next.tracked);
   EXPECT_FALSE(next.idle);
@@ -156,22 +172,22 @@ TEST(Console, AJogPastASoftLimitIsRefused) {
   config.turntable.soft_max_deg = 2.0;
   ConsoleBench b(test_settings(), config);
   b.cycles(2);
-  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"up"})")->status, 400);
+  EXPECT_EQ(status_of(b.post("/api/table/jog", R"({"direction":"up"})")), 400);
   EXPECT_NE(error_of(b.post("/api/table/jog", R"({"direction":"up"})"))
                 .find("direction: \"up\" is not left or right"),
             std::string::npos);
-  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"right"})")->status, 200);
+  EXPECT_EQ(status_of(b.post("/api/table/jog", R"({"direction":"right"})")), 200);
   b.cycles(60);  // 2 s at 10 deg/s: braked onto the limit
   EXPECT_NEAR(b.bench.sim.table().angle_deg(), 2.0, 0.05);
   EXPECT_TRUE(b.cycles(1).back().idle);  // the operator's table, not the tracker's
   const httplib::Result further = b.post("/api/table/jog", R"({"direction":"right"})");
-  EXPECT_EQ(further->status, 409);
+  EXPECT_EQ(status_of(further), 409);
   EXPECT_NE(error_of(further).find("its soft limit turntable.soft_max_deg"), std::string::npos)
       << error_of(further);
-  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"left"})")->status, 200);
+  EXPECT_EQ(status_of(b.post("/api/table/jog", R"({"direction":"left"})")), 200);
   b.cycles(10);
   EXPECT_LT(b.bench.sim.table().angle_deg(), 1.9);
-  EXPECT_EQ(b.post("/api/table/stop")->status, 200);
+  EXPECT_EQ(status_of(b.post("/api/table/stop")), 200);
   b.cycles(15);
   EXPECT_NEAR(b.bench.sim.table().rate_deg_s(), 0.0, 1e-9);
 }
@@ -180,17 +196,17 @@ TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
   ConsoleBench b;
   b.cycles(5);
   EXPECT_EQ(error_of(b.post("/api/estop/clear")), "/api/estop/clear: no e-stop is latched");
-  EXPECT_EQ(b.post("/api/estop")->status, 200);
+  EXPECT_EQ(status_of(b.post("/api/estop")), 200);
   const std::vector<CycleRecord> held = b.cycles(30);
   EXPECT_STREQ(held.back().safety, "e-stop command");
   EXPECT_FALSE(b.bench.sim.rig().gpio().level(drivers::GpioLine::enable));
   const nlohmann::json status = b.status();
   EXPECT_EQ(status["table"]["state"], "e-stop");
   EXPECT_EQ(status["hold"], "e-stop command");
-  EXPECT_EQ(b.post("/api/table/jog", R"({"direction":"left"})")->status, 409);
-  EXPECT_EQ(b.post("/api/table/home")->status, 409);
+  EXPECT_EQ(status_of(b.post("/api/table/jog", R"({"direction":"left"})")), 409);
+  EXPECT_EQ(status_of(b.post("/api/table/home")), 409);
   EXPECT_EQ(b.bench.sim.table().state(), drivers::TurntableState::fault);  // still latched
-  EXPECT_EQ(b.post("/api/estop/clear")->status, 200);
+  EXPECT_EQ(status_of(b.post("/api/estop/clear")), 200);
   const std::vector<CycleRecord> cleared = b.cycles(3);
   EXPECT_STREQ(cleared.back().safety, "");
   EXPECT_TRUE(b.bench.sim.rig().gpio().level(drivers::GpioLine::enable));
@@ -236,8 +252,8 @@ TEST(Console, StreamsCarryFreshJpegsToAtMostMaxViewers) {
   for (int k = 0; k < 3000 && !watched; ++k) {
     b.cycles(1);
     if (k == 10) {
-      EXPECT_EQ(b.client.Get("/stream/visible?token=" + token)->status, 503);
-      EXPECT_EQ(b.client.Get("/events?token=" + token)->status, 503);
+      EXPECT_EQ(view_status(b.client, "/stream/visible?token=" + token), 503);
+      EXPECT_EQ(view_status(b.client, "/events?token=" + token), 503);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -273,24 +289,25 @@ TEST(Console, TheEventFeedCarriesTheStatus) {
 TEST(Console, ServesOnlyTheCompiledInFiles) {
   ConsoleBench b;
   const httplib::Result page = b.client.Get("/");
-  EXPECT_EQ(page->status, 200);
+  ASSERT_EQ(status_of(page), 200);
   EXPECT_NE(page->body.find("<title>rgbt-rig console</title>"), std::string::npos);
-  EXPECT_EQ(b.client.Get("/console.js")->get_header_value("Content-Type"),
-            "text/javascript; charset=utf-8");
+  const httplib::Result script = b.client.Get("/console.js");
+  ASSERT_EQ(status_of(script), 200);
+  EXPECT_EQ(script->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
   for (const char* path :
        {"/index.html", "/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt",
         "/app/console/assets/index.html", "/etc/passwd", "/console.js/../../README.md"}) {
     SCOPED_TRACE(path);
-    EXPECT_EQ(b.client.Get(path)->status, 404);
+    EXPECT_EQ(status_of(b.client.Get(path)), 404);
   }
 }
 
 TEST(Console, BoundsBodiesAndHeaders) {
   ConsoleBench b;
-  EXPECT_EQ(b.post("/api/target", std::string(10'000, ' '))->status, 413);
+  EXPECT_EQ(status_of(b.post("/api/target", std::string(10'000, ' '))), 413);
   httplib::Headers many{{"Authorization", "Bearer " + token}};
   for (int k = 0; k < 100; ++k) many.emplace("X-Padding-" + std::to_string(k), "x");
-  EXPECT_EQ(b.client.Get("/api/status", many)->status, 431);
+  EXPECT_EQ(status_of(b.client.Get("/api/status", many)), 431);
 }
 
 TEST(Console, ATokenIsGeneratedOwnerOnlyWhenNoneIsConfigured) {

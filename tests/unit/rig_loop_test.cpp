@@ -102,5 +102,25 @@ TEST(RigLoop, OverrunsDegradeTrackingThenStopTheTable) {
   EXPECT_STREQ(b.cycles(1).back().safety, "");
 }
 
+// The hardware rig without a start box: nothing is tracked and the table is left alone until a
+// target comes through the command ring, and then it is tracked from the next cycle.
+TEST(RigLoop, StartedIdleItTracksNothingUntilATargetComes) {
+  Bench b;
+  LoopCommandQueue commands;
+  b.loop->take_commands(&commands);
+  b.loop->start_idle();
+  for (const CycleRecord& r : b.cycles(30)) {
+    EXPECT_TRUE(r.idle);
+    EXPECT_FALSE(r.tracked);
+  }
+  EXPECT_NEAR(b.sim.table().rate_deg_s(), 0.0, 1e-9);
+  ASSERT_TRUE(commands.send({LoopCommandKind::target, {30, 20, 24, 40}, 0}));
+  const CycleRecord next = b.cycles(1).back();
+  EXPECT_TRUE(next.tracked);
+  EXPECT_FALSE(next.idle);
+  EXPECT_EQ(next.box.x, 30.0);
+  EXPECT_EQ(next.box.h, 40.0);
+}
+
 }  // namespace
 }  // namespace rgbt::app

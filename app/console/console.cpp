@@ -248,9 +248,19 @@ std::string Console::url() const {
   return "http://" + settings_.address + ":" + std::to_string(port_) + "/";
 }
 
-bool Console::take_viewer(bool stream) {
+bool Console::may_read(const httplib::Request& req, httplib::Response& res) const {
+  if (settings_.read_only_without_token || same_token(carried_token(req, true), token_))
+    return true;
+  answer(res, 401, {{"error", "the console's token is needed to watch or read the status"}});
+  return false;
+}
+
+bool Console::admit_viewer(bool stream, httplib::Response& res) {
   if (viewers_.fetch_add(1) >= settings_.max_viewers) {
     viewers_.fetch_sub(1);
+    answer(res, 503,
+           {{"error", "console.max_viewers (" + std::to_string(settings_.max_viewers) +
+                          ") are watching already"}});
     return false;
   }
   if (stream && streams_.fetch_add(1) == 0) frames_.watch(true);
@@ -287,9 +297,7 @@ void Console::routes() {
         });
   }
   server_->Get("/api/status", [this](const httplib::Request& req, httplib::Response& res) {
-    if (!settings_.read_only_without_token && !same_token(carried_token(req, true), token_))
-      return answer(res, 401, {{"error", "the console's token is needed to read the status"}});
-    answer(res, 200, status_json());
+    if (may_read(req, res)) answer(res, 200, status_json());
   });
   stream_route("/stream/visible", ViewBand::visible);
   stream_route("/stream/infrared", ViewBand::infrared);
@@ -300,12 +308,7 @@ void Console::routes() {
 
 void Console::stream_route(const char* path, ViewBand band) {
   server_->Get(path, [this, band](const httplib::Request& req, httplib::Response& res) {
-    if (!settings_.read_only_without_token && !same_token(carried_token(req, true), token_))
-      return answer(res, 401, {{"error", "the console's token is needed to watch"}});
-    if (!take_viewer(true))
-      return answer(res, 503,
-                    {{"error", "console.max_viewers (" + std::to_string(settings_.max_viewers) +
-                                   ") are watching already"}});
+    if (!may_read(req, res) || !admit_viewer(true, res)) return;
     res.set_header("Cache-Control", "no-store");
     res.set_chunked_content_provider(
         std::string("multipart/x-mixed-replace; boundary=") + boundary,
@@ -328,12 +331,7 @@ void Console::stream_route(const char* path, ViewBand band) {
 
 void Console::event_route() {
   server_->Get("/events", [this](const httplib::Request& req, httplib::Response& res) {
-    if (!settings_.read_only_without_token && !same_token(carried_token(req, true), token_))
-      return answer(res, 401, {{"error", "the console's token is needed to read the status"}});
-    if (!take_viewer(false))
-      return answer(res, 503,
-                    {{"error", "console.max_viewers (" + std::to_string(settings_.max_viewers) +
-                                   ") are watching already"}});
+    if (!may_read(req, res) || !admit_viewer(false, res)) return;
     res.set_header("Cache-Control", "no-store");
     res.set_chunked_content_provider(
         "text/event-stream",

@@ -20,7 +20,9 @@
 
 namespace httplib {
 class Server;
-}
+struct Request;
+struct Response;
+}  // namespace httplib
 
 namespace rgbt::app {
 
@@ -58,7 +60,11 @@ class Console {
   void event_route();
   void command_routes();
   nlohmann::json status_json() const;
-  bool take_viewer(bool stream);
+  // A read (status, view, feed) needs the token unless the configuration says not; else 401.
+  bool may_read(const httplib::Request& req, httplib::Response& res) const;
+  // A place among max_viewers for a stream (which the loop then copies frames for) or a feed;
+  // 503 when all are taken.
+  bool admit_viewer(bool stream, httplib::Response& res);
   void release_viewer(bool stream);
 
   ConsoleSettings settings_;

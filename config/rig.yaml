@@ -90,3 +90,12 @@ calibration:            # docs/calibration.md
   drift_search_px: 8
   drift_decimation: 1   # 2 costs a quarter but reads up to ~0.5 px of scene-dependent bias
   drift_max_motion_px: 0.1  # while the table turns faster, the two exposures see different scenes
+console:                # the operator's console in a browser (docs/console.md)
+  address: 127.0.0.1    # the loopback; 0.0.0.0 opens it to the network
+  port: 0               # 0: none (--console ADDR:PORT serves it anyway); e.g. 8080
+  view_fps: 10          # each live view's pictures a second, at most
+  view_width: 640       # each live view's width, at most
+  max_viewers: 4        # streams and status feeds at once; the next is refused (503)
+  jog_rate_deg_s: 10
+  token_file: /var/lib/rgbt-rig/console.token  # kept across restarts; made 0600 when absent
+  read_only_without_token: false

@@ -22,6 +22,7 @@ add_library(rgbt_app STATIC
   console/console_settings.cpp
   console/console_status.cpp
   console/ctl_command.cpp
+  console/recording_switch.cpp
   console/view_encoder.cpp
   console/view_frames.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp

@@ -55,7 +55,7 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
   std::signal(SIGHUP, on_stop_signal);  // a closed terminal stops the rig as cleanly as SIGTERM
   std::signal(SIGXFSZ, SIG_IGN);        // a file-size limit is a failed write, not the rig's death
   loop.pump_cameras_in_loop(run.virtual_clock);
-  loop.tap(run.recorder);
+  loop.tap(run.recorder != nullptr ? run.recorder : run.tap);
   if (!run.virtual_clock) {
     visible.start_thread(clock, run.capture_rt);
     infrared.start_thread(clock, run.capture_rt);

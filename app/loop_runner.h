@@ -19,6 +19,7 @@ struct LoopRun {
   rt::RtRequest rt;          // the loop thread
   rt::RtRequest capture_rt;  // each capture thread
   SessionRecorder* recorder = nullptr;
+  PairTap* tap = nullptr;  // without a recorder: what else takes the tracked pairs (the console's)
   std::function<void(const CycleRecord&)> on_record;  // off the RT thread (or after the cycle)
 };
 

@@ -148,6 +148,7 @@ void read_console_settings(Reader& r, const YAML::Node& n, ConsoleSettings& c) {
                 check_console_token(r, t, c.token);
               }},
              {"token_file", r.value(c.token_file)},
+             {"record_root", r.value(c.record_root)},
              {"read_only_without_token", r.value(c.read_only_without_token)}});
 }
 

@@ -88,12 +88,22 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   // The hardware rig without a start box waits for the operator's target.
   if (!config.simulated && config.start_box.w > 0) loop.start_from(config.start_box);
   if (!config.simulated && config.start_box.w <= 0) loop.start_idle();
+  std::unique_ptr<RecordingSwitch> recording_switch;  // the console's sessions, when not capturing
   std::unique_ptr<Console> console;
   if (config.console.enabled()) {
     console =
         std::make_unique<Console>(config.console, table, ccd.granted().width, ccd.granted().height);
     loop.view(&console->view());
     loop.take_commands(&console->commands());
+    if (!recording && !config.console.record_root.empty()) {
+      SessionOptions session;
+      session.configuration = config.text;
+      session.calibration = alignment.session_yaml;
+      session.wait_for_disk = options.virtual_clock;
+      recording_switch =
+          std::make_unique<RecordingSwitch>(visible, thermal, session, config.console.record_root);
+      console->record_with(recording_switch.get());
+    }
     std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
               << std::endl;
   }
@@ -114,6 +124,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drive.rt = config.rt;
   drive.capture_rt = config.capture_rt;
   drive.recorder = recorder.get();
+  drive.tap = recording_switch.get();
   if (console) {
     drive.on_record = [&console, &loop](const CycleRecord& record) {
       console->observe(record, {loop.timing().misses(),

@@ -99,3 +99,4 @@ console:                # the operator's console in a browser (docs/console.md)
   jog_rate_deg_s: 10
   token_file: /var/lib/rgbt-rig/console.token  # kept across restarts; made 0600 when absent
   read_only_without_token: false
+  record_root: /var/lib/rgbt-rig/sessions  # where the console's recordings go

@@ -277,6 +277,7 @@ nlohmann::json Console::status_json() const {
   status["table"] = table_json(table_);
   status["frame"] = {{"width", width_}, {"height", height_}};
   status["viewers"] = viewers_.load();
+  if (recording_ != nullptr) status["recording"] = recording_->json();
   status["read_only_without_token"] = settings_.read_only_without_token;
   return status;
 }
@@ -303,7 +304,9 @@ void Console::routes() {
   stream_route("/stream/infrared", ViewBand::infrared);
   stream_route("/stream/blend", ViewBand::blend);
   event_route();
-  command_routes();
+  tracking_routes();
+  table_routes();
+  record_routes();
 }
 
 void Console::stream_route(const char* path, ViewBand band) {
@@ -345,36 +348,40 @@ void Console::event_route() {
   });
 }
 
-void Console::command_routes() {
-  // Each call: the token first, so that without it nothing is read, checked or changed.
-  const auto call = [this](const char* path,
-                           std::function<nlohmann::json(const nlohmann::json&)> act) {
-    server_->Post(path, [this, path, act](const httplib::Request& req, httplib::Response& res) {
-      if (!same_token(carried_token(req, false), token_))
-        return answer(res, 401, {{"error", "missing or wrong token (Authorization: Bearer …)"}});
-      try {
-        const nlohmann::json body = req.body.empty() ? nlohmann::json::object() : body_of(req);
-        answer(res, 200, act(body));
-      } catch (const Refusal& refusal) {
-        answer(res, refusal.status, {{"error", std::string(path) + ": " + refusal.why}});
-      }
-    });
-  };
-  const auto send = [this](const LoopCommand& command) {
-    if (!commands_.send(command))
-      throw Refusal{503, "the loop has not yet taken the commands before; try again"};
-  };
-  call("/api/target", [this, send](const nlohmann::json& body) {
+// Each call: the token first, so that without it nothing is read, checked or changed.
+void Console::post(const char* path, const Call& act) {
+  server_->Post(path, [this, path, act](const httplib::Request& req, httplib::Response& res) {
+    if (!same_token(carried_token(req, false), token_))
+      return answer(res, 401, {{"error", "missing or wrong token (Authorization: Bearer …)"}});
+    try {
+      const nlohmann::json body = req.body.empty() ? nlohmann::json::object() : body_of(req);
+      answer(res, 200, act(body));
+    } catch (const Refusal& refusal) {
+      answer(res, refusal.status, {{"error", std::string(path) + ": " + refusal.why}});
+    }
+  });
+}
+
+void Console::send(const LoopCommand& command) {
+  if (!commands_.send(command))
+    throw Refusal{503, "the loop has not yet taken the commands before; try again"};
+}
+
+void Console::tracking_routes() {
+  post("/api/target", [this](const nlohmann::json& body) {
     const std::string band = choice_of(body, "band", {"visible", "infrared"});
     const Box box = box_of(body, width_, height_);
     send({LoopCommandKind::target, box, 0});
     return nlohmann::json{{"target", body["box"]}, {"band", band}};
   });
-  call("/api/track/stop", [send](const nlohmann::json&) {
+  post("/api/track/stop", [this](const nlohmann::json&) {
     send({LoopCommandKind::stop_tracking, {}, 0});
     return nlohmann::json{{"tracking", false}};
   });
-  call("/api/table/jog", [this, send](const nlohmann::json& body) {
+}
+
+void Console::table_routes() {
+  post("/api/table/jog", [this](const nlohmann::json& body) {
     const std::string way = choice_of(body, "direction", {"left", "right"});
     const int direction = way == "right" ? 1 : -1;  // right: clockwise, as the DIR line counts
     refuse_when_held(table_, "table/jog");
@@ -382,26 +389,53 @@ void Console::command_routes() {
     send({LoopCommandKind::jog, {}, direction * settings_.jog_rate_deg_s});
     return nlohmann::json{{"jog", way}, {"rate_deg_s", direction * settings_.jog_rate_deg_s}};
   });
-  call("/api/table/stop", [send](const nlohmann::json&) {
+  post("/api/table/stop", [this](const nlohmann::json&) {
     send({LoopCommandKind::stop_table, {}, 0});
     return nlohmann::json{{"table", "stopping"}};
   });
-  call("/api/table/home", [this, send](const nlohmann::json&) {
+  post("/api/table/home", [this](const nlohmann::json&) {
     refuse_when_held(table_, "table/home");
     send({LoopCommandKind::home, {}, 0});
     return nlohmann::json{{"table", "homing"}};
   });
   // Straight to the turntable's mailbox, as the GPIO line's edge is: it latches at the step
   // thread's next service, whatever the loop is doing.
-  call("/api/estop", [this](const nlohmann::json&) {
+  post("/api/estop", [this](const nlohmann::json&) {
     table_.estop();
     return nlohmann::json{{"estop", "latched"}};
   });
-  call("/api/estop/clear", [this](const nlohmann::json&) {
+  post("/api/estop/clear", [this](const nlohmann::json&) {
     if (table_.state() != drivers::TurntableState::fault)
       throw Refusal{409, "no e-stop is latched"};
     table_.reset_fault();  // it clears only once the e-stop input is released too
     return nlohmann::json{{"estop", "clear requested"}};
+  });
+}
+
+// A bad name is the caller's (400); what the disk or the folder refuses is the rig's state (409),
+// said as the recorder says it.
+nlohmann::json Console::record(const std::function<nlohmann::json(RecordingSwitch&)>& act) {
+  if (recording_ == nullptr)
+    throw Refusal{409, "recording needs console.record_root in the configuration"};
+  try {
+    return act(*recording_);
+  } catch (const std::invalid_argument& e) {
+    throw Refusal{400, e.what()};
+  } catch (const std::exception& e) {
+    throw Refusal{409, e.what()};
+  }
+}
+
+void Console::record_routes() {
+  post("/api/record/start", [this](const nlohmann::json& body) {
+    if (!body.contains("name"))
+      throw Refusal{400, "name: missing (the session's folder under console.record_root)"};
+    if (!body["name"].is_string())
+      throw Refusal{400, "name: " + body["name"].dump() + " is not text"};
+    return record([&body](RecordingSwitch& r) { return r.start(body["name"].get<std::string>()); });
+  });
+  post("/api/record/stop", [this](const nlohmann::json&) {
+    return record([](RecordingSwitch& r) { return r.stop(); });
   });
 }
 

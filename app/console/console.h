@@ -7,12 +7,14 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "app/console/console_settings.h"
 #include "app/console/console_status.h"
+#include "app/console/recording_switch.h"
 #include "app/console/view_encoder.h"
 #include "app/console/view_frames.h"
 #include "app/loop_command.h"
@@ -44,6 +46,8 @@ class Console {
 
   ViewTap& view() { return frames_; }
   LoopCommandQueue& commands() { return commands_; }
+  // The sessions /api/record/start and stop control; without one they are refused.
+  void record_with(RecordingSwitch* recording) { recording_ = recording; }
   // The drain thread, once a record.
   void observe(const CycleRecord& record, const LoopCounters& counters) {
     status_.observe(record, counters);
@@ -58,7 +62,14 @@ class Console {
   void routes();
   void stream_route(const char* path, ViewBand band);
   void event_route();
-  void command_routes();
+  using Call = std::function<nlohmann::json(const nlohmann::json&)>;
+  // A state-changing call at `path`: `act` on the request's JSON body, behind the token.
+  void post(const char* path, const Call& act);
+  void send(const LoopCommand& command);
+  nlohmann::json record(const std::function<nlohmann::json(RecordingSwitch&)>& act);
+  void tracking_routes();
+  void table_routes();
+  void record_routes();
   nlohmann::json status_json() const;
   // A read (status, view, feed) needs the token unless the configuration says not; else 401.
   bool may_read(const httplib::Request& req, httplib::Response& res) const;
@@ -77,6 +88,7 @@ class Console {
   ViewEncoder encoder_;
   std::string token_;
   std::string token_where_;
+  RecordingSwitch* recording_ = nullptr;
   std::atomic<int> viewers_{0};
   std::atomic<int> streams_{0};
   std::atomic<bool> stopping_{false};

@@ -18,6 +18,7 @@ struct ConsoleSettings {
   std::string token;                  // the token state-changing calls need; empty: from token_file
   std::string token_file;  // read when it exists, else the generated token is written there
   bool read_only_without_token = false;  // views and status without the token
+  std::string record_root;  // where /api/record/start makes sessions; empty: no recording control
 
   bool enabled() const { return port != 0; }
 };

@@ -29,7 +29,7 @@ struct ApiCall {
 
 const char* const usage =
     "status | target visible|infrared X Y W H | track-stop | jog left|right | stop | home | "
-    "estop | estop-clear";
+    "estop | estop-clear | record-start NAME | record-stop";
 
 // A number as typed: "120" stays an integer in the call, as a box file's would.
 nlohmann::json number_in(const std::string& word, const char* what) {
@@ -55,11 +55,14 @@ ApiCall call_for(const std::vector<std::string>& w) {
     return {"/api/target", true, {{"band", w[1]}, {"box", box}}};
   }
   if (command == "jog") return arguments(1), ApiCall{"/api/table/jog", true, {{"direction", w[1]}}};
+  if (command == "record-start")
+    return arguments(1), ApiCall{"/api/record/start", true, {{"name", w[1]}}};
   for (const auto& [word, path] : {std::pair{"track-stop", "/api/track/stop"},
                                    {"stop", "/api/table/stop"},
                                    {"home", "/api/table/home"},
                                    {"estop", "/api/estop"},
-                                   {"estop-clear", "/api/estop/clear"}})
+                                   {"estop-clear", "/api/estop/clear"},
+                                   {"record-stop", "/api/record/stop"}})
     if (command == word) return arguments(0), ApiCall{path};
   throw std::invalid_argument("ctl: \"" + command + "\" is not a console command; " + usage);
 }

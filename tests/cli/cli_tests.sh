@@ -532,6 +532,9 @@ PY
     expect_in '"hold":"e-stop command"' "$work/status.json"
     ctl jog left --token-file "$token_file" 2>"$work/ctl.txt" && fail "jogged while e-stopped"
     expect_in "the table is held: e-stop command" "$work/ctl.txt"
+    ctl record-start walk-01 --token-file "$token_file" 2>"$work/ctl.txt" &&
+      fail "recorded with no console.record_root"
+    expect_in "ctl: 409: /api/record/start: recording needs console.record_root" "$work/ctl.txt"
     kill -INT "$pid"
     wait "$pid" || fail "run exited $? after SIGINT"
     expect_in "turntable stopped: e-stop command (latched until reset)" "$work/out.txt"

@@ -58,7 +58,8 @@ work = tempfile.mkdtemp()
 token_file = os.path.join(work, "console.token")
 config = os.path.join(work, "rig.yaml")
 with open(config, "w") as f:
-    f.write("sim: {width: 320, height: 240}\nconsole: {token_file: %s}\n" % token_file)
+    f.write("sim: {width: 320, height: 240}\nconsole: {token_file: %s, record_root: %s}\n"
+            % (token_file, os.path.join(work, "sessions")))
 out = open(os.path.join(work, "out.txt"), "w+")
 run = subprocess.Popen([rig, "run", "--config", config, "--seconds", "120", "--console",
                         "127.0.0.1:0"], stdout=out, stderr=subprocess.DEVNULL)
@@ -118,6 +119,29 @@ try:
     print("tracking success after the drag: %.1f%% of %d samples" % (100 * success, len(overlaps)))
     if len(overlaps) < 20 or success < 0.95:
         fail("tracking success %.1f%% of %d samples, below 95%%" % (100 * success, len(overlaps)))
+
+    # A recording started and stopped from the page leaves a valid session: every frame's line
+    # in each text file, and its two images.
+    browser.find_element(By.ID, "session").clear()
+    browser.find_element(By.ID, "session").send_keys("walk-01")
+    browser.find_element(By.ID, "record-start").click()
+    wait_for("the recording to start",
+             lambda: api(url, "/api/status", token)[1]["recording"].get("written", 0) >= 30)
+    browser.find_element(By.ID, "record-stop").click()
+    wait_for("the recording to stop",
+             lambda: not api(url, "/api/status", token)[1]["recording"]["active"])
+    session = os.path.join(work, "sessions", "walk-01")
+    frames = len(open(os.path.join(session, "visible.txt")).read().splitlines())
+    for text in ("infrared.txt", "turntable.txt", "visible/timestamps.txt", "infrared/timestamps.txt"):
+        if len(open(os.path.join(session, text)).read().splitlines()) != frames:
+            fail("%s: not one line per frame of visible.txt's %d" % (text, frames))
+    for k in range(1, frames + 1):
+        for image in ("visible/%05dv.png" % k, "infrared/%05di.png" % k):
+            if not os.path.isfile(os.path.join(session, image)):
+                fail("the session lacks " + image)
+    if "segments" not in open(os.path.join(session, "session.yaml")).read():
+        fail("session.yaml has no segments")
+    print("recorded %d frames into %s" % (frames, session))
 
     # A control call without the token is refused and changes nothing.
     code, answer = api(url, "/api/estop", None, {})

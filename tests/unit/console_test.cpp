@@ -213,6 +213,47 @@ TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
   EXPECT_NE(b.status()["table"]["state"], "e-stop");
 }
 
+TEST(Console, RecordsANamedSessionUnderItsRootWhileTheLoopRuns) {
+  ConsoleBench b;
+  b.cycles(3);
+  EXPECT_EQ(error_of(b.post("/api/record/start", R"({"name":"walk-01"})")),
+            "/api/record/start: recording needs console.record_root in the configuration");
+  const std::filesystem::path root = test::scratch_folder() / "sessions";
+  SessionOptions flat_out;
+  flat_out.wait_for_disk = true;  // the virtual clock outruns any disk
+  RecordingSwitch recording(b.bench.visible, b.bench.thermal, flat_out, root);
+  b.console.record_with(&recording);
+  b.bench.loop->tap(&recording);
+  for (const char* bad : {"{}", R"({"name":"../escape"})", R"({"name":".hidden"})",
+                          R"({"name":"a/b"})", R"({"name":7})"}) {
+    SCOPED_TRACE(bad);
+    const httplib::Result r = b.post("/api/record/start", bad);
+    EXPECT_EQ(status_of(r), 400);
+    EXPECT_NE(error_of(r).find("/api/record/start: name: "), std::string::npos) << error_of(r);
+  }
+  EXPECT_EQ(status_of(b.post("/api/record/start", R"({"name":"walk-01"})")), 200);
+  EXPECT_NE(error_of(b.post("/api/record/start", R"({"name":"walk-02"})"))
+                .find("a session is being recorded already: walk-01"),
+            std::string::npos);
+  b.cycles(30);
+  EXPECT_EQ(b.status()["recording"]["active"], true);
+  const httplib::Result stopped = b.post("/api/record/stop");
+  ASSERT_EQ(status_of(stopped), 200);
+  const nlohmann::json done = nlohmann::json::parse(stopped->body);
+  EXPECT_EQ(done["written"], 30);
+  EXPECT_EQ(done["dropped"], 0);
+  EXPECT_GT(done["disk_free_bytes"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(root / "walk-01" / "session.yaml"));
+  std::ifstream boxes(root / "walk-01" / "visible.txt");
+  EXPECT_EQ(std::count(std::istreambuf_iterator<char>(boxes), {}, '\n'), 30);
+  EXPECT_EQ(b.status()["recording"]["active"], false);
+  EXPECT_EQ(error_of(b.post("/api/record/stop")), "/api/record/stop: no session is being recorded");
+  const httplib::Result again = b.post("/api/record/start", R"({"name":"walk-01"})");
+  EXPECT_EQ(status_of(again), 409);
+  EXPECT_NE(error_of(again).find("the session already exists"), std::string::npos);
+  b.cycles(3);  // the switch stays on the loop with nothing recording
+}
+
 // The JPEG parts of a multipart stream's bytes.
 std::vector<std::string> jpegs_in(const std::string& bytes) {
   std::vector<std::string> parts;

@@ -32,6 +32,7 @@ const rows = [
   ["table", s => s.table && `${s.table.angle_deg.toFixed(2)}°, ${s.table.state}${s.table.homed ? "" : ", not homed"}`],
   ["held because", s => s.hold || "—"],
   ["alignment", s => s.alignment && (s.alignment.known ? `dx ${s.alignment.dx_px.toFixed(2)}, dy ${s.alignment.dy_px.toFixed(2)} px${s.alignment.drifted ? " DRIFTED" : ""}` : "not estimated yet")],
+  ["recording", s => s.recording && (s.recording.active ? `${s.recording.folder}: ${s.recording.written} written, ${s.recording.dropped} dropped${s.recording.failure ? ", " + s.recording.failure : ""}` : "off") + `, ${(s.recording.disk_free_bytes / 2 ** 30).toFixed(1)} GiB free`],
   ["viewers", s => s.viewers],
 ];
 
@@ -90,6 +91,9 @@ function draggable(view) {
 
 for (const band of ["visible", "infrared"]) document.getElementById(band).src = "/stream/" + band + query;
 document.querySelectorAll(".view").forEach(draggable);
+document.getElementById("record-start").addEventListener("click",
+  () => call("/api/record/start", { name: document.getElementById("session").value }));
+document.getElementById("record-stop").addEventListener("click", () => call("/api/record/stop"));
 const buttons = {
   "estop": ["/api/estop"], "estop-clear": ["/api/estop/clear"], "track-stop": ["/api/track/stop"],
   "jog-left": ["/api/table/jog", { direction: "left" }], "jog-right": ["/api/table/jog", { direction: "right" }],

@@ -98,9 +98,19 @@ try:
     # on the CCD band.
     browser.find_element(By.ID, "track-stop").click()
     wait_for("tracking to stop", lambda: api(url, "/api/status", token)[1]["tracker"]["state"] == "idle")
-    status = api(url, "/api/status", token)[1]
-    box = status["tracker"]["truth_box"]
+    # With the table held, the walker crosses the frame at about 50 px/s, and the box lands about
+    # 0.25 s after the truth is read (the gesture, the call, the next cycle): as an operator
+    # leads a moving target, the drag leads it by its velocity over that time, else the box
+    # lands 13 px behind it.
     image = browser.find_element(By.ID, "visible")
+    first = api(url, "/api/status", token)[1]["tracker"]["truth_box"]
+    first_time = time.monotonic()
+    time.sleep(0.2)
+    status = api(url, "/api/status", token)[1]
+    box = list(status["tracker"]["truth_box"])
+    lead = 0.25 / (time.monotonic() - first_time)
+    box[0] += (box[0] - first[0]) * lead
+    box[1] += (box[1] - first[1]) * lead
     scale = image.size["width"] / status["frame"]["width"]
     centre = (image.size["width"] / 2, image.size["height"] / 2)
     start = ((box[0] - 1) * scale - centre[0], (box[1] - 1) * scale - centre[1])

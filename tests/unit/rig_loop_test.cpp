@@ -6,76 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "app/simulated_rig.h"
-#include "tracker/sgt/sgt_tracker.h"
+#include "tests/unit/rig_bench.h"
 
 namespace rgbt::app {
 namespace {
-
-// A tracker that costs a fixed stretch of virtual time: overruns on demand.
-class SlowTracker final : public Tracker {
- public:
-  explicit SlowTracker(rt::Clock& clock) : clock_(clock) {}
-  Modalities uses() const override { return {true, true}; }
-  void init(const FrameSet&, const Box& box) override { box_ = box; }
-  TrackResult update(const FrameSet&) override {
-    clock_.sleep_until_ns(clock_.now_ns() + cost_ns);
-    return {box_, 1.0};
-  }
-  std::int64_t cost_ns = 0;
-
- private:
-  rt::Clock& clock_;
-  Box box_;
-};
-
-struct Bench {
-  explicit Bench(const RigConfig& config = small(), const RigLoopConfig& loop_config = {})
-      : sim(clock, config),
-        visible(sim.ccd(), CaptureBand::visible),
-        thermal(sim.thermal(), CaptureBand::thermal),
-        tracker(sim.rig()),
-        servo(servo_for(sim)) {
-    sim.home();
-    sim.ccd().start();
-    sim.thermal().start();
-    loop = std::make_unique<RigLoop>(sim.rig(), visible, thermal, tracker, sim.table(), servo,
-                                     loop_config);
-    loop->pump_cameras_in_loop(true);
-  }
-  static RigConfig small() {
-    RigConfig c = default_rig_config();
-    c.sim.width = 160;
-    c.sim.height = 120;
-    return c;
-  }
-  static RigConfig lagged(double thermal_lag_ms) {
-    RigConfig c = small();
-    c.sim.thermal_lag_ms = thermal_lag_ms;
-    return c;
-  }
-  static drivers::ServoConfig servo_for(SimulatedRig& s) {
-    drivers::ServoConfig c;
-    c.focal_px = s.ccd().focal_px();
-    return c;
-  }
-  std::vector<CycleRecord> cycles(int n) {
-    std::vector<CycleRecord> out;
-    CycleRecord r;
-    for (int k = 0; k < n; ++k) {
-      loop->cycle();
-      while (loop->records().pop(r)) out.push_back(r);
-    }
-    return out;
-  }
-  rt::VirtualClock clock{1'000'000'000};
-  SimulatedRig sim;
-  CaptureThread visible;
-  CaptureThread thermal;
-  SlowTracker tracker;
-  drivers::AxisServo servo;
-  std::unique_ptr<RigLoop> loop;
-};
 
 TEST(RigLoop, TracksEveryPairAndEnablesTheTableWhileHealthy) {
   Bench b;
@@ -166,6 +100,26 @@ TEST(RigLoop, OverrunsDegradeTrackingThenStopTheTable) {
   b.tracker.cost_ns = 0;
   b.cycles(30);  // a clear second
   EXPECT_STREQ(b.cycles(1).back().safety, "");
+}
+
+// The hardware rig without a start box: nothing is tracked and the table is left alone until a
+// target comes through the command ring, and then it is tracked from the next cycle.
+TEST(RigLoop, StartedIdleItTracksNothingUntilATargetComes) {
+  Bench b;
+  LoopCommandQueue commands;
+  b.loop->take_commands(&commands);
+  b.loop->start_idle();
+  for (const CycleRecord& r : b.cycles(30)) {
+    EXPECT_TRUE(r.idle);
+    EXPECT_FALSE(r.tracked);
+  }
+  EXPECT_NEAR(b.sim.table().rate_deg_s(), 0.0, 1e-9);
+  ASSERT_TRUE(commands.send({LoopCommandKind::target, {30, 20, 24, 40}, 0}));
+  const CycleRecord next = b.cycles(1).back();
+  EXPECT_TRUE(next.tracked);
+  EXPECT_FALSE(next.idle);
+  EXPECT_EQ(next.box.x, 30.0);
+  EXPECT_EQ(next.box.h, 40.0);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/console/console.h"
 #include "app/loop_runner.h"
 #include "app/session_folder.h"
 #include "base/atomic_file.h"
@@ -28,6 +29,7 @@ struct ReplayOptions {
   double fps = 30.0;       // for sequences without timestamps
   double hfov_deg = 40.0;  // the CCD's horizontal field of view, for the servo's focal length
   std::string tracker = "sgt";
+  std::string console;  // ADDR:PORT, with --realtime
 };
 
 // What a replay wrote, one line per tracked frame: the frame, the box, the table's angle.
@@ -86,10 +88,23 @@ void replay(const ReplayOptions& options) {
   ir.start();
   RigLoop loop(rig, visible, thermal, *tracker, table, servo, config);
   loop.start_from(start);
+  // The operator's console over the replay, as over the rig: a session's frames in the live
+  // view, and a target dragged onto them taken at the next cycle.
+  std::unique_ptr<Console> console;
+  std::function<void(const CycleRecord&)> observe_console;
+  if (!options.console.empty()) {
+    ConsoleSettings settings;
+    parse_console_listen(options.console, settings);
+    console = std::make_unique<Console>(settings, table, ccd.granted().width, ccd.granted().height);
+    observe_console = attach_console(*console, loop);
+    std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
+              << std::endl;
+  }
   ReplayOutput out;
   LoopRun drive;
   drive.virtual_clock = virtual_time;
-  drive.on_record = [&out](const CycleRecord& r) {
+  drive.on_record = [&out, &observe_console](const CycleRecord& r) {
+    if (observe_console) observe_console(r);
     if (!r.tracked) return;
     char line[160];
     std::snprintf(line, sizeof line, "%llu,%.2f,%.2f,%.2f,%.2f\n",
@@ -150,6 +165,11 @@ void add_replay_command(CLI::App& app) {
       ->capture_default_str()
       ->check(within(field_of_view_deg));
   command->add_option("--tracker", options->tracker, "Tracker to run")->capture_default_str();
+  // On the virtual clock the replay runs faster than anyone could watch or steer it.
+  command
+      ->add_option("--console", options->console,
+                   "With --realtime: serve the operator's console at ADDR:PORT (docs/console.md)")
+      ->needs(realtime);
   command->callback([options] { replay(*options); });
 }
 

@@ -93,8 +93,6 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   if (config.console.enabled()) {
     console =
         std::make_unique<Console>(config.console, table, ccd.granted().width, ccd.granted().height);
-    loop.view(&console->view());
-    loop.take_commands(&console->commands());
     if (!recording && !config.console.record_root.empty()) {
       SessionOptions session;
       session.configuration = config.text;
@@ -125,12 +123,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drive.capture_rt = config.capture_rt;
   drive.recorder = recorder.get();
   drive.tap = recording_switch.get();
-  if (console) {
-    drive.on_record = [&console, &loop](const CycleRecord& record) {
-      console->observe(record, {loop.timing().misses(),
-                                loop.camera_drops() + loop.records_dropped(), loop.unpaired()});
-    };
-  }
+  if (console) drive.on_record = attach_console(*console, loop);
   const LoopReport report = drive_loop(loop, visible, thermal, table, loop_clock, drive);
   if (recorder) {
     recorder->finish();

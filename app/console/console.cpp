@@ -16,6 +16,7 @@
 
 #include "app/console/console_assets.h"
 #include "app/input_limits.h"
+#include "app/rig_loop.h"
 #include "base/json.h"
 
 // Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
@@ -437,6 +438,15 @@ void Console::record_routes() {
   post("/api/record/stop", [this](const nlohmann::json&) {
     return record([](RecordingSwitch& r) { return r.stop(); });
   });
+}
+
+std::function<void(const CycleRecord&)> attach_console(Console& console, RigLoop& loop) {
+  loop.view(&console.view());
+  loop.take_commands(&console.commands());
+  return [&console, &loop](const CycleRecord& record) {
+    console.observe(record, {loop.timing().misses(), loop.camera_drops() + loop.records_dropped(),
+                             loop.unpaired()});
+  };
 }
 
 }  // namespace rgbt::app

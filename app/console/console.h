@@ -28,6 +28,8 @@ struct Response;
 
 namespace rgbt::app {
 
+class RigLoop;
+
 // The token the settings give (console.token, or console.token_file when it exists), else a new
 // one written 0600 to console.token_file or, without one, beside the rig's runtime files; `where`
 // says which, for the operator.
@@ -96,5 +98,9 @@ class Console {
   int port_ = 0;
   std::thread listener_;
 };
+
+// Connects `console` to `loop`, its view and its commands; the observer returned, called with
+// each cycle's record on the drain thread (LoopRun::on_record), keeps the console's status.
+std::function<void(const CycleRecord&)> attach_console(Console& console, RigLoop& loop);
 
 }  // namespace rgbt::app

@@ -35,6 +35,17 @@ frames_sum() {
 # Every file of a folder and its bytes, the writers' lock aside.
 tree_sum() { (cd "$1" && find . -type f ! -name .capture.lock | sort | xargs -r sha256sum); }
 capture_sim() { "$rig" capture --virtual-clock --width 320 --height 240 "$@"; }
+# Starts "$rig" with these arguments in the background, a console at any free port among them,
+# and sets pid, url and token_file from its console line; the exit trap stops it.
+start_with_console() {
+  "$rig" "$@" >"$work/out.txt" 2>"$work/err.txt" &
+  pid=$!
+  for _ in $(seq 100); do grep -q "^console: " "$work/out.txt" && break; sleep 0.1; done
+  line=$(grep "^console: " "$work/out.txt") || { kill "$pid"; fail "no console line"; }
+  url=$(sed -E 's/^console: ([^ ]+) .*/\1/' <<<"$line")
+  token_file=$(sed -E 's/.*\(token: (.*)\)$/\1/' <<<"$line")
+  trap 'kill "$pid" 2>/dev/null; rm -rf "$work" "$token_file"' EXIT
+}
 # config_refused NAME TEXT EXPECTED: `config --check` refuses a file holding TEXT with EXPECTED.
 config_refused() {
   printf '%b' "$2" >"$work/$1"
@@ -503,14 +514,7 @@ PY
     ;;
   console-ctl)
     # The console of a running rig, driven by `ctl` and curl as an operator's script would.
-    "$rig" run --seconds 60 --width 320 --height 240 --console 127.0.0.1:0 >"$work/out.txt" \
-      2>"$work/err.txt" &
-    pid=$!
-    for _ in $(seq 100); do grep -q "^console: " "$work/out.txt" && break; sleep 0.1; done
-    line=$(grep "^console: " "$work/out.txt") || { kill "$pid"; fail "no console line"; }
-    url=$(sed -E 's/^console: ([^ ]+) .*/\1/' <<<"$line")
-    token_file=$(sed -E 's/.*\(token: (.*)\)$/\1/' <<<"$line")
-    trap 'kill "$pid" 2>/dev/null; rm -rf "$work" "$token_file"' EXIT
+    start_with_console run --seconds 60 --width 320 --height 240 --console 127.0.0.1:0
     [ "$(stat -c %a "$token_file")" = 600 ] || fail "$token_file: mode $(stat -c %a "$token_file")"
     ctl() { "$rig" ctl "$url" "$@"; }
     ctl estop 2>"$work/ctl.txt" && fail "an e-stop without the token was taken"
@@ -538,6 +542,31 @@ PY
     kill -INT "$pid"
     wait "$pid" || fail "run exited $? after SIGINT"
     expect_in "turntable stopped: e-stop command (latched until reset)" "$work/out.txt"
+    ;;
+  replay-console)
+    # The console over a replayed session, on the real clock only.
+    "$rig" capture --out "$work/s" --virtual-clock --seconds 4 --width 320 --height 240 \
+      >/dev/null 2>&1 || fail "capture exited $?"
+    "$rig" replay "$work/s" --console 127.0.0.1:0 >/dev/null 2>"$work/err.txt" &&
+      fail "a console over the virtual clock was served"
+    expect_in "--console requires --realtime" "$work/err.txt"
+    start_with_console replay "$work/s" --realtime --console 127.0.0.1:0
+    "$rig" ctl "$url" status --token-file "$token_file" >"$work/status.json" || fail "status"
+    expect_in '"frame":{"height":240,"width":320}' "$work/status.json"
+    # The replayed loop takes the console's commands: tracking stops, then restarts on a box.
+    "$rig" ctl "$url" track-stop --token-file "$token_file" >/dev/null || fail "track-stop"
+    sleep 0.3
+    "$rig" ctl "$url" status --token-file "$token_file" >"$work/status.json" || fail "status"
+    expect_in '"state":"idle"' "$work/status.json"
+    "$rig" ctl "$url" target visible 120 90 40 60 --token-file "$token_file" >"$work/target.json" ||
+      fail "target: $(cat "$work/target.json")"
+    sleep 0.3
+    "$rig" ctl "$url" status --token-file "$token_file" >"$work/status.json" || fail "status"
+    expect_in '"state":"tracking"' "$work/status.json"
+    curl -s --max-time 1 "${url}stream/visible?token=$(cat "$token_file")" -o "$work/stream.bin"
+    expect_in "Content-Type: image/jpeg" "$work/stream.bin"
+    wait "$pid" || fail "replay exited $?"
+    expect_in "replayed $work/s (120 frames, real time), sgt" "$work/out.txt"
     ;;
   symlink-loop)
     ln -s loop "$work/loop"

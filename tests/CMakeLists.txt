@@ -86,7 +86,8 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
                  calibrate-sim calibrate-offline align-pair
                  capture-append-refused capture-lock capture-segments session-interrupted
-                 session-repair-refuses run-sighup symlink-loop console-ctl replay-console)
+                 session-repair-refuses run-sighup symlink-loop console-ctl replay-console
+                 console-record-disk-full)
   add_test(NAME cli.${cli_case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh ${cli_case}
                    $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})

@@ -543,6 +543,23 @@ PY
     wait "$pid" || fail "run exited $? after SIGINT"
     expect_in "turntable stopped: e-stop command (latched until reset)" "$work/out.txt"
     ;;
+  console-record-disk-full)
+    # A console's recording is refused, naming the space, on a root with less than a session
+    # needs (a 64 MB tmpfs), and leaves nothing there.
+    mkdir -p "$work/disk"
+    mount -t tmpfs -o size=64m tmpfs "$work/disk" 2>/dev/null ||
+      { echo "SKIPPED: no right to mount a tmpfs"; exit 77; }
+    printf 'sim: {width: 320, height: 240}\nconsole: {record_root: %s}\n' "$work/disk" \
+      >"$work/rig.yaml"
+    start_with_console run --config "$work/rig.yaml" --seconds 60 --console 127.0.0.1:0
+    trap 'kill "$pid" 2>/dev/null; umount "$work/disk"; rm -rf "$work" "$token_file"' EXIT
+    "$rig" ctl "$url" record-start walk-01 --token-file "$token_file" 2>"$work/ctl.txt" &&
+      fail "recorded onto a full disk"
+    expect_in "MiB free; a session needs at least 256" "$work/ctl.txt"
+    [ -z "$(ls -A "$work/disk")" ] || fail "the refused recording left $(ls -A "$work/disk")"
+    "$rig" ctl "$url" status --token-file "$token_file" >"$work/status.json" || fail "status"
+    expect_in '"state":"tracking"' "$work/status.json"
+    ;;
   replay-console)
     # The console over a replayed session, on the real clock only.
     "$rig" capture --out "$work/s" --virtual-clock --seconds 4 --width 320 --height 240 \

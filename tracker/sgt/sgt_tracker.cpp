@@ -115,8 +115,8 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   std::fill(raw_.begin(), raw_.end(), 0.0f);
   build_regions(frames, box_.x + box_.w / 2.0, box_.y + box_.h / 2.0);
   const RegionBox box = to_region(box_);
-  separability_.fill(0.0);
-  weigh_modalities();
+  // The first frame's separability is each band's own floor; take_modality_weights() below weighs
+  // the bands with it.
   separate_bands(box);
   separability_at_start_ = separability_;
   describe(box, raw_.data());

@@ -136,7 +136,13 @@ void check_console_token(Reader& r, const YAML::Node& n, const std::string& toke
 
 void read_console_settings(Reader& r, const YAML::Node& n, ConsoleSettings& c) {
   r.section(n, "console",
-            {{"address", r.value(c.address)},
+            {{"address",
+              [&r, &c](const YAML::Node& a) {
+                r.value(c.address)(a);
+                if (!listenable_address(c.address))
+                  r.fail(a, "console.address: \"" + c.address +
+                                "\" is not an IPv4 or IPv6 address (127.0.0.1, 0.0.0.0, ::1)");
+              }},
              {"port", r.value(c.port, console_port)},
              {"view_fps", r.value(c.view_fps, {0, 30, "frames a second; a camera's rate", true})},
              {"view_width", r.value(c.view_width, {64, 4096, "pixels"})},
@@ -149,6 +155,7 @@ void read_console_settings(Reader& r, const YAML::Node& n, ConsoleSettings& c) {
               }},
              {"token_file", r.value(c.token_file)},
              {"record_root", r.value(c.record_root)},
+             {"cpu", r.value(c.cpu, cpu_number)},
              {"read_only_without_token", r.value(c.read_only_without_token)}});
 }
 

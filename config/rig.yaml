@@ -100,3 +100,4 @@ console:                # the operator's console in a browser (docs/console.md)
   token_file: /var/lib/rgbt-rig/console.token  # kept across restarts; made 0600 when absent
   read_only_without_token: false
   record_root: /var/lib/rgbt-rig/sessions  # where the console's recordings go
+  cpu: 0                # the console's threads off the loop's CPU (loop.rt.cpu)

@@ -1,9 +1,11 @@
-// SCHED_FIFO, mlockall, stack prefault and affinity for the calling thread.
+// SCHED_FIFO, mlockall, stack prefault, affinity and niceness for the calling thread.
 #include "rt/rt_setup.h"
 
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -48,6 +50,10 @@ std::vector<std::string> apply_rt(const RtRequest& request) {
                          " refused: " + std::strerror(error));
     }
   }
+  // Linux keeps a niceness per thread: PRIO_PROCESS with the thread's id sets this one's alone.
+  if (request.nice > 0 && setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), request.nice) != 0)
+    warnings.push_back("niceness " + std::to_string(request.nice) +
+                       " refused: " + std::strerror(errno));
   return warnings;
 }
 

@@ -73,8 +73,9 @@ if(RGBT_COUNT_ALLOCATIONS)
   gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
 endif()
 
-rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main rgbt_app
-  bench/calibration_bench.cpp bench/camera_bench.cpp bench/eval_bench.cpp bench/tracker_bench.cpp)
+rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main "rgbt_app;PkgConfig::HTTPLIB"
+  bench/calibration_bench.cpp bench/camera_bench.cpp bench/console_bench.cpp bench/eval_bench.cpp
+  bench/tracker_bench.cpp)
 
 foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
                  track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume

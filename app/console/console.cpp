@@ -236,7 +236,11 @@ Console::Console(const ConsoleSettings& settings, drivers::Turntable& table, int
     throw std::runtime_error("console: cannot listen on " + where +
                              " (in use, or not an address of this machine)");
   token_ = console_token(settings, port_, token_where_);
-  listener_ = std::thread([this] { server_->listen_after_bind(); });
+  // The listener makes the request threads, which take its CPU and niceness.
+  listener_ = std::thread([this] {
+    console_thread_setup(settings_, "http");
+    server_->listen_after_bind();
+  });
 }
 
 Console::~Console() {

@@ -1,10 +1,15 @@
 // `--console ADDR:PORT` read into the console's settings.
 #include "app/console/console_settings.h"
 
+#include <arpa/inet.h>
+#include <pthread.h>
+
 #include <charconv>
+#include <cstdio>
 #include <stdexcept>
 
 #include "app/input_limits.h"
+#include "rt/rt_setup.h"
 
 namespace rgbt::app {
 
@@ -21,7 +26,30 @@ void parse_console_listen(const std::string& text, ConsoleSettings& settings) {
   if (!console_port.holds(value))
     throw std::invalid_argument("--console: port " + port + " is outside [0, 65535]");
   settings.address = text.substr(0, colon);
+  if (settings.address.size() > 2 && settings.address.front() == '[' &&
+      settings.address.back() == ']')  // an IPv6 address, as a URL writes it
+    settings.address = settings.address.substr(1, settings.address.size() - 2);
+  if (!listenable_address(settings.address))
+    throw std::invalid_argument("--console: \"" + settings.address + "\" in \"" + text +
+                                "\" is not an IPv4 or IPv6 address");
   settings.port = value == 0 ? ConsoleSettings::any_free_port : value;
+}
+
+bool listenable_address(const std::string& address) {
+  unsigned char bytes[sizeof(in6_addr)];
+  return address == "localhost" || inet_pton(AF_INET, address.c_str(), bytes) == 1 ||
+         inet_pton(AF_INET6, address.c_str(), bytes) == 1;
+}
+
+void console_thread_setup(const ConsoleSettings& settings, const char* role) {
+  const std::string name = std::string("console-") + role;
+  rt::RtRequest give_way;
+  give_way.nice = 10;
+  give_way.cpu = settings.cpu;
+  for (const std::string& warning : rt::apply_rt(give_way))
+    std::fprintf(stderr, "warning: %s thread: %s\n", name.c_str(), warning.c_str());
+  // Named last: a thread that shows the name is set up.
+  pthread_setname_np(pthread_self(), name.substr(0, 15).c_str());  // the kernel keeps 15 bytes
 }
 
 }  // namespace rgbt::app

@@ -19,11 +19,20 @@ struct ConsoleSettings {
   std::string token_file;  // read when it exists, else the generated token is written there
   bool read_only_without_token = false;  // views and status without the token
   std::string record_root;  // where /api/record/start makes sessions; empty: no recording control
+  int cpu = -1;  // the CPU the console's threads run on; -1: any (keep it off the loop's)
 
   bool enabled() const { return port != 0; }
 };
 
 // "ADDR:PORT" (`--console`), into `settings`; throws std::invalid_argument naming what is wrong.
 void parse_console_listen(const std::string& text, ConsoleSettings& settings);
+
+// Whether `address` is one the console can listen on: an IPv4 or IPv6 address, or "localhost".
+bool listenable_address(const std::string& address);
+
+// Each of the console's threads calls this first: named "console-" + `role` (as top shows it),
+// on its CPU (console.cpu), at niceness 10, so that on a busy CPU the operator's picture waits,
+// not the loop (docs/figures.md has the ratio). Refusals are warnings, as for the loop's own.
+void console_thread_setup(const ConsoleSettings& settings, const char* role);
 
 }  // namespace rgbt::app

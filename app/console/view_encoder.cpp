@@ -57,7 +57,10 @@ ViewEncoder::ViewEncoder(ViewFrames& frames, const ConsoleSettings& settings, in
   label(none, "no picture yet", 0, {255, 255, 255});
   const Jpeg blank = jpeg_of(none);
   publish({blank, blank, blank});
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this, settings] {
+    console_thread_setup(settings, "view");
+    run();
+  });
 }
 
 ViewEncoder::~ViewEncoder() {

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include "tests/unit/rig_bench.h"
@@ -43,6 +44,9 @@ struct ConsoleBench {
     bench.loop->view(&console.view());
     bench.loop->take_commands(&console.commands());
     client.set_read_timeout(5, 0);
+    // As the rig's commands do, before the first picture is encoded: OpenCV's own worker threads
+    // would otherwise take the view's work, named and placed as the thread that first asked.
+    drivers::convert_on_calling_thread();
   }
   std::vector<CycleRecord> cycles(int n) {
     std::vector<CycleRecord> records = bench.cycles(n);
@@ -386,8 +390,70 @@ TEST(ConsoleSettings, TheListenAddressIsAddrColonPort) {
   EXPECT_EQ(s.port, 8080);
   parse_console_listen("127.0.0.1:0", s);
   EXPECT_EQ(s.port, ConsoleSettings::any_free_port);
-  for (const char* bad : {"8080", ":8080", "localhost:http", "127.0.0.1:70000", "1.2.3.4:"})
+  parse_console_listen("[::1]:8080", s);
+  EXPECT_EQ(s.address, "::1");
+  for (const char* bad : {"8080", ":8080", "localhost:http", "127.0.0.1:70000",
+                          "1.2.3.4:", "127.0.0.1.1:8080", "rig.local:8080"})
     EXPECT_THROW(parse_console_listen(bad, s), std::invalid_argument) << bad;
+}
+
+// A thread's niceness, from its /proc stat file: the 19th field.
+int nice_of(const std::filesystem::path& stat_file) {
+  std::ifstream stat(stat_file);
+  std::string field;
+  std::getline(stat, field, ')');  // the name may hold spaces; the fields after it do not
+  for (int k = 3; k <= 19; ++k) stat >> field;
+  return std::stoi(field);
+}
+
+// What /proc/self/task says of each thread whose name starts with "console-": its niceness and
+// the CPUs it may run on.
+struct ConsoleThread {
+  std::string name;
+  int nice = 0;
+  std::string cpus;
+};
+
+std::vector<ConsoleThread> console_threads() {
+  std::vector<ConsoleThread> found;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    ConsoleThread t;
+    std::getline(std::ifstream(task.path() / "comm"), t.name);
+    if (t.name.rfind("console-", 0) != 0) continue;
+    t.nice = nice_of(task.path() / "stat");
+    std::ifstream status(task.path() / "status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("Cpus_allowed_list:", 0) == 0)
+        t.cpus = line.substr(line.find_last_of("\t ") + 1);
+    found.push_back(t);
+  }
+  return found;
+}
+
+// The loop's CPU is kept for the loop: the console's threads run where console.cpu says, and
+// give way on a busy CPU.
+TEST(Console, ItsThreadsRunOnTheirOwnCpuAndGiveWayToTheLoop) {
+  ConsoleSettings settings = test_settings();
+  settings.cpu = 0;
+  ConsoleBench b(settings);
+  b.status();  // the request threads are up
+  const std::set<std::string> roles{"console-http", "console-view"};
+  std::vector<ConsoleThread> threads;
+  std::set<std::string> names;
+  for (int wait = 0; wait < 200 && names != roles; ++wait) {  // the threads name themselves last
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    threads = console_threads();
+    names.clear();
+    for (const ConsoleThread& t : threads) names.insert(t.name);
+  }
+  for (const ConsoleThread& t : threads) {
+    EXPECT_EQ(t.nice, 10) << t.name;
+    EXPECT_EQ(t.cpus, "0") << t.name;
+  }
+  EXPECT_EQ(names, roles);
+  EXPECT_GE(threads.size(), 3u);  // the view's encoder, the listener and its request threads
+  // The thread that made the console, as the loop's does, keeps its own.
+  EXPECT_EQ(nice_of("/proc/thread-self/stat"), 0);
 }
 
 }  // namespace

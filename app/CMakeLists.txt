@@ -14,6 +14,11 @@ add_custom_command(
   VERBATIM)
 
 add_library(rgbt_app STATIC
+  annotate_command.cpp
+  annotation/attribute_suggestions.cpp
+  annotation/dataset_export.cpp
+  annotation/keyframe_fill.cpp
+  annotation/sequence_annotation.cpp
   calibrate_command.cpp
   calibration_file.cpp
   camera_commands.cpp

@@ -9,18 +9,10 @@
 #include "app/yaml_reader.h"
 #include "base/atomic_file.h"
 #include "base/json.h"
+#include "base/utc_time.h"
 
 namespace rgbt::app {
 namespace {
-
-std::string utc_text(std::int64_t unix_s) {
-  const auto t = static_cast<std::time_t>(unix_s);
-  std::tm utc{};
-  gmtime_r(&t, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 std::int64_t unix_from_utc(const std::string& text) {
   std::tm utc{};
@@ -144,7 +136,7 @@ void save_calibration(const std::filesystem::path& file, const calibration::Cali
   y << "dx: " << number(c.model.dx()) << "\ndy: " << number(c.model.dy()) << "\n";
   y << "rms_px: " << number(c.rms_px) << "\n";
   y << "size: [" << c.width << ", " << c.height << "]\n";
-  y << "created: " << utc_text(c.created_s) << "\n";
+  y << "created: " << base::utc_text(c.created_s) << "\n";
   y << "visible_camera: " << quoted(c.visible_camera) << "\n";
   y << "infrared_camera: " << quoted(c.infrared_camera) << "\n";
   y << "software_version: " << quoted(c.software_version) << "\n";

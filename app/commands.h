@@ -24,5 +24,6 @@ void add_make_sequence_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_session_command(CLI::App& app);
+void add_annotate_command(CLI::App& app);
 
 }  // namespace rgbt::app

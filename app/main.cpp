@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   rgbt::app::add_convert_command(app);
   rgbt::app::add_session_command(app);
   rgbt::app::add_ctl_command(app);
+  rgbt::app::add_annotate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -17,6 +17,7 @@
 #include "base/image_header.h"
 #include "base/input_error.h"
 #include "base/json.h"
+#include "base/utc_time.h"
 #include "drivers/camera/recorded_frames.h"
 #include "rt/monotonic_clock.h"
 
@@ -70,13 +71,6 @@ std::string segments_in(const fs::path& session_yaml) {
   return as_list_item(text.substr(text.find('\n') + 1));
 }
 
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return text;
-}
-
 std::FILE* open_for_append(const fs::path& file) {
   std::FILE* f = std::fopen(file.c_str(), "a");
   if (f == nullptr)
@@ -88,7 +82,7 @@ std::FILE* open_for_append(const fs::path& file) {
 
 SessionRecorder::SessionRecorder(const SessionOptions& options, const CaptureThread& visible,
                                  const CaptureThread& infrared)
-    : options_(options), started_(utc_now()) {
+    : options_(options), started_(base::utc_now()) {
   const drivers::CameraConfig& v = visible.camera().granted();
   const drivers::CameraConfig& ir = infrared.camera().granted();
   const bool counts = ir.format == drivers::PixelFormat::y16;

@@ -5,6 +5,7 @@ add_library(rgbt_base
   image_folder.cpp
   image_header.cpp
   json.cpp
+  utc_time.cpp
 )
 target_include_directories(rgbt_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_base PUBLIC nlohmann_json::nlohmann_json)

@@ -63,6 +63,11 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
 )
 gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 
+# The annotation model on its own: a small program, so a change there builds one test file.
+rgbt_test_program(rgbt_annotation_tests GTest::gtest_main rgbt_app unit/annotation_test.cpp
+                  unit/test_data.cpp)
+gtest_discover_tests(rgbt_annotation_tests DISCOVERY_TIMEOUT 60)
+
 add_subdirectory(fuzz)
 
 # Its own process: it replaces the global allocator to count every allocation. Sanitizers
@@ -87,7 +92,7 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  calibrate-sim calibrate-offline align-pair
                  capture-append-refused capture-lock capture-segments session-interrupted
                  session-repair-refuses run-sighup symlink-loop console-ctl replay-console
-                 console-record-disk-full)
+                 console-record-disk-full annotate-export)
   add_test(NAME cli.${cli_case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh ${cli_case}
                    $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})

@@ -1,0 +1,33 @@
+// The attributes of the paper's table that its definitions let the boxes and the rig's records
+// measure, suggested for a person to tick or not (docs/annotation.md).
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tracker/box.h"
+
+namespace rgbt::app {
+
+// Fast motion: the paper's "motion of the ground truth between two adjacent frames is larger
+// than 20 pixels", measured between box centres.
+inline constexpr double fast_motion_px = 20.0;
+// Scale variation: the paper's "ratio of the first bounding box and the current bounding box is
+// out of the range [0.5, 1]", the ratio taken of the boxes' linear sizes sqrt(w·h), first over
+// current. The paper's range is one-sided as printed (a box smaller than the first is outside
+// it); the suggestion follows the paper and the person decides.
+inline constexpr double scale_ratio_low = 0.5;
+inline constexpr double scale_ratio_high = 1.0;
+// Low resolution: the paper gives no number; UAV123's definition (Mueller et al., 2016) is a box
+// of fewer than 400 pixels.
+inline constexpr double low_resolution_px = 400.0;
+
+// Attribute → the first frame (1-based) that shows it, for FM, SV, LR from `boxes` (frames
+// without a valid box are skipped) and CM from `table_deg`, the turntable's angle per frame
+// (empty when the source has no turntable record): the camera moved when the angle changed.
+std::map<std::string, std::size_t> suggest_attributes(const std::vector<Box>& boxes,
+                                                      const std::vector<double>& table_deg);
+
+}  // namespace rgbt::app

@@ -1,0 +1,258 @@
+// Cuts a source into sequences and writes them as a dataset in one of the benchmarks' layouts.
+#include "app/annotation/dataset_export.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "app/annotation/attribute_suggestions.h"
+#include "app/session_folder.h"
+#include "base/atomic_file.h"
+#include "base/input_error.h"
+#include "eval/box_file.h"
+#include "eval/sequence_images.h"
+
+namespace rgbt::app {
+namespace fs = std::filesystem;
+namespace {
+
+std::string frame_range(std::size_t frames) { return "1.." + std::to_string(frames); }
+
+// Where a layout keeps a sequence's images, visible then infrared.
+std::pair<const char*, const char*> image_folders(eval::Protocol layout) {
+  return layout == eval::Protocol::gtot ? std::pair{"v", "i"} : std::pair{"visible", "infrared"};
+}
+
+// A hard link costs no space on a few hundred thousand frames; a copy where links cannot go
+// (another file system).
+void place_image(const fs::path& from, const fs::path& to) {
+  std::error_code error;
+  fs::create_hard_link(from, to, error);
+  if (error) fs::copy_file(from, to);
+}
+
+void place_images(const std::vector<fs::path>& images, std::size_t first, std::size_t last,
+                  const fs::path& folder) {
+  if (images.empty()) return;
+  fs::create_directories(folder);
+  for (std::size_t k = first; k <= last; ++k) {
+    const fs::path& from = images[k - 1];
+    char name[32];
+    std::snprintf(name, sizeof name, "%05zu", k - first + 1);
+    // The band's letter as the session names it (00001v.png), so a reader sorts them alike.
+    const std::string stem = from.stem().string();
+    place_image(from, folder / (name + stem.substr(stem.size() - 1) + from.extension().string()));
+  }
+}
+
+std::vector<Box> as_corners(const std::vector<Box>& boxes) {
+  std::vector<Box> corners;
+  corners.reserve(boxes.size());
+  for (const Box& b : boxes) corners.push_back(Box{b.x, b.y, b.x + b.w, b.y + b.h});
+  return corners;
+}
+
+// LasHeR writes an absent target as zeros (its toolkit takes any value <= 0 for absent).
+std::vector<Box> lasher_boxes(std::vector<Box> boxes) {
+  for (Box& b : boxes)
+    if (!is_finite(b)) b = Box{};
+  return boxes;
+}
+
+void write_box_files(const fs::path& folder, eval::Protocol layout, const AnnotatedSequence& s) {
+  switch (layout) {
+    case eval::Protocol::rgbt234:
+      eval::write_boxes(folder / "visible.txt", s.visible);
+      eval::write_boxes(folder / "infrared.txt", s.infrared);
+      return;
+    case eval::Protocol::gtot:
+      eval::write_boxes(folder / "groundTruth_v.txt", as_corners(s.visible));
+      eval::write_boxes(folder / "groundTruth_i.txt", as_corners(s.infrared));
+      eval::write_boxes(folder / "init.txt", {s.visible.front()});
+      return;
+    case eval::Protocol::lasher:
+      // LasHeR has one box per frame for both bands: stage one's, in the reliable band.
+      eval::write_boxes(folder / "init.txt", lasher_boxes(s.visible));
+      return;
+  }
+}
+
+// turntable.txt's first `frames` angles; read_session has checked every line is a number.
+std::vector<double> read_table_record(const fs::path& file, std::size_t frames) {
+  std::ifstream in(file);
+  std::vector<double> degrees;
+  std::string line;
+  while (degrees.size() < frames && std::getline(in, line)) degrees.push_back(std::stod(line));
+  return degrees;
+}
+
+std::string suggestions_yaml(const std::map<std::string, std::size_t>& suggested) {
+  std::string yaml = "{";
+  for (const auto& [attribute, frame] : suggested)
+    yaml += (yaml.size() > 1 ? ", " : "") + attribute + ": " + std::to_string(frame);
+  return yaml + "}";
+}
+
+std::string side_file(const AnnotationSource& source, const AnnotatedSequence& s,
+                      const ExportRecord& record) {
+  return "# rgbt-rig annotation record (docs/annotation.md): who, when and which stage made "
+         "this sequence's boxes\n"
+         "source: " +
+         fs::absolute(source.folder).string() +
+         "\nsource_is_session: " + (source.session ? "true" : "false") +
+         "\nfirst_frame: " + std::to_string(s.first) + "\nlast_frame: " + std::to_string(s.last) +
+         "\nstage: " + s.stage + "\nsuggested_attributes: " + suggestions_yaml(s.suggested) +
+         "  # attribute: first frame showing it\nannotator: " + record.annotator +
+         "\nexported_at: " + record.exported_at + "\n";
+}
+
+void write_lines(const fs::path& file, const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  base::write_file_atomically(file, text);
+}
+
+// attributes/<ATTR>.txt, one 0/1 a line in the order of attributes/SequencesName.txt.
+void write_attributes(const fs::path& root, const std::vector<AnnotatedSequence>& sequences) {
+  std::vector<std::string> names;
+  for (const AnnotatedSequence& s : sequences) names.push_back(s.name);
+  write_lines(root / "attributes" / "SequencesName.txt", names);
+  for (const char* attribute : sequence_attributes) {
+    std::vector<std::string> flags;
+    for (const AnnotatedSequence& s : sequences)
+      flags.push_back(s.attributes.count(attribute) ? "1" : "0");
+    write_lines(root / "attributes" / (std::string(attribute) + ".txt"), flags);
+  }
+}
+
+// The list a layout's readers take the sequences' order from.
+fs::path sequence_list(const fs::path& root, eval::Protocol layout) {
+  switch (layout) {
+    case eval::Protocol::rgbt234:
+      return root / "attributes" / "SequencesName.txt";
+    case eval::Protocol::gtot:
+      return root / "SequencesName.txt";
+    case eval::Protocol::lasher:
+      return root / "test_sequences.txt";
+  }
+  return {};
+}
+
+void check_names(const fs::path& out, const std::vector<AnnotatedSequence>& sequences) {
+  if (sequences.empty()) throw std::invalid_argument(out.string() + ": no sequences to export");
+  std::set<std::string> seen;
+  for (const AnnotatedSequence& s : sequences) {
+    if (s.name.empty() || s.name.find('/') != std::string::npos || s.name.front() == '.')
+      throw std::invalid_argument("sequence name \"" + s.name + "\" is no folder name");
+    if (!seen.insert(s.name).second)
+      throw std::invalid_argument("sequence name " + s.name + " given twice");
+    for (const std::string& attribute : s.attributes) check_attribute(attribute);
+  }
+}
+
+}  // namespace
+
+void check_attribute(const std::string& name) {
+  const auto known = std::find(sequence_attributes.begin(), sequence_attributes.end(), name);
+  if (known != sequence_attributes.end()) return;
+  std::string list;
+  for (const char* a : sequence_attributes) list += std::string(list.empty() ? "" : " ") + a;
+  throw std::invalid_argument("attribute \"" + name + "\" is none of the paper's: " + list);
+}
+
+AnnotationSource read_annotation_source(const fs::path& folder) {
+  AnnotationSource source;
+  source.folder = folder;
+  source.session = is_session(folder);
+  const std::size_t frames = source.session ? complete_frames(folder, "annotate") : 0;
+  const eval::SequenceTruth truth = eval::load_rgbt234_sequence(folder, frames);
+  const eval::SequenceFiles files = eval::find_sequence_files(folder);
+  source.visible = truth.visible;
+  source.infrared = truth.infrared.empty() ? truth.visible : truth.infrared;
+  source.infrared.resize(source.visible.size(), source.infrared.back());
+  for (const auto& [images, band] :
+       {std::pair{&files.visible, "visible/"}, std::pair{&files.infrared, "infrared/"}}) {
+    if (!images->empty() && images->size() < source.frames())
+      throw base::InputError(folder / band, 0,
+                             std::to_string(images->size()) + " images for " +
+                                 std::to_string(source.frames()) + " boxes");
+  }
+  if (source.session) source.table_deg = read_table_record(folder / "turntable.txt", frames);
+  source.visible_images = files.visible;
+  source.infrared_images = files.infrared;
+  return source;
+}
+
+std::pair<std::size_t, std::size_t> parse_cut(const std::string& text) {
+  const std::size_t dash = text.find('-');
+  try {
+    if (dash == std::string::npos) throw std::invalid_argument("");
+    std::size_t used = 0;
+    const std::size_t first = std::stoul(text.substr(0, dash), &used);
+    if (used != dash) throw std::invalid_argument("");
+    const std::string rest = text.substr(dash + 1);
+    const std::size_t last = std::stoul(rest, &used);
+    if (used != rest.size()) throw std::invalid_argument("");
+    return {first, last};
+  } catch (const std::exception&) {
+    throw std::invalid_argument("cut \"" + text + "\": expected FIRST-LAST, frame numbers from 1");
+  }
+}
+
+AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first,
+                               std::size_t last) {
+  const std::string range =
+      " (" + source.folder.string() + " has frames " + frame_range(source.frames()) + ")";
+  if (first < 1 || first > source.frames())
+    throw std::invalid_argument("cut first frame " + std::to_string(first) + " is outside" + range);
+  if (last < first)
+    throw std::invalid_argument("cut last frame " + std::to_string(last) +
+                                " is before its first frame " + std::to_string(first));
+  if (last > source.frames())
+    throw std::invalid_argument("cut last frame " + std::to_string(last) + " is outside" + range);
+  AnnotatedSequence s;
+  s.name = source.folder.filename().string();
+  s.first = first;
+  s.last = last;
+  const auto from = static_cast<std::ptrdiff_t>(first - 1);
+  const auto to = static_cast<std::ptrdiff_t>(last);
+  s.visible.assign(source.visible.begin() + from, source.visible.begin() + to);
+  s.infrared.assign(source.infrared.begin() + from, source.infrared.begin() + to);
+  std::vector<double> table;
+  if (!source.table_deg.empty())
+    table.assign(source.table_deg.begin() + from, source.table_deg.begin() + to);
+  s.suggested = suggest_attributes(s.visible, table);
+  s.stage = source.session ? "first, by the tracker during capture, not reviewed"
+                           : "as found in the source folder";
+  return s;
+}
+
+void export_dataset(const fs::path& out, eval::Protocol layout, const AnnotationSource& source,
+                    const std::vector<AnnotatedSequence>& sequences, const ExportRecord& record) {
+  check_names(out, sequences);
+  if (fs::exists(out))
+    throw std::invalid_argument(out.string() + ": exists; an export writes a new folder");
+  const fs::path parent = fs::absolute(out).parent_path();
+  if (!fs::is_directory(parent)) throw base::InputError(parent, 0, "no such folder to export into");
+  const fs::path building =
+      parent / ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(building);
+  const auto [visible_folder, infrared_folder] = image_folders(layout);
+  std::vector<std::string> names;
+  for (const AnnotatedSequence& s : sequences) {
+    const fs::path folder = building / "gt" / s.name;
+    place_images(source.visible_images, s.first, s.last, folder / visible_folder);
+    place_images(source.infrared_images, s.first, s.last, folder / infrared_folder);
+    write_box_files(folder, layout, s);
+    base::write_file_atomically(folder / "annotation.yaml", side_file(source, s, record));
+    names.push_back(s.name);
+  }
+  write_attributes(building, sequences);
+  if (layout != eval::Protocol::rgbt234) write_lines(sequence_list(building, layout), names);
+  fs::rename(building, out);
+}
+
+}  // namespace rgbt::app

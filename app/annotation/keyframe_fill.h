@@ -1,0 +1,27 @@
+// Stage one's boxes between keyframes: SGT run forward and backward from the neighbouring
+// keyframes and blended, or plain interpolation (docs/annotation.md).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tracker/tracker.h"
+
+namespace rgbt::app {
+
+// The pair at a 0-based frame index of the sequence being annotated.
+using FrameSource = std::function<FrameSet(std::size_t)>;
+
+// Boxes strictly between keyframes `first` and `last` (0-based indices into `boxes`) set on the
+// straight line between the two keyframes' boxes: exact on straight motion at constant speed.
+void interpolate_between(std::vector<Box>& boxes, std::size_t first, std::size_t last);
+
+// Boxes strictly between keyframes `first` and `last` from `tracker` started on each keyframe and
+// run towards the other, blended by distance: a frame near a keyframe takes mostly the run that
+// started there, whose drift has had the fewest frames to grow.
+void track_between(std::vector<Box>& boxes, std::size_t first, std::size_t last,
+                   const FrameSource& frames, const std::string& tracker);
+
+}  // namespace rgbt::app

@@ -317,8 +317,9 @@ PY
     # GTOT: corners x1 y1 x2 y2 of the same boxes; LasHeR: one box a frame, the CCD's.
     IFS=, read -r x y w h <"$work/s/visible.txt"
     IFS=, read -r x1 y1 x2 y2 <"$work/gtot/gt/s/groundTruth_v.txt"
-    awk -v a="$x,$y,$w,$h" -v b="$x1,$y1,$x2,$y2" 'BEGIN { split(a, p, ","); split(b, q, ",");
-      exit !(p[1] == q[1] && p[2] == q[2] && (p[1] + p[3]) - q[3] < 1e-9 && (p[2] + p[4]) - q[4] < 1e-9) }' ||
+    awk -v a="$x,$y,$w,$h" -v b="$x1,$y1,$x2,$y2" 'function off(d) { return d < 0 ? -d : d }
+      BEGIN { split(a, p, ","); split(b, q, ",");
+        exit !(p[1] == q[1] && p[2] == q[2] && off(p[1] + p[3] - q[3]) < 1e-9 && off(p[2] + p[4] - q[4]) < 1e-9) }' ||
       fail "GTOT corners $x1,$y1,$x2,$y2 are not the box $x,$y,$w,$h"
     [ -d "$work/gtot/gt/s/v" ] && [ -d "$work/gtot/gt/s/i" ] || fail "GTOT image folders"
     cmp <(numbers "$work/s/visible.txt") <(numbers "$work/lasher/gt/s/init.txt") ||

@@ -76,16 +76,23 @@ calibration::Calibration calibrate_offline(const CalibrateOptions& o,
     run_ir.clear();
   };
   cv::Size size;
+  cv::Size thermal_size;
   for (std::size_t i = 0; i < visible.size(); ++i) {
     const cv::Mat v = read_image(visible[i]);
     const cv::Mat ir = read_image(infrared[i]);
-    if (v.size() != ir.size())
-      throw std::runtime_error(visible[i].string() + " is " + size_text(v) + " but " +
-                               infrared[i].string() + " is " + size_text(ir) +
-                               ": the bands must share one frame size");
+    // Each band keeps its own size (a 160x120 core beside a 640x480 CCD); the map is for those.
     if (i > 0 && v.size() != size)
-      throw std::runtime_error(visible[i].string() + ": another size than the images before it");
+      throw std::runtime_error(visible[i].string() + " is " + size_text(v) +
+                               ", another size than the images before it (" +
+                               std::to_string(size.width) + "x" + std::to_string(size.height) +
+                               ")");
+    if (i > 0 && ir.size() != thermal_size)
+      throw std::runtime_error(infrared[i].string() + " is " + size_text(ir) +
+                               ", another size than the images before it (" +
+                               std::to_string(thermal_size.width) + "x" +
+                               std::to_string(thermal_size.height) + ")");
     size = v.size();
+    thermal_size = ir.size();
     const calibration::TargetDetection dv = detect_in(visible[i], v, settings);
     const calibration::TargetDetection dir = detect_in(infrared[i], ir, settings);
     if (!run_v.empty() && std::hypot(dv.x - run_v.front().x, dv.y - run_v.front().y) > o.group_px)
@@ -95,7 +102,7 @@ calibration::Calibration calibrate_offline(const CalibrateOptions& o,
   }
   close_run();
   return fit_calibration(std::move(points), settings, o.visible_camera, o.infrared_camera,
-                         size.width, size.height);
+                         {size.width, size.height, thermal_size.width, thermal_size.height});
 }
 
 calibration::Calibration calibrate_live(const RigConfig& config, bool virtual_clock) {

@@ -58,6 +58,35 @@ std::function<void(const YAML::Node&)> point_value(Reader& r, Eigen::Vector2d& o
   };
 }
 
+// [[a, b, tx], [c, d, ty]], and a homography's third row [g, h, 1].
+void read_matrix(Reader& r, const YAML::Node& node, const std::vector<std::vector<double>>& rows,
+                 calibration::AlignmentModel& model) {
+  const bool homography = model.kind == calibration::AlignmentKind::homography;
+  const std::size_t expected = homography ? 3 : 2;
+  bool shaped = rows.size() == expected;
+  for (const std::vector<double>& row : rows) shaped = shaped && row.size() == 3;
+  if (!shaped)
+    r.fail(node, homography ? "matrix: a homography expects [[a, b, tx], [c, d, ty], [g, h, 1]]"
+                            : "matrix: expected [[a, b, tx], [c, d, ty]]");
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 3; ++j)
+      model.matrix(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+  if (!homography) return;
+  if (rows[2][2] != 1.0) r.fail(node, "matrix: a homography's last entry must be 1");
+  model.perspective << rows[2][0], rows[2][1];
+}
+
+// A frame size as [width, height].
+void read_size(Reader& r, const YAML::Node& node, const std::string& key,
+               const std::vector<int>& size, int& width, int& height) {
+  if (size.size() != 2) r.fail(node, key + ": expected [width, height]");
+  for (const int side : size)
+    if (!frame_side_px.holds(side))
+      r.fail(node, key + ": " + frame_side_px.refusal(std::to_string(side)));
+  width = size[0];
+  height = size[1];
+}
+
 void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibration& c) {
   std::string created;
   std::vector<std::vector<double>> matrix;
@@ -87,37 +116,40 @@ void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibratio
   };
   double dx = 0.0;
   double dy = 0.0;
+  double scale = 0.0;
+  std::vector<int> thermal_size;
   r.section(root, "",
             {{"model", model},
              {"matrix", r.value(matrix)},
              {"dx", r.value(dx)},
              {"dy", r.value(dy)},
+             {"scale", r.value(scale)},
              {"rms_px", r.value(c.rms_px, residual_px)},
              {"points", points},
              {"created", r.value(created)},
              {"visible_camera", r.value(c.visible_camera)},
              {"infrared_camera", r.value(c.infrared_camera)},
              {"software_version", r.value(c.software_version)},
-             {"size", r.value(size)}});
+             {"size", r.value(size)},
+             {"thermal_size", r.value(thermal_size)}});
   for (const char* key :
        {"model", "matrix", "created", "visible_camera", "infrared_camera", "size"})
     if (!root[key]) r.fail(root, std::string("missing key \"") + key + "\"");
-  if (matrix.size() != 2 || matrix[0].size() != 3 || matrix[1].size() != 3)
-    r.fail(root["matrix"], "matrix: expected [[a, b, tx], [c, d, ty]]");
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 3; ++j)
-      c.model.matrix(i, j) = matrix[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+  read_matrix(r, root["matrix"], matrix, c.model);
   if (c.model.kind == calibration::AlignmentKind::translation &&
       !c.model.matrix.leftCols<2>().isIdentity(1e-12))
     r.fail(root["matrix"], "matrix: a translation's left 2×2 must be the identity");
   if (std::abs(dx - c.model.dx()) > 1e-3 || std::abs(dy - c.model.dy()) > 1e-3)
     r.fail(root["dx"], "dx, dy: disagree with the matrix's last column");
-  if (size.size() != 2) r.fail(root["size"], "size: expected [width, height]");
-  for (const int side : size)
-    if (!frame_side_px.holds(side))
-      r.fail(root["size"], "size: " + frame_side_px.refusal(std::to_string(side)));
-  c.width = size[0];
-  c.height = size[1];
+  read_size(r, root["size"], "size", size, c.width, c.height);
+  // Files from before thermal cameras had their own size were made with the CCD's.
+  c.thermal_width = c.width;
+  c.thermal_height = c.height;
+  if (root["thermal_size"])
+    read_size(r, root["thermal_size"], "thermal_size", thermal_size, c.thermal_width,
+              c.thermal_height);
+  if (root["scale"] && std::abs(scale - c.model.scale()) > 1e-4 * c.model.scale())
+    r.fail(root["scale"], "scale: disagrees with the matrix (" + number(c.model.scale()) + ")");
   const std::string implausible = calibration::implausibility(c.model, c.width, c.height);
   if (!implausible.empty()) r.fail(root["matrix"], "matrix: " + implausible);
   try {
@@ -130,9 +162,13 @@ void read_calibration(Reader& r, const YAML::Node& root, calibration::Calibratio
 }  // namespace
 
 std::string matrix_text(const calibration::AlignmentModel& model) {
-  const auto& m = model.matrix;
-  return "[[" + number(m(0, 0)) + ", " + number(m(0, 1)) + ", " + number(m(0, 2)) + "], [" +
-         number(m(1, 0)) + ", " + number(m(1, 1)) + ", " + number(m(1, 2)) + "]]";
+  const Eigen::Matrix3d m = model.homography();
+  const int rows = model.kind == calibration::AlignmentKind::homography ? 3 : 2;
+  std::string text = "[";
+  for (int i = 0; i < rows; ++i)
+    text += std::string(i ? ", [" : "[") + number(m(i, 0)) + ", " + number(m(i, 1)) + ", " +
+            number(m(i, 2)) + "]";
+  return text + "]";
 }
 
 void save_calibration(const std::filesystem::path& file, const calibration::Calibration& c) {
@@ -142,13 +178,15 @@ void save_calibration(const std::filesystem::path& file, const calibration::Cali
   y << "model: " << calibration::to_string(c.model.kind) << "\n";
   y << "matrix: " << matrix_text(c.model) << "\n";
   y << "dx: " << number(c.model.dx()) << "\ndy: " << number(c.model.dy()) << "\n";
+  y << "scale: " << number(c.model.scale()) << "  # CCD pixels per thermal pixel\n";
   y << "rms_px: " << number(c.rms_px) << "\n";
-  y << "size: [" << c.width << ", " << c.height << "]\n";
+  y << "size: [" << c.width << ", " << c.height << "]  # the CCD's\n";
+  y << "thermal_size: [" << c.thermal_width << ", " << c.thermal_height << "]\n";
   y << "created: " << utc_text(c.created_s) << "\n";
   y << "visible_camera: " << quoted(c.visible_camera) << "\n";
   y << "infrared_camera: " << quoted(c.infrared_camera) << "\n";
   y << "software_version: " << quoted(c.software_version) << "\n";
-  y << "points:\n";
+  y << (c.points.empty() ? "points: []\n" : "points:\n");  // an empty list must still be one
   for (const calibration::CalibrationPoint& p : c.points)
     y << "  - {infrared: " << pair_text(p.pair.infrared)
       << ", visible: " << pair_text(p.pair.visible) << ", residual_px: " << number(p.residual_px)
@@ -167,15 +205,18 @@ calibration::Calibration load_calibration(const std::filesystem::path& file) {
 }
 
 std::string calibration_json(const calibration::Calibration& c) {
-  const auto& m = c.model.matrix;
+  const Eigen::Matrix3d m = c.model.homography();
+  const int rows = c.model.kind == calibration::AlignmentKind::homography ? 3 : 2;
   std::ostringstream j;
   j << "{\"model\":" << quoted(std::string(calibration::to_string(c.model.kind)))
     << ",\"dx\":" << base::json_number(c.model.dx())
-    << ",\"dy\":" << base::json_number(c.model.dy()) << ",\"matrix\":[["
-    << base::json_number(m(0, 0)) << "," << base::json_number(m(0, 1)) << ","
-    << base::json_number(m(0, 2)) << "],[" << base::json_number(m(1, 0)) << ","
-    << base::json_number(m(1, 1)) << "," << base::json_number(m(1, 2))
-    << "]],\"rms_px\":" << base::json_number(c.rms_px) << ",\"points\":[";
+    << ",\"dy\":" << base::json_number(c.model.dy()) << ",\"matrix\":[";
+  for (int i = 0; i < rows; ++i)
+    j << (i ? ",[" : "[") << base::json_number(m(i, 0)) << "," << base::json_number(m(i, 1)) << ","
+      << base::json_number(m(i, 2)) << "]";
+  j << "],\"scale\":" << base::json_number(c.model.scale()) << ",\"size\":[" << c.width << ","
+    << c.height << "],\"thermal_size\":[" << c.thermal_width << "," << c.thermal_height
+    << "],\"rms_px\":" << base::json_number(c.rms_px) << ",\"points\":[";
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const calibration::CalibrationPoint& p = c.points[i];
     j << (i ? "," : "") << "{\"infrared\":[" << base::json_number(p.pair.infrared.x()) << ","

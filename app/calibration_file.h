@@ -16,10 +16,11 @@ void save_calibration(const std::filesystem::path& file, const calibration::Cali
 // unknown key, or a matrix that does not fit its model.
 calibration::Calibration load_calibration(const std::filesystem::path& file);
 
-// The map's matrix as YAML: [[a, b, tx], [c, d, ty]].
+// The map's matrix as YAML: [[a, b, tx], [c, d, ty]], a homography's with [g, h, 1] after.
 std::string matrix_text(const calibration::AlignmentModel& model);
 
-// {"model":…,"dx":…,"dy":…,"matrix":[[…],[…]],"rms_px":…,"points":[…]}
+// {"model":…,"dx":…,"dy":…,"matrix":[[…],[…]],"scale":…,"size":[w,h],"thermal_size":[w,h],
+//  "rms_px":…,"points":[…]}
 std::string calibration_json(const calibration::Calibration& c);
 
 }  // namespace rgbt::app

@@ -24,11 +24,16 @@ CaptureThread::CaptureThread(drivers::Camera& camera, CaptureBand band,
 
 CaptureThread::~CaptureThread() { stop_thread(); }
 
-void CaptureThread::register_onto_ccd(const calibration::AlignmentModel& model) {
+void CaptureThread::register_onto_ccd(const calibration::AlignmentModel& model, cv::Size ccd) {
   const drivers::CameraConfig& g = camera_.granted();
-  registration_.emplace(model, g.width, g.height);
+  registration_.emplace(model, cv::Size(g.width, g.height), ccd);
   unregistered_.create(g.height, g.width, CV_8UC1);
-  if (g.format == drivers::PixelFormat::y16) unregistered16_.create(g.height, g.width, CV_16UC1);
+  const bool counts = g.format == drivers::PixelFormat::y16;
+  if (counts) unregistered16_.create(g.height, g.width, CV_16UC1);
+  for (CapturedFrame& f : frames_) {
+    f.image.create(ccd, CV_8UC1);
+    if (counts) f.raw16.create(ccd, CV_16UC1);
+  }
 }
 
 // Converted (and registered) into the slot; what the thermal camera did not see is zero.

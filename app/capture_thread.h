@@ -39,10 +39,12 @@ class CaptureThread {
   CaptureThread(const CaptureThread&) = delete;
   CaptureThread& operator=(const CaptureThread&) = delete;
 
-  // Thermal: from now on each frame is warped into the CCD's coordinates with `model` (IR → RGB),
-  // so the tracker and the recorder see registered pairs. Sizes the buffers it needs; call
-  // before streaming.
-  void register_onto_ccd(const calibration::AlignmentModel& model);
+  // Thermal: from now on each frame is warped into the CCD's coordinates with `model` (IR → RGB)
+  // and onto its `ccd` frame size, so the tracker and the recorder see registered pairs on one
+  // pixel grid. Resizes the slots to the CCD's size; call before streaming.
+  void register_onto_ccd(const calibration::AlignmentModel& model, cv::Size ccd);
+  // The size of the frames handed over: the camera's own, or the CCD's once registered onto it.
+  cv::Size frame_size() const { return frames_[0].image.size(); }
 
   // Grabs and converts every frame the camera delivers until `deadline_ns`.
   void pump(std::int64_t deadline_ns);

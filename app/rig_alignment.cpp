@@ -123,11 +123,16 @@ calibration::CalibrationPoint measure_target(drivers::Camera& ccd, drivers::Came
   return point_from(v, averaged(infrared, infrared_reason, settings.frames, thermal));
 }
 
+calibration::CameraSizes camera_sizes(const drivers::Camera& ccd, const drivers::Camera& thermal) {
+  return {ccd.granted().width, ccd.granted().height, thermal.granted().width,
+          thermal.granted().height};
+}
+
 calibration::Calibration fit_calibration(std::vector<calibration::CalibrationPoint> points,
                                          const CalibrationSettings& settings,
                                          const std::string& visible_camera,
-                                         const std::string& infrared_camera, int width,
-                                         int height) {
+                                         const std::string& infrared_camera,
+                                         const calibration::CameraSizes& sizes) {
   const calibration::AlignmentKind kind =
       settings.model != "auto" ? calibration::alignment_kind_named(settings.model)
       : points.size() < 3      ? calibration::AlignmentKind::translation
@@ -144,8 +149,10 @@ calibration::Calibration fit_calibration(std::vector<calibration::CalibrationPoi
   c.visible_camera = visible_camera;
   c.infrared_camera = infrared_camera;
   c.software_version = RGBT_VERSION;
-  c.width = width;
-  c.height = height;
+  c.width = sizes.width;
+  c.height = sizes.height;
+  c.thermal_width = sizes.thermal_width;
+  c.thermal_height = sizes.thermal_height;
   return c;
 }
 
@@ -163,7 +170,7 @@ calibration::Calibration calibrate_rig(drivers::Camera& ccd, drivers::Camera& th
     points.push_back(point);
   }
   return fit_calibration(std::move(points), settings, ccd.identity(), thermal.identity(),
-                         ccd.granted().width, ccd.granted().height);
+                         camera_sizes(ccd, thermal));
 }
 
 AlignmentInForce check_alignment_at_start(const RigConfig& config, drivers::Camera& ccd,
@@ -188,10 +195,10 @@ AlignmentInForce check_alignment_at_start(const RigConfig& config, drivers::Came
     }
   }
   if (have) {
-    for (std::string& p : calibration::check_calibration(stored, ccd.identity(), thermal.identity(),
-                                                         ccd.granted().width, ccd.granted().height,
-                                                         unix_now_s(), settings.policy)
-                              .problems)
+    for (std::string& p :
+         calibration::check_calibration(stored, ccd.identity(), thermal.identity(),
+                                        camera_sizes(ccd, thermal), unix_now_s(), settings.policy)
+             .problems)
       problems.push_back(settings.file + ": " + p);
     in_force.model = stored.model;
   }

@@ -31,12 +31,16 @@ calibration::CalibrationPoint point_from(const calibration::AveragedTarget& visi
 calibration::CalibrationPoint measure_target(drivers::Camera& ccd, drivers::Camera& thermal,
                                              rt::Clock& clock, const CalibrationSettings& settings);
 
+// The frame sizes the two (configured) cameras granted.
+calibration::CameraSizes camera_sizes(const drivers::Camera& ccd, const drivers::Camera& thermal);
+
 // The model the settings ask for (or `auto`'s choice for this many positions) fitted to the
-// points, whose residuals it fills in; stamped with the cameras, the size, now and the version.
+// points, whose residuals it fills in; stamped with the cameras, their sizes, now and the version.
 calibration::Calibration fit_calibration(std::vector<calibration::CalibrationPoint> points,
                                          const CalibrationSettings& settings,
                                          const std::string& visible_camera,
-                                         const std::string& infrared_camera, int width, int height);
+                                         const std::string& infrared_camera,
+                                         const calibration::CameraSizes& sizes);
 
 // Measures at each sweep angle (or where the table is) and fits.
 calibration::Calibration calibrate_rig(drivers::Camera& ccd, drivers::Camera& thermal,

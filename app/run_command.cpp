@@ -71,7 +71,11 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   check.config_file = options.config_file;
   const AlignmentInForce alignment =
       check_alignment_at_start(config, ccd, ir, loop_clock, check, show);
-  if (!alignment.model.matrix.isIdentity()) thermal.register_onto_ccd(alignment.model);
+  // A thermal camera of another size is always registered: the tracker needs both bands on the
+  // CCD's grid.
+  const cv::Size ccd_size(ccd.granted().width, ccd.granted().height);
+  if (!alignment.model.matrix.isIdentity() || thermal.frame_size() != ccd_size)
+    thermal.register_onto_ccd(alignment.model, ccd_size);
   home();  // only once the alignment passed: a refused rig does not move
   RigLoop loop(loop_clock, visible, thermal, *tracker, table, servo, config.loop);
   calibration::DriftMonitorConfig drift;

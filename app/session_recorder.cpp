@@ -95,7 +95,7 @@ SessionRecorder::SessionRecorder(const SessionOptions& options, const CaptureThr
   for (int k = 0; k < slots; ++k) {
     Slot& s = slots_[static_cast<std::size_t>(k)];
     s.visible.create(v.height, v.width, CV_8UC3);
-    s.infrared.create(ir.height, ir.width, counts ? CV_16UC1 : CV_8UC1);
+    s.infrared.create(infrared.frame_size(), counts ? CV_16UC1 : CV_8UC1);
     free_.push(k);
   }
   const fs::path& folder = options_.folder;

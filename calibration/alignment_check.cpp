@@ -4,6 +4,14 @@
 #include <cstdio>
 
 namespace rgbt::calibration {
+namespace {
+
+std::string size_text(int width, int height) {
+  return std::to_string(width) + "x" + std::to_string(height);
+}
+
+}  // namespace
+
 std::string offset_text(const Eigen::Vector2d& offset) {
   char text[64];
   std::snprintf(text, sizeof text, "(%+.2f, %+.2f) px", offset.x(), offset.y());
@@ -11,7 +19,7 @@ std::string offset_text(const Eigen::Vector2d& offset) {
 }
 
 CheckOutcome check_calibration(const Calibration& stored, const std::string& visible_camera,
-                               const std::string& infrared_camera, int width, int height,
+                               const std::string& infrared_camera, const CameraSizes& sizes,
                                std::int64_t now_s, const CalibrationPolicy& policy) {
   CheckOutcome outcome;
   if (stored.visible_camera != visible_camera)
@@ -20,10 +28,16 @@ CheckOutcome check_calibration(const Calibration& stored, const std::string& vis
   if (stored.infrared_camera != infrared_camera)
     outcome.problems.push_back("made for thermal camera \"" + stored.infrared_camera +
                                "\", but this one is \"" + infrared_camera + "\"");
-  if (stored.width != width || stored.height != height)
-    outcome.problems.push_back("measured at " + std::to_string(stored.width) + "x" +
-                               std::to_string(stored.height) + ", but the cameras give " +
-                               std::to_string(width) + "x" + std::to_string(height));
+  if (stored.width != sizes.width || stored.height != sizes.height)
+    outcome.problems.push_back("measured with the CCD at " +
+                               size_text(stored.width, stored.height) + ", but it gives " +
+                               size_text(sizes.width, sizes.height));
+  if (stored.thermal_width != sizes.thermal_width || stored.thermal_height != sizes.thermal_height)
+    outcome.problems.push_back("measured with the thermal camera at " +
+                               size_text(stored.thermal_width, stored.thermal_height) +
+                               ", but it gives " +
+                               size_text(sizes.thermal_width, sizes.thermal_height) +
+                               ": the map from its pixels onto the CCD's holds for that size only");
   const double age_days = static_cast<double>(now_s - stored.created_s) / 86400.0;
   if (age_days > policy.max_age_days) {
     char text[96];

@@ -27,8 +27,10 @@ struct Calibration {
   std::string visible_camera;  // the identities the cameras gave when it was measured
   std::string infrared_camera;
   std::string software_version;
-  int width = 0;  // the frame size it was measured at
+  int width = 0;  // the CCD's frame size it was measured at
   int height = 0;
+  int thermal_width = 0;  // the thermal camera's
+  int thermal_height = 0;
 };
 
 struct CalibrationPolicy {
@@ -45,9 +47,17 @@ struct CheckOutcome {
 // "(+1.40, -0.60) px": how the checks' messages give an offset.
 std::string offset_text(const Eigen::Vector2d& offset);
 
-// Made for these cameras at this frame size and not older than the policy allows.
+// The two cameras' frame sizes, as a calibration is made for them.
+struct CameraSizes {
+  int width = 0;  // the CCD's
+  int height = 0;
+  int thermal_width = 0;
+  int thermal_height = 0;
+};
+
+// Made for these cameras at these frame sizes and not older than the policy allows.
 CheckOutcome check_calibration(const Calibration& stored, const std::string& visible_camera,
-                               const std::string& infrared_camera, int width, int height,
+                               const std::string& infrared_camera, const CameraSizes& sizes,
                                std::int64_t now_s, const CalibrationPolicy& policy);
 
 // The target seen again in both bands against where the stored model maps it: refused when they

@@ -21,12 +21,16 @@ std::size_t parameters(AlignmentKind kind) {
       return 4;
     case AlignmentKind::affine:
       return 6;
+    case AlignmentKind::homography:
+      return 8;
   }
   return 0;
 }
 
-// The two rows (x, then y) that a point adds to the design matrix.
-void design_rows(AlignmentKind kind, const Eigen::Vector2d& p, Design& a, Eigen::Index row) {
+// The two rows (x, then y) that a point adds to the design matrix. A homography's are the
+// linearised x' (g x + h y + 1) = a x + b y + c, so they need the visible position `v` too.
+void design_rows(AlignmentKind kind, const Eigen::Vector2d& p, const Eigen::Vector2d& v, Design& a,
+                 Eigen::Index row) {
   a.row(row).setZero();
   a.row(row + 1).setZero();
   switch (kind) {
@@ -41,6 +45,10 @@ void design_rows(AlignmentKind kind, const Eigen::Vector2d& p, Design& a, Eigen:
     case AlignmentKind::affine:
       a.row(row) << p.x(), p.y(), 1.0, 0.0, 0.0, 0.0;
       a.row(row + 1) << 0.0, 0.0, 0.0, p.x(), p.y(), 1.0;
+      break;
+    case AlignmentKind::homography:
+      a.row(row) << p.x(), p.y(), 1.0, 0.0, 0.0, 0.0, -p.x() * v.x(), -p.y() * v.x();
+      a.row(row + 1) << 0.0, 0.0, 0.0, p.x(), p.y(), 1.0, -p.x() * v.y(), -p.y() * v.y();
       break;
   }
 }
@@ -63,11 +71,19 @@ AlignmentModel model_from(AlignmentKind kind, const Eigen::VectorXd& q) {
     case AlignmentKind::affine:
       m.matrix << q(0), q(1), q(2), q(3), q(4), q(5);
       break;
+    case AlignmentKind::homography:
+      m.matrix << q(0), q(1), q(2), q(3), q(4), q(5);
+      m.perspective << q(6), q(7);
+      break;
   }
   return m;
 }
 
 [[noreturn]] void cannot_fix(AlignmentKind kind) {
+  if (kind == AlignmentKind::homography)
+    throw std::invalid_argument(
+        "the target positions cannot fix a homography: it needs four, no three of them on a line "
+        "(sweep the target across rows and columns, or fit an affine map)");
   if (kind == AlignmentKind::affine)
     throw std::invalid_argument(
         "the target positions lie on one line: an affine fit needs three not on a line (a "
@@ -83,7 +99,7 @@ Eigen::VectorXd solve_weighted(std::span<const TargetPair> points, AlignmentKind
   Eigen::VectorXd b(2 * n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const TargetPair& p = points[static_cast<std::size_t>(i)];
-    design_rows(kind, p.infrared, a, 2 * i);
+    design_rows(kind, p.infrared, p.visible, a, 2 * i);
     b.segment<2>(2 * i) = design_target(kind, p);
     const double w = std::sqrt(weights[static_cast<std::size_t>(i)]);
     a.middleRows(2 * i, 2) *= w;
@@ -114,20 +130,26 @@ std::string_view to_string(AlignmentKind kind) {
       return "similarity";
     case AlignmentKind::affine:
       return "affine";
+    case AlignmentKind::homography:
+      return "homography";
   }
   return "?";
 }
 
 AlignmentKind alignment_kind_named(std::string_view name) {
-  for (const AlignmentKind kind :
-       {AlignmentKind::translation, AlignmentKind::similarity, AlignmentKind::affine})
+  for (const AlignmentKind kind : {AlignmentKind::translation, AlignmentKind::similarity,
+                                   AlignmentKind::affine, AlignmentKind::homography})
     if (name == to_string(kind)) return kind;
   throw std::invalid_argument("\"" + std::string(name) +
-                              "\" is not translation, similarity or affine");
+                              "\" is not translation, similarity, affine or homography");
+}
+
+double AlignmentModel::scale() const {
+  return std::sqrt(std::abs(matrix.leftCols<2>().determinant()));
 }
 
 std::string implausibility(const AlignmentModel& model, int width, int height) {
-  if (!model.matrix.allFinite()) return "a number is not finite";
+  if (!model.matrix.allFinite() || !model.perspective.allFinite()) return "a number is not finite";
   const Eigen::Matrix2d linear = model.matrix.leftCols<2>();
   // The scales along the map's two principal directions.
   const Eigen::Vector2d scales = Eigen::JacobiSVD<Eigen::Matrix2d>(linear).singularValues();

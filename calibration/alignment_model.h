@@ -1,6 +1,6 @@
 // The alignment of the thermal camera to the CCD: a map from infrared pixels to visible pixels
-// (a translation, a similarity or an affine transform), fitted by robust least squares to the
-// collimator target's positions in both bands.
+// (a translation, a similarity, an affine transform or a homography), whatever the two cameras'
+// sizes, fitted by robust least squares to the collimator target's positions in both bands.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,19 +11,32 @@
 
 namespace rgbt::calibration {
 
-enum class AlignmentKind { translation, similarity, affine };
+// A homography is for a rig whose lenses differ in distortion-free projection enough that an
+// affine map leaves the corners out: x' = (m·[x, y, 1]) / (p·[x, y] + 1).
+enum class AlignmentKind { translation, similarity, affine, homography };
 
 std::string_view to_string(AlignmentKind kind);
-// Throws std::invalid_argument for a name that is none of the three.
+// Throws std::invalid_argument for a name that is none of the four.
 AlignmentKind alignment_kind_named(std::string_view name);
 
 struct AlignmentModel {
   AlignmentKind kind = AlignmentKind::translation;
   Eigen::Matrix<double, 2, 3> matrix = Eigen::Matrix<double, 2, 3>::Identity();  // IR → RGB
+  Eigen::RowVector2d perspective = Eigen::RowVector2d::Zero();  // a homography's last row
 
   Eigen::Vector2d map(const Eigen::Vector2d& infrared) const {
-    return matrix.leftCols<2>() * infrared + matrix.col(2);
+    return (matrix.leftCols<2>() * infrared + matrix.col(2)) / (perspective.dot(infrared) + 1.0);
   }
+  // The whole map as a 3 × 3 homography, whatever its kind.
+  Eigen::Matrix3d homography() const {
+    Eigen::Matrix3d h;
+    h.topRows<2>() = matrix;
+    h.bottomRows<1>() << perspective, 1.0;
+    return h;
+  }
+  // How many CCD pixels one thermal pixel spans at the thermal image's origin: the geometric mean
+  // of the two principal scales (the ratio of the two lenses' focal lengths in pixels).
+  double scale() const;
   double dx() const { return matrix(0, 2); }
   double dy() const { return matrix(1, 2); }
 };

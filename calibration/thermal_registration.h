@@ -1,7 +1,7 @@
-// Resampling the thermal frame into the CCD's pixel grid with the calibrated IR → RGB map, into
-// a buffer the caller allocated: bilinear, from a per-pixel table built at start-up, so a frame
-// costs four reads and a fixed-point blend per pixel and allocates nothing (OpenCV's warpAffine
-// allocates its tiles each call).
+// Resampling the thermal frame (its own size) into the CCD's pixel grid (the CCD's size) with the
+// calibrated IR → RGB map, into a buffer the caller allocated: bilinear, from a per-pixel table
+// built at start-up, so a frame costs four reads and a fixed-point blend per pixel and allocates
+// nothing (OpenCV's warpAffine allocates its tiles each call).
 #pragma once
 
 #include <cstdint>
@@ -14,10 +14,11 @@ namespace rgbt::calibration {
 
 class ThermalRegistration {
  public:
-  ThermalRegistration(const AlignmentModel& model, int width, int height);
+  // `thermal`: the thermal camera's frame size; `ccd`: the CCD's, which registered frames take.
+  ThermalRegistration(const AlignmentModel& model, cv::Size thermal, cv::Size ccd);
 
-  // `src` and `dst`: width × height, continuous, CV_8UC1 or CV_16UC1, `dst` allocated; pixels the
-  // thermal camera did not see are 0.
+  // `src`: the thermal size, `dst`: the CCD size and allocated; both continuous and of one type,
+  // CV_8UC1 or CV_16UC1. Pixels the thermal camera did not see are 0.
   void apply(const cv::Mat& src, cv::Mat& dst) const;
 
  private:
@@ -31,9 +32,9 @@ class ThermalRegistration {
   template <typename Pixel, typename Wide>
   void resample(const cv::Mat& src, cv::Mat& dst) const;
 
-  int width_;
-  int height_;
-  std::vector<Tap> taps_;
+  cv::Size thermal_;
+  cv::Size ccd_;
+  std::vector<Tap> taps_;  // one per CCD pixel
 };
 
 }  // namespace rgbt::calibration

@@ -73,7 +73,7 @@ void BM_ThermalRegistration(benchmark::State& state) {
   pair.infrared.convertTo(grey, CV_8UC1, 1.0 / 32.0);
   AlignmentModel model;
   model.matrix << 1.004, -0.006, -2.4, 0.006, 1.004, 1.1;
-  const ThermalRegistration registration(model, width, height);
+  const ThermalRegistration registration(model, {width, height}, {width, height});
   cv::Mat registered(grey.size(), CV_8UC1);
   cv::Mat registered16(grey.size(), CV_16UC1);
   for (auto _ : state) {

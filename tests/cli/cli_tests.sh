@@ -993,10 +993,22 @@ PY
     "$rig" calibrate --visible "$work/one" --infrared "$work/two" --out "$work/x.yaml" \
       2>"$work/err.txt" && fail "calibrated with two targets in view"
     expect_in "$work/two/001.pgm: 2 targets, at (40.0, 60.0) and (100.0, 60.0)" "$work/err.txt"
+    # The bands may differ in size (a thermal core beside a CCD); one band's images may not.
     mkdir "$work/small" && cp "$work/small.pgm" "$work/small/001.pgm"
-    "$rig" calibrate --visible "$work/one" --infrared "$work/small" --out "$work/x.yaml" \
-      2>"$work/err.txt" && fail "calibrated across two frame sizes"
-    expect_in "is 160x120 but $work/small/001.pgm is 100x80" "$work/err.txt"
+    "$rig" calibrate --visible "$work/one" --infrared "$work/small" --out "$work/sizes.yaml" \
+      --json "$work/sizes.json" >/dev/null || fail "refused bands of two sizes"
+    python3 - "$work/sizes.json" <<'PY' || fail "the two bands' sizes"
+import json, sys
+c = json.load(open(sys.argv[1]))
+assert c["size"] == [160, 120] and c["thermal_size"] == [100, 80] and c["scale"] == 1, c
+PY
+    expect_in "thermal_size: [100, 80]" "$work/sizes.yaml"
+    mkdir "$work/mixed" && cp "$work/v/001.pgm" "$work/mixed/001.pgm" &&
+      cp "$work/small.pgm" "$work/mixed/002.pgm"
+    "$rig" calibrate --visible "$work/mixed" --infrared "$work/mixed" --out "$work/x.yaml" \
+      2>"$work/err.txt" && fail "calibrated across two frame sizes in one band"
+    expect_in "$work/mixed/002.pgm is 100x80, another size than the images before it (160x120)" \
+      "$work/err.txt"
     [ -e "$work/x.yaml" ] && fail "a refused calibration was written"
     sed 's/^matrix: .*/matrix: [[1, 0, 2], [0, 1]]/' "$work/c.yaml" >"$work/bad.yaml"
     line=$(grep -n '^matrix:' "$work/bad.yaml" | cut -d: -f1)

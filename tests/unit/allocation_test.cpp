@@ -278,7 +278,7 @@ void expect_no_allocations_over(int cycles, bool console) {
   CaptureThread thermal(sim.thermal(), CaptureBand::thermal);
   calibration::AlignmentModel registration;
   registration.matrix(0, 2) = -1.5;
-  thermal.register_onto_ccd(registration);
+  thermal.register_onto_ccd(registration, {320, 240});
   calibration::DriftMonitorConfig drift;
   drift.estimator.width = 320;
   drift.estimator.height = 240;

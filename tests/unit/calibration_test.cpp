@@ -276,20 +276,20 @@ TEST(ThermalRegistration, MovesPixelsByAWholeShiftAndInterpolatesAFraction) {
   shift.matrix(0, 2) = -3.0;
   shift.matrix(1, 2) = 2.0;
   cv::Mat registered(thermal.size(), CV_16UC1);
-  ThermalRegistration(shift, 60, 40).apply(thermal, registered);
+  ThermalRegistration(shift, {60, 40}, {60, 40}).apply(thermal, registered);
   EXPECT_EQ(registered.at<std::uint16_t>(10, 20), thermal.at<std::uint16_t>(8, 23));
   EXPECT_EQ(registered.at<std::uint16_t>(0, 20), 0);   // above what the thermal camera saw
   EXPECT_EQ(registered.at<std::uint16_t>(10, 58), 0);  // right of it
   shift.matrix(0, 2) = -2.5;
-  ThermalRegistration(shift, 60, 40).apply(thermal, registered);
+  ThermalRegistration(shift, {60, 40}, {60, 40}).apply(thermal, registered);
   EXPECT_EQ(registered.at<std::uint16_t>(10, 20), thermal.at<std::uint16_t>(8, 22) + 5);
 
   cv::Mat grey(40, 60, CV_8UC1, cv::Scalar(7));
   cv::Mat same(grey.size(), CV_8UC1);
-  ThermalRegistration(AlignmentModel{}, 60, 40).apply(grey, same);
+  ThermalRegistration(AlignmentModel{}, {60, 40}, {60, 40}).apply(grey, same);
   EXPECT_EQ(cv::norm(grey, same, cv::NORM_INF), 0.0);
   cv::Mat wrong(grey.size(), CV_16UC1);
-  EXPECT_THROW(ThermalRegistration(AlignmentModel{}, 60, 40).apply(grey, wrong),
+  EXPECT_THROW(ThermalRegistration(AlignmentModel{}, {60, 40}, {60, 40}).apply(grey, wrong),
                std::invalid_argument);
 }
 
@@ -301,6 +301,8 @@ Calibration stored_calibration() {
   c.infrared_camera = "lwir:B";
   c.width = 640;
   c.height = 480;
+  c.thermal_width = 640;
+  c.thermal_height = 480;
   c.created_s = 1'700'000'000;
   return c;
 }
@@ -309,13 +311,27 @@ TEST(AlignmentCheck, RefusesOtherCamerasAnotherSizeOrAnOldCalibration) {
   const Calibration c = stored_calibration();
   const CalibrationPolicy policy;
   EXPECT_TRUE(
-      check_calibration(c, "ccd:A", "lwir:B", 640, 480, c.created_s + 86400, policy).passed());
-  const CheckOutcome other =
-      check_calibration(c, "ccd:A", "lwir:C", 320, 240, c.created_s + 200 * 86400, policy);
+      check_calibration(c, "ccd:A", "lwir:B", {640, 480, 640, 480}, c.created_s + 86400, policy)
+          .passed());
+  const CheckOutcome other = check_calibration(c, "ccd:A", "lwir:C", {320, 240, 640, 480},
+                                               c.created_s + 200 * 86400, policy);
   ASSERT_EQ(other.problems.size(), 3u);
   EXPECT_NE(other.problems[0].find("lwir:C"), std::string::npos);
   EXPECT_NE(other.problems[1].find("320x240"), std::string::npos);
   EXPECT_NE(other.problems[2].find("200 days"), std::string::npos);
+}
+
+// A Lepton's calibration is not a Boson's, though both sit beside the same 640x480 CCD.
+TEST(AlignmentCheck, RefusesACalibrationForAnotherThermalSizeNamingBoth) {
+  Calibration c = stored_calibration();
+  c.thermal_width = 160;
+  c.thermal_height = 120;
+  const CheckOutcome other =
+      check_calibration(c, "ccd:A", "lwir:B", {640, 480, 640, 512}, c.created_s, {});
+  ASSERT_EQ(other.problems.size(), 1u);
+  EXPECT_NE(other.problems[0].find("thermal camera at 160x120, but it gives 640x512"),
+            std::string::npos)
+      << other.problems[0];
 }
 
 TEST(AlignmentCheck, ComparesANewMeasurementAgainstTheTolerance) {

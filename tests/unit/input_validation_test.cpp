@@ -193,6 +193,45 @@ TEST(CalibrationFileValidation, RefusesANonFiniteSingularOrImplausibleMatrixNami
   EXPECT_NE(dx.find("calib.yaml:3: dx: \".inf\" is not a finite number"), std::string::npos) << dx;
 }
 
+// A Lepton's homography beside a 640x480 CCD is read back as written, sizes and scale included;
+// a file from before the thermal size was kept means the CCD's size.
+TEST(CalibrationFileValidation, KeepsAHomographyAndTheThermalSize) {
+  calibration::Calibration c;
+  c.model.kind = calibration::AlignmentKind::homography;
+  c.model.matrix << 4.01, -0.04, 2.5, 0.04, 3.99, -1.5;
+  c.model.perspective << 6e-5, -5e-5;
+  c.width = 640;
+  c.height = 480;
+  c.thermal_width = 160;
+  c.thermal_height = 120;
+  c.created_s = 1'800'000'000;
+  const fs::path file = test::scratch_folder() / "homography.yaml";
+  app::save_calibration(file, c);
+  const calibration::Calibration back = app::load_calibration(file);
+  EXPECT_EQ(back.model.kind, calibration::AlignmentKind::homography);
+  EXPECT_LT((back.model.homography() - c.model.homography()).norm(), 1e-5);
+  EXPECT_EQ(back.thermal_width, 160);
+  EXPECT_EQ(back.thermal_height, 120);
+  const std::string json = app::calibration_json(back);
+  EXPECT_NE(json.find("\"thermal_size\":[160,120]"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"scale\":4"), std::string::npos) << json;
+  EXPECT_NE(json.find("[6e-05,-5e-05,1]]"), std::string::npos) << json;
+
+  const calibration::Calibration before = app::load_calibration(
+      write_text("calib.yaml", calibration_text("similarity", "[[1, 0, 2], [0, 1, -1]]")));
+  EXPECT_EQ(before.thermal_width, 640);
+  EXPECT_EQ(before.thermal_height, 480);
+  const std::string flat =
+      calibration_error(calibration_text("homography", "[[1, 0, 2], [0, 1, -1]]"));
+  EXPECT_NE(
+      flat.find("calib.yaml:2: matrix: a homography expects [[a, b, tx], [c, d, ty], [g, h, 1]]"),
+      std::string::npos)
+      << flat;
+  const std::string scale =
+      calibration_error(calibration_text("similarity", "[[1, 0, 2], [0, 1, -1]]") + "scale: 2\n");
+  EXPECT_NE(scale.find("scale: disagrees with the matrix (1)"), std::string::npos) << scale;
+}
+
 TEST(DatasetValidation, AnEmptyGroundTruthIsAnErrorNotADroppedSequence) {
   const fs::path root = test::scratch_folder() / "empty";
   write_text("empty/a/visible.txt", "1,1,10,10\n");

@@ -39,6 +39,11 @@ inline constexpr std::size_t max_yaml_list_length = 256;
 // the drift estimator's search fit in; 4096 px the largest the frame pools are sized for (a
 // 4096×4096 pair with its slots is already about 400 MB).
 inline const Range frame_side_px{32, 4096, "32: the tracker's patch grid; 4096: the frame pools"};
+// The simulated thermal camera's frame, rate and lens; 0 takes the CCD's size or field of view.
+inline const Range thermal_side_px{0, 4096, "0: the CCD's; else as a camera's frame side"};
+// From a Lepton's 8.7 Hz (under 9, the export limit) and below, to a Boson's 60 Hz and above.
+inline const Range thermal_fps{1, 1000, "frames per second", false, false};
+inline const Range thermal_hfov_deg{0, 180, "0: the CCD's; else a pinhole lens", false, true};
 // V4L2 buffers asked for: streaming needs 2, and the kernel hands out at most 32 (VIDEO_MAX_FRAME).
 inline const Range camera_buffers{2, 32, "2: V4L2 streaming; 32: VIDEO_MAX_FRAME"};
 inline const Range camera_fps{1, 1000, "whole frames per second, as V4L2 asks for them"};

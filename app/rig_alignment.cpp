@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/calibration_file.h"
+#include "app/simulated_rig.h"
 #include "base/json.h"
 #include "calibration/collimator_target.h"
 #include "drivers/camera/frame_conversion.h"
@@ -194,6 +195,7 @@ AlignmentInForce check_alignment_at_start(const RigConfig& config, drivers::Came
       problems.emplace_back(e.what());
     }
   }
+  if (aligned_by_construction) in_force.model = simulated_lens_alignment(config.sim);
   if (have) {
     for (std::string& p :
          calibration::check_calibration(stored, ccd.identity(), thermal.identity(),

@@ -284,6 +284,10 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                      {"pairs_folder", r.value(c.sim.pairs_folder)},
                      {"start_angle_deg", r.value(c.sim.start_angle_deg, table_deg)},
                      {"hfov_deg", r.value(c.sim.hfov_deg, field_of_view_deg)},
+                     {"thermal_width", r.value(c.sim.thermal_width, thermal_side_px)},
+                     {"thermal_height", r.value(c.sim.thermal_height, thermal_side_px)},
+                     {"thermal_fps", r.value(c.sim.thermal_fps, thermal_fps)},
+                     {"thermal_hfov_deg", r.value(c.sim.thermal_hfov_deg, thermal_hfov_deg)},
                      {"misalign_x_px", r.value(c.sim.misalign_x_px, misalign_px)},
                      {"misalign_y_px", r.value(c.sim.misalign_y_px, misalign_px)},
                      {"dropout_probability", r.value(c.sim.dropout_probability, probability)},
@@ -323,6 +327,12 @@ void check_across(const Reader& r, const YAML::Node& root, const RigConfig& c) {
               "start_box: x " + number(b.x) + ", y " + number(b.y) + ", w " + number(b.w) + ", h " +
                   number(b.h) + " does not lie inside the " + std::to_string(width) + "x" +
                   std::to_string(height) + " frame (1-based; w and h both positive)");
+  for (const auto& [key, side] : {std::pair{"sim.thermal_width", c.sim.thermal_width},
+                                  std::pair{"sim.thermal_height", c.sim.thermal_height}})
+    if (side != 0 && !frame_side_px.holds(side))
+      r.fail_at(key, root,
+                std::string(key) + ": " + frame_side_px.refusal(std::to_string(side)) +
+                    "; 0 takes the CCD's");
   for (const double deg : c.calibration.sweep_deg)
     if (deg < c.turntable.soft_min_deg || deg > c.turntable.soft_max_deg)
       r.fail_at(

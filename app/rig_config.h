@@ -27,6 +27,12 @@ struct SimSettings {
   std::string pairs_folder;  // build the scene from aligned pairs instead of procedurally
   double start_angle_deg = 7.0;
   double hfov_deg = 40.0;
+  // The thermal camera, when it is not the CCD's twin: its frame (0: the CCD's), its rate and its
+  // lens (0: the CCD's field of view); misalign_* is its lens offset, in its own pixels.
+  int thermal_width = 0;
+  int thermal_height = 0;
+  double thermal_fps = 30.0;
+  double thermal_hfov_deg = 0.0;
   double misalign_x_px = 0.0;
   double misalign_y_px = 0.0;
   double dropout_probability = 0.0;

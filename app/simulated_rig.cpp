@@ -1,6 +1,9 @@
 // The embedded simulated rig and its scenario.
 #include "app/simulated_rig.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace rgbt::app {
 namespace {
 
@@ -22,6 +25,10 @@ drivers::sim::SceneConfig scene_for(const RigConfig& config) {
   return scene;
 }
 
+double thermal_hfov_deg(const SimSettings& sim) {
+  return sim.thermal_hfov_deg > 0.0 ? sim.thermal_hfov_deg : sim.hfov_deg;
+}
+
 drivers::sim::SimCameraConfig camera_for(const RigConfig& config, drivers::sim::Band band) {
   drivers::sim::SimCameraConfig c;
   c.band = band;
@@ -34,19 +41,38 @@ drivers::sim::SimCameraConfig camera_for(const RigConfig& config, drivers::sim::
     c.misalign_x_px = config.sim.misalign_x_px;
     c.misalign_y_px = config.sim.misalign_y_px;
     c.phase_s = config.sim.thermal_lag_ms / 1000.0;
+    c.hfov_deg = thermal_hfov_deg(config.sim);
+    c.height = simulated_thermal_height(config.sim);
+    c.fps = config.sim.thermal_fps;
+    c.scene_focal_px = drivers::focal_length_px(config.sim.width, config.sim.hfov_deg);
   }
   return c;
 }
 
-drivers::CameraConfig frame_size(int width, int height) {
+drivers::CameraConfig frame_size(int width, int height, double fps) {
   drivers::CameraConfig c;
   c.width = width;
   c.height = height;
-  c.fps = 30;
+  c.fps = std::max(1, static_cast<int>(std::lround(fps)));  // the sim camera keeps the exact rate
   return c;
 }
 
 }  // namespace
+
+int simulated_thermal_width(const SimSettings& sim) {
+  return sim.thermal_width > 0 ? sim.thermal_width : sim.width;
+}
+
+int simulated_thermal_height(const SimSettings& sim) {
+  return sim.thermal_height > 0 ? sim.thermal_height : sim.height;
+}
+
+calibration::AlignmentModel simulated_lens_alignment(const SimSettings& sim) {
+  return calibration::lens_alignment(
+      sim.width, sim.height, drivers::focal_length_px(sim.width, sim.hfov_deg),
+      simulated_thermal_width(sim), simulated_thermal_height(sim),
+      drivers::focal_length_px(simulated_thermal_width(sim), thermal_hfov_deg(sim)));
+}
 
 // Scene time starts when the rig powers on; homing takes the first second or two.
 drivers::sim::SceneConfig default_scene() {
@@ -67,8 +93,9 @@ SimulatedRig::SimulatedRig(rt::Clock& clock, const RigConfig& config)
       table_(config.turntable, rig_.gpio()),
       ccd_(rig_, camera_for(config, drivers::sim::Band::visible)),
       thermal_(rig_, camera_for(config, drivers::sim::Band::thermal)) {
-  ccd_.configure(frame_size(config.sim.width, config.sim.height));
-  thermal_.configure(frame_size(config.sim.width, config.sim.height));
+  ccd_.configure(frame_size(config.sim.width, config.sim.height, 30.0));
+  thermal_.configure(frame_size(simulated_thermal_width(config.sim),
+                                simulated_thermal_height(config.sim), config.sim.thermal_fps));
   rig_.attach(&table_);  // on the real clock for its step record only: its own thread steps it
   if (!rig_.virtual_time()) table_.start_thread(clock, config.step_rt);
 }

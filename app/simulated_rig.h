@@ -10,6 +10,13 @@ namespace rgbt::app {
 
 drivers::sim::SceneConfig default_scene();
 
+// The simulated thermal camera's frame: sim.thermal_width × sim.thermal_height, or the CCD's.
+int simulated_thermal_width(const SimSettings& sim);
+int simulated_thermal_height(const SimSettings& sim);
+// How the simulated thermal camera's pixels lie on the CCD's without its lens offset: the
+// identity for the CCD's twin, else the two lenses' scale about the frames' centres.
+calibration::AlignmentModel simulated_lens_alignment(const SimSettings& sim);
+
 class SimulatedRig {
  public:
   // On a virtual clock the rig runs the turntable's step events; on the real clock the

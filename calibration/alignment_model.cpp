@@ -148,6 +148,17 @@ double AlignmentModel::scale() const {
   return std::sqrt(std::abs(matrix.leftCols<2>().determinant()));
 }
 
+AlignmentModel lens_alignment(int ccd_width, int ccd_height, double ccd_focal_px, int thermal_width,
+                              int thermal_height, double thermal_focal_px) {
+  const double scale = ccd_focal_px / thermal_focal_px;
+  AlignmentModel m;
+  m.kind = scale == 1.0 ? AlignmentKind::translation : AlignmentKind::similarity;
+  // Pixel centres at whole coordinates: a frame's centre is at (width − 1) / 2.
+  m.matrix << scale, 0.0, (ccd_width - 1) / 2.0 - scale * (thermal_width - 1) / 2.0, 0.0, scale,
+      (ccd_height - 1) / 2.0 - scale * (thermal_height - 1) / 2.0;
+  return m;
+}
+
 std::string implausibility(const AlignmentModel& model, int width, int height) {
   if (!model.matrix.allFinite() || !model.perspective.allFinite()) return "a number is not finite";
   const Eigen::Matrix2d linear = model.matrix.leftCols<2>();

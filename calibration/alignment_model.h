@@ -59,6 +59,11 @@ struct AlignmentFit {
 inline constexpr double min_plausible_scale = 0.01;
 inline constexpr double max_plausible_scale = 100.0;
 
+// The map of a thermal camera whose axis is parallel to the CCD's and whose frame's centre
+// coincides with the CCD's: the two focal lengths' ratio as the scale about the two centres.
+AlignmentModel lens_alignment(int ccd_width, int ccd_height, double ccd_focal_px, int thermal_width,
+                              int thermal_height, double thermal_focal_px);
+
 // Why `model` cannot be the alignment of a rig whose CCD frames are `width` × `height`, or empty:
 // a number that is not finite, a singular map (it folds the thermal image onto a line), a scale
 // outside the plausible range, or an offset of more than two frames.

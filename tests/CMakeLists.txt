@@ -81,7 +81,8 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume
                  track-reset-protocol cameras-none camera-test-fake convert-round-trip
                  convert-bad-input convert-overflowing-count convert-streams
-                 camera-test-recording run-sim-virtual run-sim-occlusion capture-session
+                 camera-test-recording run-sim-virtual run-sim-thermal-boson640 run-thermal-size-refused
+                 run-sim-occlusion capture-session
                  capture-killed capture-disk-full replay-deterministic config-check config-check-ranges
                  run-number-ranges eval-ambiguous-input
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning

@@ -20,7 +20,7 @@ constexpr std::size_t noise_texture = 1 << 16;
 SimCamera::SimCamera(SimRig& rig, const SimCameraConfig& config) : rig_(rig), c_(config) {}
 
 void SimCamera::configure(const CameraConfig& config) {
-  const int height = rig_.scene().config().height;
+  const int height = c_.height > 0 ? c_.height : rig_.scene().config().height;
   if (config.width < 16 || config.fps <= 0)
     throw std::invalid_argument("sim camera: width must be at least 16 and fps positive");
   granted_ = config;
@@ -66,12 +66,33 @@ int SimCamera::row_shift() const {
   return c_.band == Band::thermal ? static_cast<int>(std::lround(c_.misalign_y_px)) : 0;
 }
 
+double SimCamera::scene_row(double y) const {
+  const double ratio = c_.scene_focal_px > 0.0 ? c_.scene_focal_px / focal_px_ : 1.0;
+  const int scene_h = rig_.scene().config().height;
+  return scene_h / 2.0 - 0.5 + ratio * (y + 0.5 - granted_.height / 2.0) - row_shift();
+}
+
+double SimCamera::own_row(double scene_y) const {
+  const double ratio = c_.scene_focal_px > 0.0 ? c_.scene_focal_px / focal_px_ : 1.0;
+  const int scene_h = rig_.scene().config().height;
+  return (scene_y + row_shift() + 0.5 - scene_h / 2.0) / ratio + granted_.height / 2.0 - 0.5;
+}
+
+std::pair<int, int> SimCamera::target_rows(const SimTarget& target) const {
+  const int scene_h = rig_.scene().config().height;
+  const auto row = [&](double fraction) {
+    return static_cast<int>(std::lround(own_row(static_cast<int>(fraction * scene_h))));
+  };
+  return {row(target.top), row(target.bottom)};
+}
+
 void SimCamera::draw_background() {
   const Scene& scene = rig_.scene();
   const int w = granted_.width;
   const int h = granted_.height;
+  const int scene_h = scene.config().height;
   for (int y = 0; y < h; ++y) {
-    const int source = std::clamp(y - row_shift(), 0, h - 1);
+    const int source = std::clamp(static_cast<int>(std::lround(scene_row(y))), 0, scene_h - 1);
     float* out = canvas_.data() + static_cast<std::size_t>(y) * w * channels();
     if (c_.band == Band::visible) {
       const auto* in = scene.visible().ptr<cv::Vec3b>(source);
@@ -95,11 +116,10 @@ void SimCamera::draw_targets(double t_s) {
   for (std::size_t k = 0; k < sc.targets.size(); ++k) {
     const SimTarget& target = sc.targets[k];
     const double centre = target.bearing_at(t_s);
-    const int top = static_cast<int>(target.top * h) + row_shift();
-    const int bottom = static_cast<int>(target.bottom * h) + row_shift();
+    const auto [top, bottom] = target_rows(target);
     // One temperature all over: the ground's at its foot, plus its warmth outside a crossover.
-    const float kelvin = scene.temperature().at<float>(std::clamp(bottom - row_shift(), 0, h - 1),
-                                                       scene.column_of(centre)) +
+    const int foot = std::clamp(static_cast<int>(target.bottom * sc.height), 0, sc.height - 1);
+    const float kelvin = scene.temperature().at<float>(foot, scene.column_of(centre)) +
                          (target.crossing_over(t_s) ? 0.0f : static_cast<float>(target.warmth_k));
     for (int x = 0; x < w; ++x) {
       const double d = bearing_difference(bearings_[static_cast<std::size_t>(x)], centre);
@@ -140,7 +160,7 @@ void SimCamera::draw_collimator(double pointing_deg) {
   const double shift = c_.band == Band::thermal ? c_.misalign_x_px : 0.0;
   const double d = bearing_difference(c.bearing_deg, pointing_deg);
   const double x0 = w / 2.0 + shift - 0.5 + focal_px_ * std::tan(d / degrees);
-  const double y0 = c.row * h + row_shift();
+  const double y0 = own_row(c.row * rig_.scene().config().height);
   const bool thermal = c_.band == Band::thermal;
   const double field = thermal ? c.field_k : c.field_grey;
   const double peak = thermal ? c.warmth_k : c.contrast_grey;
@@ -220,10 +240,8 @@ TruthBox SimCamera::truth_at(double t_s, double pointing_deg) const {
   const double x1 =
       std::min(static_cast<double>(w), w / 2.0 + shift + focal_px_ * std::tan(right / degrees));
   if (x1 - x0 < 1.0) return {};
-  const int h = granted_.height;
-  const double top = static_cast<int>(target.top * h) + row_shift();
-  const double bottom = static_cast<int>(target.bottom * h) + row_shift();
-  return {x0 + 1.0, top + 1.0, x1 - x0, bottom - top, true};
+  const auto [top, bottom] = target_rows(target);
+  return {x0 + 1.0, top + 1.0, x1 - x0, static_cast<double>(bottom - top), true};
 }
 
 // A driver keeps only its queue: a reader that fell behind (while the table homed, say) finds the
@@ -231,7 +249,7 @@ TruthBox SimCamera::truth_at(double t_s, double pointing_deg) const {
 void SimCamera::skip_overwritten_frames() {
   const double since_s = static_cast<double>(rig_.now_ns() - start_ns_) / 1e9 - c_.phase_s;
   if (since_s < 0.0) return;
-  const auto newest = static_cast<std::uint64_t>(since_s * granted_.fps);
+  const auto newest = static_cast<std::uint64_t>(since_s * frames_per_second());
   if (newest < sequence_ + slots) return;
   const std::uint64_t overwritten = newest - (slots - 1) - sequence_;
   sequence_ += overwritten;
@@ -244,7 +262,7 @@ NextStatus SimCamera::next(std::int64_t deadline_ns, CameraFrame& frame) {
     if (!streaming_) return NextStatus::lost;
     const std::int64_t due =
         start_ns_ + static_cast<std::int64_t>(
-                        (c_.phase_s + static_cast<double>(sequence_) / granted_.fps) * 1e9);
+                        (c_.phase_s + static_cast<double>(sequence_) / frames_per_second()) * 1e9);
     if (due > deadline_ns) {
       rig_.advance_to(deadline_ns);
       ++counters_.timed_out;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include "drivers/camera/camera.h"
@@ -24,8 +25,13 @@ struct SimCameraConfig {
   double noise = 2.0;                // visible: grey levels; thermal: kelvin
   double counts_per_kelvin = 100.0;  // thermal gain: Y16 counts = offset + gain · (T − 250 K)
   double counts_offset = 2000.0;
-  double misalign_x_px = 0.0;  // the thermal camera's residual offset from the CCD
+  double misalign_x_px = 0.0;  // the thermal camera's lens offset from the CCD's, its own pixels
   double misalign_y_px = 0.0;
+  int height = 0;    // rows, when not the scene's (a thermal core beside the CCD)
+  double fps = 0.0;  // a rate that is not a whole number (a Lepton's 8.7 Hz); 0: the granted one
+  // The focal length, in pixels, of the lens the scene's rows were drawn for (the CCD's), so a
+  // camera of another lens or height looks at the same elevations; 0: this camera's own.
+  double scene_focal_px = 0.0;
   double dropout_probability = 0.0;
   std::uint64_t seed = 1;
   std::size_t truth_capacity = 1 << 16;
@@ -44,7 +50,8 @@ class SimCamera final : public Camera {
  public:
   SimCamera(SimRig& rig, const SimCameraConfig& config);
 
-  // Width, height (the scene's) and fps come from `config`; visible frames are BGR24, thermal Y16.
+  // Width and fps come from `config`, the height is the scene's unless SimCameraConfig gives one;
+  // visible frames are BGR24, thermal Y16.
   void configure(const CameraConfig& config) override;
   const CameraConfig& granted() const override { return granted_; }
   void start() override;
@@ -69,6 +76,13 @@ class SimCamera final : public Camera {
   static constexpr int slots = 3;
   std::size_t channels() const { return c_.band == Band::visible ? 3 : 1; }
   int row_shift() const;
+  // This camera's row `y` → the scene's row it looks at, and back: the two lenses' focal lengths
+  // in proportion about the frames' centres, and the lens offset as whole rows.
+  double scene_row(double y) const;
+  double own_row(double scene_y) const;
+  // A target's top and bottom rows in this camera.
+  std::pair<int, int> target_rows(const SimTarget& target) const;
+  double frames_per_second() const { return c_.fps > 0.0 ? c_.fps : granted_.fps; }
   void aim(double angle_deg);
   void draw_background();
   void draw_targets(double t_s);

@@ -256,6 +256,40 @@ assert s["centre_error_px"]["p95"] < 0.05 * 320, s
 PY
     [ "$(grep -c ' fps ' "$work/status.txt")" -ge 10 ] || fail "no status line each second"
     ;;
+  run-sim-thermal-boson640)
+    # A 640x512 thermal band behind a 50 deg lens (a Boson 640 with its 14 mm lens) beside a
+    # 320x240 CCD at 40 deg: registered onto the CCD's grid by the lenses' scale, the loop keeps
+    # the closed-loop goals, and the drift monitor finds the bands on one grid (SGT keeps the
+    # target on the CCD alone, so only the residual shows a misregistered band: the identity
+    # in place of the lenses' scale leaves every estimate not confident).
+    printf 'sim: {thermal_width: 640, thermal_height: 512, thermal_hfov_deg: 50}\ncalibration: {drift_every: 30}\n' \
+      >"$work/b.yaml"
+    "$rig" run --config "$work/b.yaml" --virtual-clock --seconds 12 --width 320 --height 240 \
+      --stats "$work/stats.json" >"$work/out.txt" 2>/dev/null || fail "run exited $?"
+    python3 - "$work/stats.json" <<'PY' || fail "the loop did not keep the target"
+import json, sys
+s = json.load(open(sys.argv[1]))
+print("640x512 at 50 deg: tracking success", s["tracking_success"], "centre error p95",
+      s["centre_error_px"]["p95"], "px")
+assert s["tracking_success"] >= 0.95, s
+assert s["centre_error_px"]["p95"] < 0.05 * 320, s
+a = s["alignment_residual_px"]
+print("residual", a)
+assert a["estimates"] - a["not_confident"] >= a["estimates"] / 2, a
+assert abs(a["dx"]) < 0.5 and abs(a["dy"]) < 0.5, a
+PY
+    ;;
+  run-thermal-size-refused)
+    # A calibration made with a 160x120 core, on the rig once a 640x512 one sits there.
+    printf 'model: translation\nmatrix: [[1, 0, 1], [0, 1, 0]]\ndx: 1\ndy: 0\nsize: [320, 240]\nthermal_size: [160, 120]\ncreated: %s\nvisible_camera: "simulated CCD"\ninfrared_camera: "simulated thermal camera"\n' \
+      "$(date -u +%Y-%m-%dT%H:%M:%SZ)" >"$work/calib.yaml"
+    printf 'calibration: {file: %s}\nsim: {misalign_x_px: 1, thermal_width: 640, thermal_height: 512}\n' \
+      "$work/calib.yaml" >"$work/c.yaml"
+    "$rig" run --config "$work/c.yaml" --virtual-clock --cycles 5 --width 320 --height 240 \
+      2>"$work/err.txt" && fail "ran with a calibration for another thermal size"
+    expect_in "calib.yaml: measured with the thermal camera at 160x120, but it gives 640x512" \
+      "$work/err.txt"
+    ;;
   run-sim-occlusion)
     # The pole covers part of the target about 3.5 s in. At these loop phases the frames caught
     # it so that SGT's box shrank off the occluded side, 0.70x in 8 frames, and stayed small
@@ -639,6 +673,9 @@ PY
     # the configuration names.
     config_refused kp.yaml 'servo: {kp: -5}\n' 'kp.yaml:1: servo.kp: -5 is outside (0, 100]'
     config_refused w.yaml 'sim: {width: 0}\n' 'w.yaml:1: sim.width: 0 is outside [32, 4096]'
+    config_refused tw.yaml 'sim: {thermal_width: 16}\n' "tw.yaml:1: sim.thermal_width: 16 is outside [32, 4096] (32: the tracker's patch grid; 4096: the frame pools); 0 takes the CCD's"
+    config_refused tf.yaml 'sim: {thermal_fps: 0.5}\n' 'tf.yaml:1: sim.thermal_fps: 0.5 is outside [1, 1000]'
+    config_refused tv.yaml 'sim: {thermal_hfov_deg: 180}\n' 'tv.yaml:1: sim.thermal_hfov_deg: 180 is outside [0, 180)'
     printf 'tracker: nosuch\n' >"$work/t.yaml"
     "$rig" config --check "$work/t.yaml" 2>"$work/check.txt" && fail "config --check took tracker nosuch"
     "$rig" run --config "$work/t.yaml" --virtual-clock --cycles 5 2>"$work/run.txt" &&

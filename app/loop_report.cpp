@@ -140,7 +140,8 @@ void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
     json += ",\"alignment_residual_px\":{\"dx\":" + json_number(f.drift.dx) +
             ",\"dy\":" + json_number(f.drift.dy) + ",\"estimates\":" + count(f.drift.estimates) +
             ",\"not_confident\":" + count(f.drift.refused) +
-            ",\"deferred\":" + count(f.drift.deferred) + ",\"exceeded\":" + (f.drift.exceeded ? "true" : "false") + "}";
+            ",\"deferred\":" + count(f.drift.deferred) +
+            ",\"exceeded\":" + (f.drift.exceeded ? "true" : "false") + "}";
   base::write_file_atomically(file, json + "}\n");
 }
 

@@ -84,6 +84,7 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  camera-test-recording run-sim-virtual run-sim-thermal-boson640 run-thermal-size-refused
                  run-sim-occlusion capture-session
                  capture-killed capture-disk-full replay-deterministic config-check config-check-ranges
+                 config-check-profiles
                  run-number-ranges eval-ambiguous-input
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
                  calibrate-sim calibrate-offline align-pair

@@ -257,7 +257,7 @@ PY
     [ "$(grep -c ' fps ' "$work/status.txt")" -ge 10 ] || fail "no status line each second"
     ;;
   run-sim-thermal-boson640)
-    # A 640x512 thermal band behind a 50 deg lens (a Boson 640 with its 14 mm lens) beside a
+    # A 640x512 thermal band behind a 50 deg lens (a Boson 640 with its 8.7 mm lens) beside a
     # 320x240 CCD at 40 deg: registered onto the CCD's grid by the lenses' scale, the loop keeps
     # the closed-loop goals, and the drift monitor finds the bands on one grid (SGT keeps the
     # target on the CCD alone, so only the residual shows a misregistered band: the identity
@@ -667,6 +667,13 @@ PY
     "$rig" run --config "$config/sim.yaml" --virtual-clock --seconds 2 --width 320 --height 240 \
       >"$work/out.txt" 2>/dev/null || fail "run --config sim.yaml exited $?"
     expect_in "cycles 60 in 2.0 s" "$work/out.txt"
+    ;;
+  config-check-profiles)
+    # Every camera profile in config/cameras is a valid configuration as it stands.
+    for profile in "$checkout"/config/cameras/*.yaml; do
+      "$rig" config --check "$profile" >"$work/out.txt" 2>&1 || fail "$profile: $(cat "$work/out.txt")"
+    done
+    [ "$(ls "$checkout"/config/cameras/*.yaml | wc -l)" -ge 6 ] || fail "profiles missing"
     ;;
   config-check-ranges)
     # What `run` refuses, `config --check` refuses with the same words, and it reads the files

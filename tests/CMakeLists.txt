@@ -17,6 +17,7 @@ endfunction()
 # The libraries without devices (rt, calibration, SGT): built for every target, the boards
 # included. Reading real images needs OpenCV's codecs, which a board's core build may lack.
 set(core_test_sources unit/alignment_estimator_test.cpp unit/calibration_test.cpp unit/rt_test.cpp
+                      unit/thermal_registration_test.cpp
                       unit/rendered_scene.cpp unit/sgt_core_test.cpp unit/sgt_weights_test.cpp
                       unit/test_data.cpp)
 set(core_test_libraries rgbt_rt rgbt_calibration rgbt_sgt opencv_imgproc)
@@ -86,8 +87,10 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume
                  track-reset-protocol cameras-none camera-test-fake convert-round-trip
                  convert-bad-input convert-overflowing-count convert-streams
-                 camera-test-recording run-sim-virtual run-sim-occlusion capture-session
+                 camera-test-recording run-sim-virtual run-sim-thermal-boson640 run-thermal-size-refused
+                 run-sim-occlusion capture-session
                  capture-killed capture-disk-full replay-deterministic config-check config-check-ranges
+                 config-check-profiles
                  run-number-ranges eval-ambiguous-input
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
                  calibrate-sim calibrate-offline align-pair

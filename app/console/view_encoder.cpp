@@ -58,7 +58,7 @@ ViewEncoder::ViewEncoder(ViewFrames& frames, const ConsoleSettings& settings, in
   const Jpeg blank = jpeg_of(none);
   publish({blank, blank, blank});
   thread_ = std::thread([this, settings] {
-    console_thread_setup(settings, "view");
+    console_thread_setup(settings, "view", true);
     run();
   });
 }

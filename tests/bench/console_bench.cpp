@@ -26,10 +26,15 @@ const char* const viewer_streams[] = {"/stream/visible", "/stream/infrared", "/s
                                       "/stream/visible"};
 
 // A browser's <img> on one stream: reads until told to stop, counting the bytes it was sent.
+// On `cpu` (-1: any): a browser's machine is not the rig, and the rig takes the network's
+// interrupts off the loop's CPU, so with the loop pinned its stand-in stays off the loop's CPU.
 class Viewer {
  public:
-  Viewer(int port, const char* stream) {
-    thread_ = std::thread([this, port, stream] {
+  Viewer(int port, const char* stream, int cpu) {
+    thread_ = std::thread([this, port, stream, cpu] {
+      rt::RtRequest placed;
+      placed.cpu = cpu;
+      rt::apply_rt(placed);
       httplib::Client client("127.0.0.1", port);
       client.Get(std::string(stream) + "?token=" + viewer_token,
                  [this](const char*, std::size_t n) {
@@ -108,7 +113,8 @@ void BM_RigLoopWithConsoleViewers(benchmark::State& state) {
   drive.on_record = attach_console(console, loop);
   std::vector<std::unique_ptr<Viewer>> viewers;
   for (int k = 0; k < state.range(0); ++k)
-    viewers.push_back(std::make_unique<Viewer>(console.port(), viewer_streams[k]));
+    viewers.push_back(
+        std::make_unique<Viewer>(console.port(), viewer_streams[k], config.console.cpu));
   LoopFigures figures;
   for (auto _ : state) {
     const LoopReport report = drive_loop(loop, visible, thermal, sim.table(), sim.rig(), drive);

@@ -6,6 +6,7 @@
 #include "app/console/console.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <sys/stat.h>
 
 #include <atomic>
@@ -397,20 +398,21 @@ TEST(ConsoleSettings, TheListenAddressIsAddrColonPort) {
     EXPECT_THROW(parse_console_listen(bad, s), std::invalid_argument) << bad;
 }
 
-// A thread's niceness, from its /proc stat file: the 19th field.
-int nice_of(const std::filesystem::path& stat_file) {
+// Field `n` of a thread's /proc stat file, a number (19: the niceness, 41: the policy).
+int stat_field(const std::filesystem::path& stat_file, int n) {
   std::ifstream stat(stat_file);
   std::string field;
   std::getline(stat, field, ')');  // the name may hold spaces; the fields after it do not
-  for (int k = 3; k <= 19; ++k) stat >> field;
+  for (int k = 3; k <= n; ++k) stat >> field;
   return std::stoi(field);
 }
 
-// What /proc/self/task says of each thread whose name starts with "console-": its niceness and
-// the CPUs it may run on.
+// What /proc/self/task says of each thread whose name starts with "console-": its niceness,
+// scheduling policy and the CPUs it may run on.
 struct ConsoleThread {
   std::string name;
   int nice = 0;
+  int policy = 0;
   std::string cpus;
 };
 
@@ -420,7 +422,8 @@ std::vector<ConsoleThread> console_threads() {
     ConsoleThread t;
     std::getline(std::ifstream(task.path() / "comm"), t.name);
     if (t.name.rfind("console-", 0) != 0) continue;
-    t.nice = nice_of(task.path() / "stat");
+    t.nice = stat_field(task.path() / "stat", 19);
+    t.policy = stat_field(task.path() / "stat", 41);
     std::ifstream status(task.path() / "status");
     for (std::string line; std::getline(status, line);)
       if (line.rfind("Cpus_allowed_list:", 0) == 0)
@@ -449,11 +452,13 @@ TEST(Console, ItsThreadsRunOnTheirOwnCpuAndGiveWayToTheLoop) {
   for (const ConsoleThread& t : threads) {
     EXPECT_EQ(t.nice, 10) << t.name;
     EXPECT_EQ(t.cpus, "0") << t.name;
+    // The encoder idles; the request threads, which carry the e-stop, do not.
+    EXPECT_EQ(t.policy, t.name == "console-view" ? SCHED_IDLE : SCHED_OTHER) << t.name;
   }
   EXPECT_EQ(names, roles);
   EXPECT_GE(threads.size(), 3u);  // the view's encoder, the listener and its request threads
   // The thread that made the console, as the loop's does, keeps its own.
-  EXPECT_EQ(nice_of("/proc/thread-self/stat"), 0);
+  EXPECT_EQ(stat_field("/proc/thread-self/stat", 19), 0);
 }
 
 }  // namespace

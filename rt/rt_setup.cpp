@@ -50,11 +50,6 @@ std::vector<std::string> apply_rt(const RtRequest& request) {
                          " refused: " + std::strerror(error));
     }
   }
-  if (request.idle) {
-    sched_param param{};
-    if (const int error = pthread_setschedparam(pthread_self(), SCHED_IDLE, &param); error != 0)
-      warnings.push_back(std::string("SCHED_IDLE refused: ") + std::strerror(error));
-  }
   // Linux keeps a niceness per thread: PRIO_PROCESS with the thread's id sets this one's alone.
   if (request.nice > 0 && setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), request.nice) != 0)
     warnings.push_back("niceness " + std::to_string(request.nice) +

@@ -13,9 +13,8 @@ struct RtRequest {
   int fifo_priority = 0;  // 1–99; 0 leaves the scheduler alone
   bool lock_memory = false;
   std::size_t prefault_stack_bytes = 0;
-  int cpu = -1;       // -1 leaves the affinity alone
-  int nice = 0;       // 1–19: the thread gives way to the others on a busy CPU; 0 leaves it alone
-  bool idle = false;  // SCHED_IDLE: the thread runs only on a CPU nothing else wants
+  int cpu = -1;  // -1 leaves the affinity alone
+  int nice = 0;  // 1–19: the thread gives way to the others on a busy CPU; 0 leaves it alone
 };
 
 // Applies what it can to the calling thread; returns one warning per part that was refused,

@@ -238,7 +238,7 @@ Console::Console(const ConsoleSettings& settings, drivers::Turntable& table, int
   token_ = console_token(settings, port_, token_where_);
   // The listener makes the request threads, which take its CPU and niceness.
   listener_ = std::thread([this] {
-    console_thread_setup(settings_, "http", false);
+    console_thread_setup(settings_, "http", 10);  // they carry the e-stop: not the least share
     server_->listen_after_bind();
   });
 }

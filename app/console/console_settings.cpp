@@ -41,11 +41,10 @@ bool listenable_address(const std::string& address) {
          inet_pton(AF_INET6, address.c_str(), bytes) == 1;
 }
 
-void console_thread_setup(const ConsoleSettings& settings, const char* role, bool idle) {
+void console_thread_setup(const ConsoleSettings& settings, const char* role, int nice) {
   const std::string name = std::string("console-") + role;
   rt::RtRequest give_way;
-  give_way.nice = 10;
-  give_way.idle = idle;
+  give_way.nice = nice;
   give_way.cpu = settings.cpu;
   for (const std::string& warning : rt::apply_rt(give_way))
     std::fprintf(stderr, "warning: %s thread: %s\n", name.c_str(), warning.c_str());

@@ -31,11 +31,8 @@ void parse_console_listen(const std::string& text, ConsoleSettings& settings);
 bool listenable_address(const std::string& address);
 
 // Each of the console's threads calls this first: named "console-" + `role` (as top shows it),
-// on its CPU (console.cpu), at niceness 10, so that on a busy CPU the operator's picture waits,
-// not the loop. `idle` (the encoder) also puts it under SCHED_IDLE, which any other thread
-// preempts at once on waking: at niceness 10 alone the loop's wake-up still waited up to a
-// scheduler tick behind it (docs/figures.md). The request threads stay preemptible but not idle:
-// they carry the e-stop. Refusals are warnings, as for the loop's own set-up.
-void console_thread_setup(const ConsoleSettings& settings, const char* role, bool idle);
+// on its CPU (console.cpu), at niceness `nice`, so that on a busy CPU the operator's picture
+// waits, not the loop. Refusals are warnings, as for the loop's own set-up.
+void console_thread_setup(const ConsoleSettings& settings, const char* role, int nice);
 
 }  // namespace rgbt::app

@@ -58,7 +58,9 @@ ViewEncoder::ViewEncoder(ViewFrames& frames, const ConsoleSettings& settings, in
   const Jpeg blank = jpeg_of(none);
   publish({blank, blank, blank});
   thread_ = std::thread([this, settings] {
-    console_thread_setup(settings, "view", true);
+    // 19, the least share: at 10 the loop's wake-up still waited up to a scheduler tick behind this
+    // thread, and under SCHED_IDLE a busy browser on the same machine starved it (docs/figures.md).
+    console_thread_setup(settings, "view", 19);
     run();
   });
 }

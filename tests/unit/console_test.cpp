@@ -6,7 +6,6 @@
 #include "app/console/console.h"
 
 #include <gtest/gtest.h>
-#include <sched.h>
 #include <sys/stat.h>
 
 #include <atomic>
@@ -398,7 +397,7 @@ TEST(ConsoleSettings, TheListenAddressIsAddrColonPort) {
     EXPECT_THROW(parse_console_listen(bad, s), std::invalid_argument) << bad;
 }
 
-// Field `n` of a thread's /proc stat file, a number (19: the niceness, 41: the policy).
+// Field `n` of a thread's /proc stat file, a number (19: the niceness).
 int stat_field(const std::filesystem::path& stat_file, int n) {
   std::ifstream stat(stat_file);
   std::string field;
@@ -407,12 +406,11 @@ int stat_field(const std::filesystem::path& stat_file, int n) {
   return std::stoi(field);
 }
 
-// What /proc/self/task says of each thread whose name starts with "console-": its niceness,
-// scheduling policy and the CPUs it may run on.
+// What /proc/self/task says of each thread whose name starts with "console-": its niceness and
+// the CPUs it may run on.
 struct ConsoleThread {
   std::string name;
   int nice = 0;
-  int policy = 0;
   std::string cpus;
 };
 
@@ -423,7 +421,6 @@ std::vector<ConsoleThread> console_threads() {
     std::getline(std::ifstream(task.path() / "comm"), t.name);
     if (t.name.rfind("console-", 0) != 0) continue;
     t.nice = stat_field(task.path() / "stat", 19);
-    t.policy = stat_field(task.path() / "stat", 41);
     std::ifstream status(task.path() / "status");
     for (std::string line; std::getline(status, line);)
       if (line.rfind("Cpus_allowed_list:", 0) == 0)
@@ -450,10 +447,9 @@ TEST(Console, ItsThreadsRunOnTheirOwnCpuAndGiveWayToTheLoop) {
     for (const ConsoleThread& t : threads) names.insert(t.name);
   }
   for (const ConsoleThread& t : threads) {
-    EXPECT_EQ(t.nice, 10) << t.name;
+    // The encoder takes the least share; the request threads, which carry the e-stop, more.
+    EXPECT_EQ(t.nice, t.name == "console-view" ? 19 : 10) << t.name;
     EXPECT_EQ(t.cpus, "0") << t.name;
-    // The encoder idles; the request threads, which carry the e-stop, do not.
-    EXPECT_EQ(t.policy, t.name == "console-view" ? SCHED_IDLE : SCHED_OTHER) << t.name;
   }
   EXPECT_EQ(names, roles);
   EXPECT_GE(threads.size(), 3u);  // the view's encoder, the listener and its request threads

@@ -3,7 +3,6 @@
 #include "app/rig_alignment.h"
 
 #include <chrono>
-#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
@@ -75,10 +74,6 @@ bool target_in_view(drivers::Camera& ccd, drivers::Camera& thermal, rt::Clock& c
 
 std::string session_block(const RigConfig& config, const calibration::AlignmentModel& model,
                           const std::vector<std::string>& problems, bool measured, bool forced) {
-  const auto& m = model.matrix;
-  char matrix[160];
-  std::snprintf(matrix, sizeof matrix, "[[%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g]]", m(0, 0), m(0, 1),
-                m(0, 2), m(1, 0), m(1, 1), m(1, 2));
   std::string y = "calibration:\n";
   y += "  file: " + base::json_string(config.calibration.file) + "\n";
   y += "  model: " + std::string(calibration::to_string(model.kind)) + "\n";

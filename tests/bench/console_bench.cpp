@@ -57,16 +57,16 @@ class Viewer {
   std::thread thread_;
 };
 
-// The real-time set-up of config/rig.yaml: the loop, the capture threads and the table's steps
-// under SCHED_FIFO, the loop on the second CPU and the console's threads on the first.
+// The real-time set-up config/rig.yaml ships, read from it: the loop, the capture threads and the
+// table's steps under SCHED_FIFO, the loop on the second CPU and the console's threads on the
+// first. Memory stays unlocked: the benchmark measures the schedule, not paging.
 void deployed_rt(RigConfig& config) {
-  config.rt.fifo_priority = 80;
-  config.rt.cpu = 1;
-  config.capture_rt.fifo_priority = 70;
-  config.capture_rt.cpu = 0;
-  config.step_rt.fifo_priority = 85;
-  config.step_rt.cpu = 0;
-  config.console.cpu = 0;
+  const RigConfig deployed = load_rig_config(RGBT_SOURCE_DIR "/config/rig.yaml");
+  config.rt = deployed.rt;
+  config.rt.lock_memory = false;
+  config.capture_rt = deployed.capture_rt;
+  config.step_rt = deployed.step_rt;
+  config.console.cpu = deployed.console.cpu;
 }
 
 // Why this process may not run threads under SCHED_FIFO; empty when it may.

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 data=${1:-../shared/data}
 rig=build/release/app/rgbt-rig
 [ -x "$rig" ] || { cmake --preset release >/dev/null && cmake --build --preset release >/dev/null; }
-trackers=(sgt sgt-seed-weights sgt-equal-bands sgt-no-gate sgt-no-motion sgt-whole-solves sgt-scale-filter csrt
+trackers=(sgt sgt-seed-weights sgt-equal-bands sgt-no-gate sgt-no-motion sgt-whole-solves sgt-pyramid sgt-unchecked-scale csrt
   csrt-rgbt)
 sequences=(sequences/vot15_car1 tno/tno_duine tno/tno_tree sequences/tir_crowd
   sequences/dtb70_surfing06 sequences/uav_wakeboard3 sequences/otb_human3

@@ -18,7 +18,8 @@ endfunction()
 # included. Reading real images needs OpenCV's codecs, which a board's core build may lack.
 set(core_test_sources unit/alignment_estimator_test.cpp unit/calibration_test.cpp unit/rt_test.cpp
                       unit/thermal_registration_test.cpp
-                      unit/rendered_scene.cpp unit/sgt_core_test.cpp unit/sgt_weights_test.cpp
+                      unit/rendered_scene.cpp unit/scale_filter_test.cpp unit/sgt_core_test.cpp
+                      unit/sgt_weights_test.cpp
                       unit/test_data.cpp)
 set(core_test_libraries rgbt_rt rgbt_calibration rgbt_sgt opencv_imgproc)
 if(TARGET opencv_imgcodecs)

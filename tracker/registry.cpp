@@ -27,16 +27,11 @@ constexpr SgtVariant sgt_variants[] = {
     // patch weights, but over the rig loop's 10 ms compute budget (docs/sgt.md).
     {"sgt-whole-solves",
      [](sgt::SgtParams& p) { p.admm_iterations_per_frame = p.admm_iterations; }},
-    // The scale filter that follows zooms (docs/sgt.md, "Scale: the sweep"), at the sweep's gain,
-    // with each graph solve whole on the next frame and the window on the last position, as the
-    // sweep ran it: spread over two, the patch weights lag and the filter's zoom tests end at 0.79x
-    // and 0.75x the target's size; with the window ahead, at 0.77x.
-    {"sgt-scale-filter",
-     [](sgt::SgtParams& p) {
-       p.scale_rate_gain = 0.4;
-       p.admm_iterations_per_frame = p.admm_iterations;
-       p.motion_prediction = 0.0;
-     }},
+    // The paper's pyramid of sizes scored by the SVM, with the change cost, instead of the
+    // discriminative scale filter (docs/sgt.md, "Scale").
+    {"sgt-pyramid", [](sgt::SgtParams& p) { p.discriminative_scale = false; }},
+    // The scale filter's size taken without the SVM's consent.
+    {"sgt-unchecked-scale", [](sgt::SgtParams& p) { p.scale_needs_consent = false; }},
 };
 
 }  // namespace

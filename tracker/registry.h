@@ -11,7 +11,8 @@
 namespace rgbt {
 
 // "sgt", its ablations ("sgt-seed-weights", "sgt-equal-bands", "sgt-no-gate"), whole graph
-// solves ("sgt-whole-solves") and its scale filter ("sgt-scale-filter"), then the baselines'.
+// solves ("sgt-whole-solves") and the paper's pyramid of sizes ("sgt-pyramid"), then the
+// baselines'.
 const std::vector<std::string>& tracker_names();
 
 // Throws std::invalid_argument "unknown tracker "NAME" (known: …)", every name of tracker_names()

@@ -54,6 +54,8 @@ void BM_TrackerUpdate(benchmark::State& state, const std::string& name) {
 }
 
 BENCHMARK_CAPTURE(BM_TrackerUpdate, sgt, std::string("sgt"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TrackerUpdate, sgt_pyramid, std::string("sgt-pyramid"))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrackerUpdate, kcf, std::string("kcf"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrackerUpdate, kcf_t, std::string("kcf-t"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrackerUpdate, kcf_rgbt, std::string("kcf-rgbt"))

@@ -102,17 +102,12 @@ FrameSet render_zoomed(int k, double zoom) {
   return f;
 }
 
-// With the scale filter on (gain 0.4), the box's size follows a steady zoom: 1.5%/frame over 40
-// frames is 1.79× (or 0.56×), and the box ends within 10% of it. The default pyramid, a cost of
-// 0.02 per 3% step and no filter, lags: its box ends at 0.73× the growing target. The filter is
-// off by default because it costs MSR on real sequences whose size hardly changes (docs/sgt.md).
+// SGT's box follows a steady zoom: 1.5%/frame over 40 frames is 1.79× (or 0.56×), and the box
+// ends within 10% of it. The paper's pyramid (`sgt-pyramid`: 5 sizes 3% apart scored by the SVM,
+// at a cost of 0.02 a step) lags: its box ends at 0.73× the growing target and fails this.
 void expect_size_follows(double zoom) {
   constexpr int frames = 40;
-  SgtParams params;
-  params.scale_rate_gain = 0.4;  // as `sgt-scale-filter` runs it (tracker/registry.cpp)
-  params.admm_iterations_per_frame = params.admm_iterations;
-  params.motion_prediction = 0.0;
-  SgtTracker tracker(params);
+  SgtTracker tracker;
   tracker.init(render_zoomed(0, zoom), zoomed_at(0, zoom));
   Box box;
   for (int k = 1; k < frames; ++k) box = tracker.update(render_zoomed(k, zoom)).box;
@@ -123,9 +118,12 @@ void expect_size_follows(double zoom) {
   EXPECT_GT(overlap(box, truth), 0.6) << "zoom " << zoom;
 }
 
-TEST(SgtCore, ScaleFilterFollowsAGrowingTarget) { expect_size_follows(1.015); }
+TEST(SgtCore, ItsBoxFollowsAGrowingTarget) { expect_size_follows(1.015); }
 
-TEST(SgtCore, ScaleFilterFollowsAShrinkingTarget) { expect_size_follows(1.0 / 1.015); }
+TEST(SgtCore, ItsBoxFollowsAShrinkingTarget) { expect_size_follows(1.0 / 1.015); }
+
+// A target that keeps its size keeps the box's: the filter does not creep.
+TEST(SgtCore, ItsBoxKeepsTheSizeOfATargetThatKeepsItsOwn) { expect_size_follows(1.0); }
 
 }  // namespace
 }  // namespace rgbt::sgt

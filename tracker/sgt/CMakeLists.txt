@@ -3,6 +3,7 @@ add_library(rgbt_sgt
   graph_model.cpp
   modality_weights.cpp
   region_features.cpp
+  scale_filter.cpp
   sgt_tracker.cpp
   structured_svm.cpp
 )

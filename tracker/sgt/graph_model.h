@@ -10,7 +10,6 @@
 
 namespace rgbt::sgt {
 
-inline constexpr int max_modalities = 2;
 inline constexpr int max_feature_rows = 32;  // d: 3 colour channels + gradient, 8 bins each
 inline constexpr int max_admm_iterations = 16;
 

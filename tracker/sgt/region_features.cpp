@@ -5,14 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
+
+#include "tracker/sgt/orientation_bins.h"
 
 namespace rgbt::sgt {
 namespace {
-
-// A flat patch's few noisy gradients must not be stretched into a confident histogram.
-constexpr float gradient_floor_per_pixel = 4.0f;
 
 template <int size>
 using Bins = Eigen::Map<Eigen::Array<float, size, 1>>;
@@ -21,33 +19,6 @@ using ConstBins = Eigen::Map<const Eigen::Array<float, size, 1>>;
 
 int colour_bin(float value) {
   return std::min(bins - 1, static_cast<int>(value * (bins / 256.0f)));
-}
-
-// Bin boundaries k·π/8 as unit directions, so binning compares cross products instead of
-// calling atan2 for every pixel.
-struct OrientationBoundaries {
-  std::array<float, bins - 1> cosine{};
-  std::array<float, bins - 1> sine{};
-  OrientationBoundaries() {
-    for (int k = 1; k < bins; ++k) {
-      cosine[k - 1] = std::cos(std::numbers::pi_v<float> * static_cast<float>(k) / bins);
-      sine[k - 1] = std::sin(std::numbers::pi_v<float> * static_cast<float>(k) / bins);
-    }
-  }
-};
-
-const OrientationBoundaries boundary;
-
-// Unsigned orientation (a dark-to-bright edge is a bright-to-dark one): the angle θ ∈ [0, π)
-// passes boundary φ exactly when sin(θ − φ) ∝ gy cos φ − gx sin φ is not negative.
-int orientation_bin(float gx, float gy) {
-  if (gy < 0.0f || (gy == 0.0f && gx < 0.0f)) {
-    gx = -gx;
-    gy = -gy;
-  }
-  int bin = 0;
-  for (int k = 0; k < bins - 1; ++k) bin += gy * boundary.cosine[k] - gx * boundary.sine[k] >= 0.0f;
-  return bin;
 }
 
 }  // namespace

@@ -27,6 +27,13 @@ struct RegionBox {
   double h = 0.0;
 };
 
+// A region's grey levels (0..255), row by row: what the scale filter samples its sizes from.
+struct GreyPlane {
+  const float* pixels = nullptr;
+  int width = 0;
+  int height = 0;
+};
+
 class RegionFeatures {
  public:
   static constexpr int max_colour_channels = 3;
@@ -49,6 +56,7 @@ class RegionFeatures {
   // The box's patches and the ring of background patches around it: a (8 + 2)² grid over the box
   // grown by one patch on each side, patch-major, normalised as describe() does.
   void describe_with_surround(const RegionBox& box, float* out) const;
+  GreyPlane grey() const { return {grey_.data(), width_, height_}; }
 
  private:
   // Each step is compiled once per channel count, so the per-pixel loops over channels and

@@ -8,7 +8,8 @@ inline constexpr int patch_count = patches_per_side * patches_per_side;  // the 
 // The graph's nodes: the box's patches and one ring of background patches around the box.
 inline constexpr int surround_per_side = patches_per_side + 2;
 inline constexpr int node_count = surround_per_side * surround_per_side;
-inline constexpr int bins = 8;  // per colour channel and for gradient orientation
+inline constexpr int bins = 8;            // per colour channel and for gradient orientation
+inline constexpr int max_modalities = 2;  // visible and infrared
 
 // Every buffer is sized from these at construction; update() never grows anything.
 struct SgtCapacity {
@@ -16,6 +17,18 @@ struct SgtCapacity {
   int support_vectors = 100;  // the structured SVM's budget
   int training_samples = 81;  // boxes sampled around the target to train on each frame
   int candidates = 400;       // translation candidates scored per frame (all levels)
+};
+
+// The scale filter's parameters are those of the discriminative scale space tracker (Danelljan
+// et al., BMVC 2014), which introduced this filter: 33 sizes 2% apart, learning rate 0.025,
+// regulariser 0.01, a label of σ = ¼ √33 sizes, each size resampled to at most 512 pixels.
+struct ScaleFilterParams {
+  int scales = 33;
+  double step = 1.02;
+  double learning_rate = 0.025;
+  double lambda = 0.01;
+  double sigma_factor = 0.25;
+  int template_area = 512;
 };
 
 struct SgtParams {
@@ -59,17 +72,20 @@ struct SgtParams {
   // (1) overshoots a target that turns. 0.5 from the tuning set's sweep (docs/sgt.md).
   double motion_prediction = 0.5;
 
-  // Scale: N scales a^n around the new centre.
+  // Scale: the box's size from the discriminative scale filter (scale_filter.h), learned on the
+  // learning frames. Off, from the paper's pyramid below, scored by the SVM (docs/sgt.md).
+  bool discriminative_scale = true;
+  // The filter's size is taken only where the SVM scores it at least as well as the current one.
+  // Without that consent the filter alone shrank the box of a rendered striped target that keeps
+  // its size to 0.25× in 29 frames (sgt_core_test.cpp; docs/sgt.md, "Scale").
+  bool scale_needs_consent = true;
+  ScaleFilterParams scale_filter;
+  // The paper's pyramid: N scales a^n around the new centre.
   int scales = 5;
   double scale_step = 1.03;
   // What a^n gives up in score per step |n|: the size changes slowly. Without it a partly
   // occluded target's box shrinks away from the occluder frame after frame and learns the part.
   double scale_change_cost = 0.02;
-  // The one-dimensional scale filter: the pyramid is centred on the size the box's smoothed
-  // rate of change predicts, the rate updated by this gain each frame. 0 (off) by default: in
-  // the sweep every gain that followed a zoom lost MSR on the in-sample real sequences, whose
-  // size hardly changes (docs/sgt.md, "Scale: the sweep").
-  double scale_rate_gain = 0.0;
 
   // Modality weights: the mean squared distance between a clean band's unit patch histograms
   // and its learned appearance of the target from one learning frame to the next; below it, a

@@ -5,7 +5,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -64,6 +63,7 @@ SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
                RegionFeatures(colour_channels[infrared], capacity.region_side)},
       graph_(std::make_unique<GraphModel>(params)),
       modality_(std::make_unique<ModalityWeights>(params)),
+      scale_filter_(params.scale_filter),
       raw_(),
       psi_(),
       samples_(),
@@ -106,7 +106,6 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
     throw std::invalid_argument("sgt: infrared frames must be 8-bit grey");
   if (!is_valid(target))
     throw std::invalid_argument("sgt: the initial box must be finite and not empty");
-  scale_rate_ = 0.0;
   velocity_x_ = velocity_y_ = 0.0;
   box_ = Box{target.x - 1.0, target.y - 1.0, std::max(target.w, minimum_side),
              std::max(target.h, minimum_side)};
@@ -128,6 +127,9 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   svm_->reset();
   train(box);
   svm_->freeze_initial();
+  const cv::Mat& frame = active_[visible] ? frames.visible : frames.infrared;
+  largest_side_ = std::max(frame.cols, frame.rows);
+  if (params_.discriminative_scale) scale_filter_.start(grey_planes(), box);
 }
 
 TrackResult SgtTracker::update(const FrameSet& frames) {
@@ -138,7 +140,8 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
                       box_.y + params_.motion_prediction * velocity_y_, box_.w, box_.h};
   build_regions(frames, predicted.x + predicted.w / 2.0, predicted.y + predicted.h / 2.0);
   fold_classifier();
-  const Candidate best = search_scale(search_translation(to_region(predicted)));
+  const Candidate found = search_translation(to_region(predicted));
+  const Candidate best = params_.discriminative_scale ? resize(found) : search_scale(found);
   separate_bands(best.box);
   describe(best.box, raw_.data());
   weigh(raw_.data(), psi_.data());
@@ -157,6 +160,7 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
     // Judged on every frame, not only learning ones, the tuning set's MSR fell from 0.825 to
     // 0.801 (in-sample, docs/sgt.md).
     train(best.box);
+    if (params_.discriminative_scale) scale_filter_.learn(grey_planes(), best.box);
     modality_->learn(patches, patch_weight_);
     take_modality_weights();
     if (!graph_->solving()) start_graph(best.box);
@@ -312,32 +316,51 @@ SgtTracker::Candidate SgtTracker::search_translation(const RegionBox& previous) 
   return best;
 }
 
-// The pyramid b = p a^n, n = −(N−1)/2 … (N−1)/2, around the new centre; a size must beat the
-// predicted size p by the change's cost, and p wins ties. p = e^v continues the box's smoothed
-// rate of size change v (a one-dimensional scale filter, `scale_rate_gain`); with the gain 0,
-// as by default, p = 1 and this is the paper's pyramid with the cost (docs/sgt.md).
+// The paper's pyramid b = a^n, n = −(N−1)/2 … (N−1)/2, around the new centre, scored by the SVM;
+// a size must beat the current one by the change's cost, and the current size wins ties
+// (`sgt-pyramid`; docs/sgt.md).
 SgtTracker::Candidate SgtTracker::search_scale(const Candidate& centre) {
   const auto change_cost = static_cast<float>(params_.scale_change_cost);
   const double cx = centre.box.x + centre.box.w / 2.0;
   const double cy = centre.box.y + centre.box.h / 2.0;
   const int half = (params_.scales - 1) / 2;
-  const double predicted = std::exp(scale_rate_);
-  Candidate best{centre.box, -std::numeric_limits<float>::infinity()};
+  Candidate best = centre;
   for (int n = -half; n <= half; ++n) {
-    if (n == 0 && scale_rate_ == 0.0) {  // the centre itself, already scored
-      if (centre.score >= best.score) best = centre;
-      continue;
-    }
-    const double b = predicted * std::pow(params_.scale_step, n);
+    if (n == 0) continue;  // the centre itself, already scored
+    const double b = std::pow(params_.scale_step, n);
     const RegionBox scaled = centred({0, 0, centre.box.w * b, centre.box.h * b}, cx, cy);
     if (scaled.w / geometry_.scale < minimum_side || scaled.h / geometry_.scale < minimum_side)
       continue;
     const float s = score(scaled) - change_cost * static_cast<float>(std::abs(n));
-    if (s > best.score || (s == best.score && n == 0)) best = {scaled, s};
+    if (s > best.score) best = {scaled, s};
   }
-  const double change = std::log(best.box.w / centre.box.w);
-  scale_rate_ = (1.0 - params_.scale_rate_gain) * scale_rate_ + params_.scale_rate_gain * change;
   return best;
+}
+
+// The size the scale filter finds around the new centre, no smaller than a patch grid needs and
+// no larger than the frame, taken only where the SVM scores it at least as well as the current
+// size (`scale_needs_consent`).
+SgtTracker::Candidate SgtTracker::resize(const Candidate& centre) {
+  const double k = geometry_.scale;
+  const double smallest = minimum_side * k / std::min(centre.box.w, centre.box.h);
+  const double largest = largest_side_ * k / std::max(centre.box.w, centre.box.h);
+  const double factor =
+      std::clamp(scale_filter_.estimate(grey_planes(), centre.box), smallest, largest);
+  if (factor == 1.0) return centre;
+  const double cx = centre.box.x + centre.box.w / 2.0;
+  const double cy = centre.box.y + centre.box.h / 2.0;
+  const RegionBox sized = centred({0, 0, centre.box.w * factor, centre.box.h * factor}, cx, cy);
+  if (!params_.scale_needs_consent) return {sized, centre.score};
+  const float s = score(sized);
+  return s >= centre.score ? Candidate{sized, s} : centre;
+}
+
+// The bands the scale filter reads: a band without an image this frame has none.
+std::array<GreyPlane, max_modalities> SgtTracker::grey_planes() const {
+  std::array<GreyPlane, max_modalities> planes{};
+  for (std::size_t m = 0; m < max_modalities; ++m)
+    if (contrast_[m] > 0.0) planes[m] = regions_[m].grey();
+  return planes;
 }
 
 // Struck's structured sample: the target and rings of shifted boxes, with loss 1 − IoU.

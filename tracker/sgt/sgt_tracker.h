@@ -9,6 +9,7 @@
 #include "tracker/sgt/graph_model.h"
 #include "tracker/sgt/modality_weights.h"
 #include "tracker/sgt/region_features.h"
+#include "tracker/sgt/scale_filter.h"
 #include "tracker/sgt/sgt_params.h"
 #include "tracker/sgt/structured_svm.h"
 #include "tracker/tracker.h"
@@ -50,6 +51,8 @@ class SgtTracker final : public Tracker {
   float score(const RegionBox& box);
   Candidate search_translation(const RegionBox& previous);
   Candidate search_scale(const Candidate& centre);
+  Candidate resize(const Candidate& centre);
+  std::array<GreyPlane, max_modalities> grey_planes() const;
   void train(const RegionBox& box);
   int active_count() const;
   std::array<BoxPatches, max_modalities> box_patches(const float* raw) const;
@@ -77,6 +80,8 @@ class SgtTracker final : public Tracker {
   std::unique_ptr<GraphModel> graph_;
   std::unique_ptr<ModalityWeights> modality_;
   std::unique_ptr<StructuredSvm> svm_;
+  ScaleFilter scale_filter_;
+  double largest_side_ = 0.0;  // frame pixels: the box grows no wider or taller than the frame
   NodeVector seeds_;
   std::vector<float> raw_;           // one box's patch histograms, all modalities
   std::vector<float> surround_raw_;  // the graph's nodes' histograms, all modalities
@@ -86,7 +91,6 @@ class SgtTracker final : public Tracker {
   std::vector<float> samples_;       // training Ψs
   std::vector<float> losses_;
   std::vector<Candidate> candidates_;
-  double scale_rate_ = 0.0;  // the box's smoothed log-size change per frame
   double velocity_x_ = 0.0;  // the box centre's last displacement on a learning frame, frame px
   double velocity_y_ = 0.0;
 };

@@ -1,0 +1,245 @@
+// The scale filter: each size of the pyramid resampled to one small template per band, described
+// by cell histograms of gradient orientation and the cells' grey levels, then a correlation
+// filter along the sizes solved per DFT bin.
+#include "tracker/sgt/scale_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "tracker/sgt/orientation_bins.h"
+
+namespace rgbt::sgt {
+namespace {
+
+using Complex = std::complex<float>;
+
+// The grey level at region point (x, y), bilinear, the border repeated outside the region.
+float grey_at(const GreyPlane& band, double x, double y) {
+  const double fx = std::clamp(x - 0.5, 0.0, band.width - 1.0);
+  const double fy = std::clamp(y - 0.5, 0.0, band.height - 1.0);
+  const int x0 = std::min(static_cast<int>(fx), std::max(band.width - 2, 0));
+  const int y0 = std::min(static_cast<int>(fy), std::max(band.height - 2, 0));
+  const int x1 = std::min(x0 + 1, band.width - 1);
+  const int y1 = std::min(y0 + 1, band.height - 1);
+  const auto wx = static_cast<float>(fx - x0);
+  const auto wy = static_cast<float>(fy - y0);
+  const float* row0 = band.pixels + static_cast<std::ptrdiff_t>(y0) * band.width;
+  const float* row1 = band.pixels + static_cast<std::ptrdiff_t>(y1) * band.width;
+  const float top = row0[x0] + wx * (row0[x1] - row0[x0]);
+  const float bottom = row1[x0] + wx * (row1[x1] - row1[x0]);
+  return top + wy * (bottom - top);
+}
+
+}  // namespace
+
+ScaleFilter::ScaleFilter(const ScaleFilterParams& params) : params_(params) {
+  const int s = params.scales;
+  if (s < 3 || s > max_scales || s % 2 == 0)
+    throw std::invalid_argument("scale filter: an odd number of sizes from 3 to 65");
+  frequencies_ = (s + 1) / 2;
+  const int centre = (s - 1) / 2;
+  const double sigma = params.sigma_factor * std::sqrt(static_cast<double>(s));
+  for (int n = 0; n < s; ++n) {
+    factors_.push_back(std::pow(params.step, n - centre));
+    window_.push_back(
+        static_cast<float>(0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (n + 1) / (s + 1))));
+  }
+  for (int k = 0; k < frequencies_; ++k) {
+    Complex label{};
+    for (int n = 0; n < s; ++n) {
+      const double phase = -2.0 * std::numbers::pi * k * n / s;
+      twiddle_.emplace_back(static_cast<float>(std::cos(phase)),
+                            static_cast<float>(std::sin(phase)));
+      const double g = std::exp(-0.5 * (n - centre) * (n - centre) / (sigma * sigma));
+      label += static_cast<float>(g) * twiddle_.back();
+    }
+    label_.push_back(label);
+  }
+  const int most_features = max_modalities * max_cells * features_per_cell;
+  template_.assign(static_cast<std::size_t>(max_cells * cell * cell), 0.0f);
+  sizes_.assign(static_cast<std::size_t>(most_features * s), 0.0f);
+  spectrum_.assign(static_cast<std::size_t>(most_features * frequencies_), Complex{});
+  numerator_.assign(spectrum_.size(), Complex{});
+  denominator_.assign(static_cast<std::size_t>(frequencies_), 0.0f);
+  response_.assign(static_cast<std::size_t>(frequencies_), Complex{});
+  size_response_.assign(static_cast<std::size_t>(s), 0.0f);
+}
+
+// The template keeps the box's aspect and holds at most `template_area` pixels in whole cells.
+void ScaleFilter::start(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box) {
+  const double shrink = std::min(1.0, std::sqrt(params_.template_area / (box.w * box.h)));
+  cells_x_ = std::max(1, static_cast<int>(box.w * shrink / cell));
+  cells_y_ = std::max(1, static_cast<int>(box.h * shrink / cell));
+  while (cells_x_ * cells_y_ > max_cells) {
+    if (cells_x_ >= cells_y_)
+      --cells_x_;
+    else
+      --cells_y_;
+  }
+  features_ = max_modalities * cells_x_ * cells_y_ * features_per_cell;
+  share_between_cells(cells_x_, column_share_);
+  share_between_cells(cells_y_, row_share_);
+  describe_sizes(bands, box);
+  update_model(1.0);
+}
+
+void ScaleFilter::learn(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box) {
+  describe_sizes(bands, box);
+  update_model(params_.learning_rate);
+}
+
+// y(n) = Σ_k Y_k e^(2πi k n / S) with Y_k = Σ_d A_dk Z_dk / (B_k + λ), the bins above S/2 being
+// the conjugates of those below: twice the real part of each bin from 1 up.
+double ScaleFilter::estimate(const std::array<GreyPlane, max_modalities>& bands,
+                             const RegionBox& box) {
+  describe_sizes(bands, box);
+  for (int k = 0; k < frequencies_; ++k) {
+    Complex sum{};
+    for (int d = 0; d < features_; ++d) {
+      const auto i = static_cast<std::size_t>(d * frequencies_ + k);
+      sum += numerator_[i] * spectrum_[i];
+    }
+    response_[static_cast<std::size_t>(k)] =
+        sum / (denominator_[static_cast<std::size_t>(k)] + static_cast<float>(params_.lambda));
+  }
+  const int s = params_.scales;
+  float peak = -std::numeric_limits<float>::infinity();
+  int best = (s - 1) / 2;
+  for (int n = 0; n < s; ++n) {
+    float y = response_[0].real();
+    for (int k = 1; k < frequencies_; ++k) {
+      // e^(+2πi k n / S) is the conjugate of the forward twiddle.
+      y += 2.0f * (response_[static_cast<std::size_t>(k)] *
+                   std::conj(twiddle_[static_cast<std::size_t>(k * s + n)]))
+                      .real();
+    }
+    size_response_[static_cast<std::size_t>(n)] = y;
+    if (y > peak) {
+      peak = y;
+      best = n;
+    }
+  }
+  return factors_[static_cast<std::size_t>(best)];
+}
+
+// Every size of the pyramid around the box's centre, each band's template described and
+// tapered. The bands count alike: weighted by SGT's modality weights, which fall with the
+// separability guard as a box slips off its target, the filter's sizes on the rendered targets
+// of sgt_core_test.cpp and the tuning set's MSR were worse (docs/sgt.md, "Scale").
+void ScaleFilter::describe_sizes(const std::array<GreyPlane, max_modalities>& bands,
+                                 const RegionBox& box) {
+  const int per_band = cells_x_ * cells_y_ * features_per_cell;
+  const double cx = box.x + box.w / 2.0;
+  const double cy = box.y + box.h / 2.0;
+  for (int n = 0; n < params_.scales; ++n) {
+    const double w = box.w * factors_[static_cast<std::size_t>(n)];
+    const double h = box.h * factors_[static_cast<std::size_t>(n)];
+    float* out = sizes_.data() + static_cast<std::ptrdiff_t>(n) * features_;
+    for (std::size_t m = 0; m < max_modalities; ++m, out += per_band) {
+      const float weight = window_[static_cast<std::size_t>(n)];
+      if (bands[m].pixels == nullptr) {
+        std::fill_n(out, per_band, 0.0f);
+        continue;
+      }
+      sample_template(bands[m], cx - w / 2.0, cy - h / 2.0, w, h);
+      describe_template(out);
+      for (int d = 0; d < per_band; ++d) out[d] *= weight;
+    }
+  }
+  transform();
+}
+
+void ScaleFilter::sample_template(const GreyPlane& band, double left, double top, double w,
+                                  double h) {
+  const int tw = cells_x_ * cell;
+  const int th = cells_y_ * cell;
+  for (int v = 0; v < th; ++v) {
+    const double y = top + (v + 0.5) * h / th;
+    for (int u = 0; u < tw; ++u)
+      template_[static_cast<std::size_t>(v * tw + u)] = grey_at(band, left + (u + 0.5) * w / tw, y);
+  }
+}
+
+// Per cell: the orientation histogram of the template's gradients, normalised by its mass and a
+// floor as the region's patch histograms are. Gradients only, as the filter's paper describes
+// sizes: the cells' mean grey levels were tried as well, and on the rendered target of
+// sgt_core_test.cpp, whose 12 px stripes fall on the 4 px cells with a phase that changes with
+// the size, they pulled a target that kept its size down to 0.35× in 30 frames (docs/sgt.md).
+void ScaleFilter::describe_template(float* out) const {
+  const int tw = cells_x_ * cell;
+  const int th = cells_y_ * cell;
+  std::fill_n(out, cells_x_ * cells_y_ * features_per_cell, 0.0f);
+  for (int v = 0; v < th; ++v) {
+    const float* row = template_.data() + static_cast<std::ptrdiff_t>(v) * tw;
+    const float* up = template_.data() + static_cast<std::ptrdiff_t>(std::max(v - 1, 0)) * tw;
+    const float* down =
+        template_.data() + static_cast<std::ptrdiff_t>(std::min(v + 1, th - 1)) * tw;
+    for (int u = 0; u < tw; ++u) {
+      const float gx = row[std::min(u + 1, tw - 1)] - row[std::max(u - 1, 0)];
+      const float gy = down[u] - up[u];
+      const int bin = orientation_bin(gx, gy);
+      const float magnitude = std::sqrt(gx * gx + gy * gy);
+      for (const CellShare& across : column_share_[static_cast<std::size_t>(u)]) {
+        for (const CellShare& down_share : row_share_[static_cast<std::size_t>(v)]) {
+          out[(down_share.cell * cells_x_ + across.cell) * features_per_cell + bin] +=
+              magnitude * across.weight * down_share.weight;
+        }
+      }
+    }
+  }
+  constexpr float pixels = cell * cell;
+  for (int c = 0; c < cells_x_ * cells_y_; ++c) {
+    float* features = out + c * features_per_cell;
+    float mass = 0.0f;
+    for (int b = 0; b < bins; ++b) mass += features[b];
+    const float norm = 1.0f / (mass + gradient_floor_per_pixel * pixels);
+    for (int b = 0; b < bins; ++b) features[b] *= norm;
+  }
+}
+
+// A template pixel's vote goes to the two cells whose centres it lies between, in proportion to
+// its nearness, so that an edge moving within a cell moves its weight smoothly to the next.
+void ScaleFilter::share_between_cells(int cells, std::vector<std::array<CellShare, 2>>& shares) {
+  shares.resize(static_cast<std::size_t>(cells * cell));
+  for (int p = 0; p < cells * cell; ++p) {
+    const double at = (p + 0.5) / cell - 0.5;  // in cells, 0 at the first cell's centre
+    const int first = static_cast<int>(std::floor(at));
+    const auto far = static_cast<float>(at - first);
+    shares[static_cast<std::size_t>(p)] = {CellShare{std::clamp(first, 0, cells - 1), 1.0f - far},
+                                           CellShare{std::clamp(first + 1, 0, cells - 1), far}};
+  }
+}
+
+// Each feature's DFT along the sizes, bins 0 … (S − 1) / 2.
+void ScaleFilter::transform() {
+  const int s = params_.scales;
+  for (int d = 0; d < features_; ++d) {
+    for (int k = 0; k < frequencies_; ++k) {
+      Complex sum{};
+      const Complex* w = twiddle_.data() + static_cast<std::ptrdiff_t>(k) * s;
+      for (int n = 0; n < s; ++n) sum += sizes_[static_cast<std::size_t>(n * features_ + d)] * w[n];
+      spectrum_[static_cast<std::size_t>(d * frequencies_ + k)] = sum;
+    }
+  }
+}
+
+// A_dk ← (1 − η) A_dk + η G_k conj(X_dk); B_k ← (1 − η) B_k + η Σ_d |X_dk|².
+void ScaleFilter::update_model(double rate) {
+  const auto eta = static_cast<float>(rate);
+  for (int k = 0; k < frequencies_; ++k) {
+    float energy = 0.0f;
+    for (int d = 0; d < features_; ++d) {
+      const auto i = static_cast<std::size_t>(d * frequencies_ + k);
+      numerator_[i] = (1.0f - eta) * numerator_[i] +
+                      eta * label_[static_cast<std::size_t>(k)] * std::conj(spectrum_[i]);
+      energy += std::norm(spectrum_[i]);
+    }
+    auto& b = denominator_[static_cast<std::size_t>(k)];
+    b = (1.0f - eta) * b + eta * energy;
+  }
+}
+
+}  // namespace rgbt::sgt

@@ -1,17 +1,24 @@
 # The rgbt-rig executable: the composition root; its subcommands form a library the tests share.
 
-# The console's web files, compiled in as bytes: the binary serves them and nothing else.
-set(console_asset_files index.html console.js console.css)
-list(TRANSFORM console_asset_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/console/assets/
-     OUTPUT_VARIABLE console_asset_paths)
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp
-  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp
-          -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/console/assets "-DFILES=${console_asset_files}"
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_console_assets.cmake
-  DEPENDS ${console_asset_paths} ${PROJECT_SOURCE_DIR}/cmake/embed_console_assets.cmake
-  COMMENT "Embedding the console's web files"
-  VERBATIM)
+# The operator's pages (the console's, the annotation workbench's), compiled in as bytes: the
+# binary serves them and nothing else.
+function(rgbt_embed_page function)
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${function}.cpp
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${function}.cpp
+            "-DFILES=${ARGN}" -DFUNCTION=${function}
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_console_assets.cmake
+    DEPENDS ${ARGN} ${PROJECT_SOURCE_DIR}/cmake/embed_console_assets.cmake
+    COMMENT "Embedding the pages of ${function}"
+    VERBATIM)
+endfunction()
+set(pages ${CMAKE_CURRENT_SOURCE_DIR})
+# operator.js, the token and the calls, is both pages' own.
+rgbt_embed_page(console_assets ${pages}/console/assets/index.html ${pages}/console/assets/console.js
+  ${pages}/console/assets/console.css ${pages}/console/assets/operator.js)
+rgbt_embed_page(workbench_assets ${pages}/annotation/assets/index.html
+  ${pages}/annotation/assets/workbench.js ${pages}/annotation/assets/workbench.css
+  ${pages}/console/assets/operator.js)
 
 add_library(rgbt_app STATIC
   annotate_command.cpp
@@ -19,11 +26,13 @@ add_library(rgbt_app STATIC
   annotation/dataset_export.cpp
   annotation/keyframe_fill.cpp
   annotation/sequence_annotation.cpp
+  annotation/workbench.cpp
   calibrate_command.cpp
   calibration_file.cpp
   camera_commands.cpp
   capture_thread.cpp
   console/console.cpp
+  console/operator_server.cpp
   console/console_settings.cpp
   console/console_status.cpp
   console/ctl_command.cpp
@@ -31,6 +40,7 @@ add_library(rgbt_app STATIC
   console/view_encoder.cpp
   console/view_frames.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/workbench_assets.cpp
   convert_command.cpp
   demo_command.cpp
   hardware_rig.cpp

@@ -1,14 +1,15 @@
 // `rgbt-rig annotate SOURCE --export DIR`: a session or sequence, whole or cut, exported as a
-// benchmark dataset without a browser (docs/annotation.md).
-#include <cstdlib>
+// benchmark dataset without a browser; `--listen ADDR:PORT`: the workbench that does it in one
+// (docs/annotation.md).
+#include <csignal>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/annotation/dataset_export.h"
+#include "app/annotation/workbench.h"
 #include "app/commands.h"
-#include "base/utc_time.h"
 
 namespace rgbt::app {
 namespace {
@@ -19,28 +20,25 @@ struct AnnotateOptions {
   std::string layout = "rgbt234";
   std::vector<std::string> cuts;
   std::vector<std::string> attributes;
+  std::string listen;
+  std::string save;
+  std::string export_root = ".";
+  std::string token_file;
 };
 
 // A session with no cuts is one sequence, its boxes as they stand; each cut is named after its
-// source and frame range, which keeps the names of one session's cuts apart.
+// source and frame range.
 std::vector<AnnotatedSequence> sequences_of(const AnnotateOptions& options,
                                             const AnnotationSource& source) {
   std::vector<AnnotatedSequence> sequences;
   if (options.cuts.empty()) sequences.push_back(cut_sequence(source, 1, source.frames()));
   for (const std::string& text : options.cuts) {
     const auto [first, last] = parse_cut(text);
-    AnnotatedSequence s = cut_sequence(source, first, last);
-    s.name += "-" + std::to_string(first) + "-" + std::to_string(last);
-    sequences.push_back(std::move(s));
+    sequences.push_back(named_cut(source, first, last));
   }
   for (AnnotatedSequence& s : sequences)
     s.attributes.insert(options.attributes.begin(), options.attributes.end());
   return sequences;
-}
-
-std::string annotator() {
-  const char* user = std::getenv("USER");
-  return user != nullptr && *user != '\0' ? user : "unknown";
 }
 
 void run_export(const AnnotateOptions& options) {
@@ -48,10 +46,33 @@ void run_export(const AnnotateOptions& options) {
   const AnnotationSource source = read_annotation_source(options.source);
   const std::vector<AnnotatedSequence> sequences = sequences_of(options, source);
   export_dataset(options.out, eval::protocol_from_string(options.layout), source, sequences,
-                 {annotator(), base::utc_now()});
+                 export_record_now());
   std::cout << "exported " << sequences.size() << " sequence" << (sequences.size() == 1 ? "" : "s")
             << " of " << options.source << " to " << options.out << " (" << options.layout
             << " layout)\n";
+}
+
+// Serves the workbench until SIGINT or SIGTERM. The signals are blocked before the server's
+// threads start, so they inherit the mask and only this thread takes them.
+void run_workbench(const AnnotateOptions& options) {
+  WorkbenchSettings settings;
+  parse_console_listen(options.listen, settings.http, "--listen");
+  settings.http.token_file = options.token_file;
+  const std::filesystem::path source = std::filesystem::path(options.source).lexically_normal();
+  settings.save_folder = options.save.empty()
+                             ? std::filesystem::path(source.string() + ".annotation")
+                             : std::filesystem::path(options.save);
+  settings.export_root = options.export_root;
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+  const Workbench workbench(source, settings);
+  std::cout << "annotate: " << workbench.url() << " (token: " << workbench.token_where()
+            << "; saves: " << settings.save_folder.string() << ")" << std::endl;
+  int signal = 0;
+  sigwait(&stop, &signal);
 }
 
 }  // namespace
@@ -62,8 +83,26 @@ void add_annotate_command(CLI::App& app) {
       "annotate", "Turn a capture session or a sequence into a benchmark dataset");
   annotate->add_option("SOURCE", options->source, "A capture session or a sequence folder")
       ->required();
-  annotate->add_option("--export", options->out, "Write the dataset to this new folder")
-      ->required();
+  CLI::Option* out =
+      annotate->add_option("--export", options->out, "Write the dataset to this new folder");
+  CLI::Option* listen = annotate->add_option(
+      "--listen", options->listen,
+      "Serve the workbench at ADDR:PORT (127.0.0.1:8090; port 0: any free one)");
+  out->excludes(listen);
+  listen->excludes(out);
+  annotate
+      ->add_option("--save", options->save,
+                   "The workbench's saves, one file a cut (default: SOURCE.annotation)")
+      ->needs(listen);
+  annotate
+      ->add_option("--export-root", options->export_root,
+                   "The folder the workbench exports datasets into")
+      ->needs(listen)
+      ->capture_default_str();
+  annotate
+      ->add_option("--token-file", options->token_file,
+                   "The workbench's token: read when it exists (0600), else written there")
+      ->needs(listen);
   annotate->add_option("--layout", options->layout, "rgbt234, gtot or lasher")
       ->check(CLI::IsMember({"rgbt234", "gtot", "lasher"}))
       ->capture_default_str();
@@ -73,7 +112,11 @@ void add_annotate_command(CLI::App& app) {
   annotate->add_option("--attribute", options->attributes,
                        "An attribute every exported sequence carries (NO PO HO LI LR TC DEF FM "
                        "SV MB CM BC); repeat for more");
-  annotate->callback([options] { run_export(*options); });
+  annotate->callback([options] {
+    if (!options->listen.empty()) return run_workbench(*options);
+    if (options->out.empty()) throw CLI::RequiredError("--export or --listen");
+    run_export(*options);
+  });
 }
 
 }  // namespace rgbt::app

@@ -1,11 +1,15 @@
-# Turns the console's pages, script and style into a C++ source holding their bytes, so the
-# binary serves them without touching the file system. Run by app/CMakeLists.txt at build time:
-#   cmake -DOUT=console_assets.cpp -DROOT=app/console/assets -DFILES="index.html;console.js" -P ...
+# Turns a page, its script and style (the console's, the annotation workbench's) into a C++
+# source holding their bytes, so the binary serves them without touching the file system. Run by
+# app/CMakeLists.txt at build time, once per page; FUNCTION names the set's accessor, each file
+# is served at /NAME (index.html at /):
+#   cmake -DOUT=console_assets.cpp -DFUNCTION=console_assets
+#         -DFILES="/src/app/console/assets/index.html;/src/app/console/assets/console.js" -P ...
 set(entries "")
 set(arrays "")
 set(index 0)
-foreach(name IN LISTS FILES)
-  file(READ "${ROOT}/${name}" hex HEX)
+foreach(file IN LISTS FILES)
+  get_filename_component(name "${file}" NAME)
+  file(READ "${file}" hex HEX)
   string(LENGTH "${hex}" hex_length)
   math(EXPR size "${hex_length} / 2")
   string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
@@ -17,7 +21,7 @@ foreach(name IN LISTS FILES)
   elseif(name MATCHES "\\.css$")
     set(type "text/css; charset=utf-8")
   else()
-    message(FATAL_ERROR "${name}: the console serves .html, .js and .css only")
+    message(FATAL_ERROR "${name}: the operator's pages serve .html, .js and .css only")
   endif()
   set(path "/${name}")
   if(name STREQUAL "index.html")
@@ -27,7 +31,7 @@ foreach(name IN LISTS FILES)
          "    {\"${path}\", \"${type}\", {reinterpret_cast<const char*>(asset_${index}), ${size}}},\n")
   math(EXPR index "${index} + 1")
 endforeach()
-file(WRITE "${OUT}.new" "// Generated at build time by cmake/embed_console_assets.cmake from app/console/assets.
+file(WRITE "${OUT}.new" "// Generated at build time by cmake/embed_console_assets.cmake for ${FUNCTION}().
 #include \"app/console/console_assets.h\"
 
 #include <array>
@@ -39,7 +43,7 @@ const std::array<ConsoleAsset, ${index}> assets = {{
 ${entries}}};
 }  // namespace
 
-std::span<const ConsoleAsset> console_assets() { return assets; }
+std::span<const ConsoleAsset> ${FUNCTION}() { return assets; }
 
 }  // namespace rgbt::app
 ")

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "app/session_folder.h"
 #include "base/atomic_file.h"
 #include "base/input_error.h"
+#include "base/utc_time.h"
 #include "eval/box_file.h"
 #include "eval/sequence_images.h"
 
@@ -227,6 +229,17 @@ AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first
   s.suggested = suggest_attributes(s.visible, table);
   s.stage = source.session ? "first, by the tracker during capture, not reviewed"
                            : "as found in the source folder";
+  return s;
+}
+
+ExportRecord export_record_now() {
+  const char* user = std::getenv("USER");
+  return {user != nullptr && *user != '\0' ? user : "unknown", base::utc_now()};
+}
+
+AnnotatedSequence named_cut(const AnnotationSource& source, std::size_t first, std::size_t last) {
+  AnnotatedSequence s = cut_sequence(source, first, last);
+  s.name += "-" + std::to_string(first) + "-" + std::to_string(last);
   return s;
 }
 

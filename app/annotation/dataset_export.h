@@ -58,6 +58,9 @@ struct AnnotatedSequence {
 // field (`first`, `last`) and the source's frame range.
 AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first, std::size_t last);
 
+// The same, named SOURCE-FIRST-LAST, which keeps the names of one source's cuts apart.
+AnnotatedSequence named_cut(const AnnotationSource& source, std::size_t first, std::size_t last);
+
 // "FIRST-LAST" → a cut, or std::invalid_argument naming the text.
 std::pair<std::size_t, std::size_t> parse_cut(const std::string& text);
 
@@ -65,6 +68,9 @@ struct ExportRecord {
   std::string annotator;    // who: the user who ran the export
   std::string exported_at;  // when: UTC, ISO 8601
 };
+
+// An export made now by the user running it ($USER, else "unknown").
+ExportRecord export_record_now();
 
 // Writes `sequences` of `source` as a dataset at `out` in `layout`. The dataset is built in a
 // hidden sibling folder and renamed into place at the end: a kill leaves no partial dataset at

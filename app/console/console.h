@@ -8,12 +8,11 @@
 
 #include <atomic>
 #include <functional>
-#include <memory>
 #include <string>
-#include <thread>
 
 #include "app/console/console_settings.h"
 #include "app/console/console_status.h"
+#include "app/console/operator_server.h"
 #include "app/console/recording_switch.h"
 #include "app/console/view_encoder.h"
 #include "app/console/view_frames.h"
@@ -21,21 +20,12 @@
 #include "drivers/turntable/turntable.h"
 
 namespace httplib {
-class Server;
-struct Request;
 struct Response;
 }  // namespace httplib
 
 namespace rgbt::app {
 
 class RigLoop;
-
-// The token the settings give (console.token, or console.token_file when it exists), else a new
-// one written 0600 to console.token_file or, without one, beside the rig's runtime files; `where`
-// says which, for the operator.
-std::string console_token(const ConsoleSettings& settings, int port, std::string& where);
-// a and b equal, in a time that depends on their lengths only, not on where they differ.
-bool same_token(const std::string& a, const std::string& b);
 
 class Console {
  public:
@@ -55,26 +45,21 @@ class Console {
     status_.observe(record, counters);
   }
 
-  int port() const { return port_; }
-  std::string url() const;
-  const std::string& token() const { return token_; }
-  const std::string& token_where() const { return token_where_; }
+  int port() const { return server_.port(); }
+  std::string url() const { return server_.url(); }
+  const std::string& token() const { return server_.token(); }
+  const std::string& token_where() const { return server_.token_where(); }
 
  private:
   void routes();
   void stream_route(const char* path, ViewBand band);
   void event_route();
-  using Call = std::function<nlohmann::json(const nlohmann::json&)>;
-  // A state-changing call at `path`: `act` on the request's JSON body, behind the token.
-  void post(const char* path, const Call& act);
   void send(const LoopCommand& command);
   nlohmann::json record(const std::function<nlohmann::json(RecordingSwitch&)>& act);
   void tracking_routes();
   void table_routes();
   void record_routes();
   nlohmann::json status_json() const;
-  // A read (status, view, feed) needs the token unless the configuration says not; else 401.
-  bool may_read(const httplib::Request& req, httplib::Response& res) const;
   // A place among max_viewers for a stream (which the loop then copies frames for) or a feed;
   // 503 when all are taken.
   bool admit_viewer(bool stream, httplib::Response& res);
@@ -88,15 +73,11 @@ class Console {
   ConsoleStatus status_;
   LoopCommandQueue commands_;
   ViewEncoder encoder_;
-  std::string token_;
-  std::string token_where_;
   RecordingSwitch* recording_ = nullptr;
   std::atomic<int> viewers_{0};
   std::atomic<int> streams_{0};
   std::atomic<bool> stopping_{false};
-  std::unique_ptr<httplib::Server> server_;
-  int port_ = 0;
-  std::thread listener_;
+  OperatorServer server_;  // last: it stops taking calls before the rest goes
 };
 
 // Connects `console` to `loop`, its view and its commands; the observer returned, called with

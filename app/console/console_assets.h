@@ -1,5 +1,5 @@
-// The console's page, script and style, compiled in (cmake/embed_console_assets.cmake): the
-// only files the console serves, each found by its exact path.
+// The operator's pages, scripts and styles, compiled in (cmake/embed_console_assets.cmake): the
+// only files the console and the annotation workbench serve, each found by its exact path.
 #pragma once
 
 #include <span>
@@ -13,6 +13,7 @@ struct ConsoleAsset {
   std::string_view bytes;
 };
 
-std::span<const ConsoleAsset> console_assets();
+std::span<const ConsoleAsset> console_assets();    // app/console/assets
+std::span<const ConsoleAsset> workbench_assets();  // app/annotation/assets
 
 }  // namespace rgbt::app

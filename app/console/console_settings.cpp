@@ -13,24 +13,25 @@
 
 namespace rgbt::app {
 
-void parse_console_listen(const std::string& text, ConsoleSettings& settings) {
+void parse_console_listen(const std::string& text, ConsoleSettings& settings,
+                          const std::string& option) {
   const std::size_t colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0)
-    throw std::invalid_argument("--console: \"" + text + "\" is not ADDR:PORT (127.0.0.1:8080)");
+    throw std::invalid_argument(option + ": \"" + text + "\" is not ADDR:PORT (127.0.0.1:8080)");
   const std::string port = text.substr(colon + 1);
   int value = 0;
   const auto [end, error] = std::from_chars(port.data(), port.data() + port.size(), value);
   if (error != std::errc{} || end != port.data() + port.size() || port.empty())
-    throw std::invalid_argument("--console: \"" + port + "\" in \"" + text +
+    throw std::invalid_argument(option + ": \"" + port + "\" in \"" + text +
                                 "\" is not a port number");
   if (!console_port.holds(value))
-    throw std::invalid_argument("--console: port " + port + " is outside [0, 65535]");
+    throw std::invalid_argument(option + ": port " + port + " is outside [0, 65535]");
   settings.address = text.substr(0, colon);
   if (settings.address.size() > 2 && settings.address.front() == '[' &&
       settings.address.back() == ']')  // an IPv6 address, as a URL writes it
     settings.address = settings.address.substr(1, settings.address.size() - 2);
   if (!listenable_address(settings.address))
-    throw std::invalid_argument("--console: \"" + settings.address + "\" in \"" + text +
+    throw std::invalid_argument(option + ": \"" + settings.address + "\" in \"" + text +
                                 "\" is not an IPv4 or IPv6 address");
   settings.port = value == 0 ? ConsoleSettings::any_free_port : value;
 }

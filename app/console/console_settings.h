@@ -24,8 +24,10 @@ struct ConsoleSettings {
   bool enabled() const { return port != 0; }
 };
 
-// "ADDR:PORT" (`--console`), into `settings`; throws std::invalid_argument naming what is wrong.
-void parse_console_listen(const std::string& text, ConsoleSettings& settings);
+// "ADDR:PORT" (`--console`, or `option`), into `settings`; throws std::invalid_argument naming
+// what is wrong.
+void parse_console_listen(const std::string& text, ConsoleSettings& settings,
+                          const std::string& option = "--console");
 
 // Whether `address` is one the console can listen on: an IPv4 or IPv6 address, or "localhost".
 bool listenable_address(const std::string& address);

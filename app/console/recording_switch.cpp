@@ -4,24 +4,14 @@
 #include <stdexcept>
 #include <thread>
 
+#include "app/console/operator_server.h"
+
 namespace rgbt::app {
 namespace {
 
 // Below this a session would fill the disk within seconds (a 640×480 pair is about 1 MB of PNG,
 // 30 a second): refused at the start rather than stopped by the first failed write.
 constexpr std::uintmax_t min_free_bytes = 256ull << 20;
-
-// One folder below the root: letters, digits, '.', '_' and '-', not starting with a dot.
-void check_name(const std::string& name) {
-  const bool shaped = !name.empty() && name.size() <= 64 && name.front() != '.' &&
-                      name.find_first_not_of(
-                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                          "0123456789._-") == std::string::npos;
-  if (!shaped)
-    throw std::invalid_argument("name: \"" + name +
-                                "\" is not a session name (1 to 64 letters, digits, '.', '_' or "
-                                "'-', not starting with '.')");
-}
 
 }  // namespace
 
@@ -45,7 +35,7 @@ void RecordingSwitch::offer(const CapturedFrame& visible, const CapturedFrame& i
 }
 
 nlohmann::json RecordingSwitch::start(const std::string& name) {
-  check_name(name);
+  check_folder_name(name, "session");
   const std::lock_guard<std::mutex> lock(control_);
   if (recorder_) throw std::runtime_error("a session is being recorded already: " + name_);
   std::filesystem::create_directories(root_);

@@ -48,6 +48,14 @@ Jpeg jpeg_of(const cv::Mat& picture) {
 
 }  // namespace
 
+cv::Mat heat_blend(const cv::Mat& visible, const cv::Mat& grey) {
+  cv::Mat heat;
+  cv::applyColorMap(grey, heat, cv::COLORMAP_INFERNO);
+  cv::Mat blend;
+  cv::addWeighted(visible, 0.5, heat, 0.5, 0.0, blend);
+  return blend;
+}
+
 ViewEncoder::ViewEncoder(ViewFrames& frames, const ConsoleSettings& settings, int width, int height)
     : frames_(frames),
       scale_(std::min(1.0, settings.view_width / static_cast<double>(width))),
@@ -98,10 +106,7 @@ void ViewEncoder::encode(const ViewFrame& frame) {
   cv::resize(frame.infrared, grey, view_size_, 0, 0, cv::INTER_AREA);
   cv::Mat infrared;
   cv::cvtColor(grey, infrared, cv::COLOR_GRAY2BGR);
-  cv::Mat heat;
-  cv::applyColorMap(grey, heat, cv::COLORMAP_INFERNO);
-  cv::Mat blend;
-  cv::addWeighted(visible, 0.5, heat, 0.5, 0.0, blend);
+  cv::Mat blend = heat_blend(visible, grey);
   for (cv::Mat* picture : {&visible, &infrared, &blend}) draw_overlay(*picture, frame, scale_);
   publish({jpeg_of(visible), jpeg_of(infrared), jpeg_of(blend)});
 }

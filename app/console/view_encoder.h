@@ -22,6 +22,10 @@ enum class ViewBand { visible, infrared, blend };
 
 using Jpeg = std::shared_ptr<const std::vector<unsigned char>>;
 
+// The thermal band's heat map (8-bit grey, on the CCD's grid) laid half over the CCD's picture:
+// where the two disagree shows at a glance.
+cv::Mat heat_blend(const cv::Mat& visible, const cv::Mat& grey);
+
 class ViewEncoder {
  public:
   // Until the first frame, each band shows a "no picture yet" frame of the view's size.

@@ -1,27 +1,8 @@
-// The console page's behaviour: the token from the address's fragment, the live views, the
-// status feed, dragging a box to retarget, and the buttons, all through the JSON API.
+// The console page's behaviour: the live views, the status feed, dragging a box to retarget, and
+// the buttons, all through the JSON API (the token and the calls: operator.js).
 "use strict";
 
-const token = (() => {
-  const fromFragment = new URLSearchParams(location.hash.slice(1)).get("token");
-  if (fromFragment) sessionStorage.setItem("rgbt-token", fromFragment);
-  return sessionStorage.getItem("rgbt-token") || "";
-})();
-const query = token ? "?token=" + encodeURIComponent(token) : "";
 let frame = { width: 640, height: 480 };
-
-function say(text) { document.getElementById("answer").textContent = text; }
-
-async function call(path, body) {
-  const response = await fetch(path, {
-    method: "POST",
-    headers: { "Content-Type": "application/json", "Authorization": "Bearer " + token },
-    body: JSON.stringify(body || {}),
-  });
-  const answer = await response.json().catch(() => ({}));
-  say(response.ok ? path.replace("/api/", "") + ": done" : answer.error || response.status);
-  return response.ok;
-}
 
 const rows = [
   ["loop", s => `${(s.loop_hz || 0).toFixed(1)} Hz, cycle ${s.cycle}`],

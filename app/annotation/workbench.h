@@ -1,0 +1,73 @@
+// The annotation workbench: one source (a capture session or a sequence folder) served to a
+// browser through the operator's HTTP layer, so that a person cuts it into sequences, annotates
+// each in two stages, ticks its attributes and exports a dataset (docs/annotation.md).
+#pragma once
+
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/annotation/dataset_export.h"
+#include "app/annotation/sequence_annotation.h"
+#include "app/console/operator_server.h"
+#include "eval/sequence_images.h"
+
+namespace rgbt::app {
+
+struct WorkbenchSettings {
+  ConsoleSettings http;               // where it listens and its token, as for the console
+  std::filesystem::path save_folder;  // each cut's annotation, saved after every change
+  std::filesystem::path export_root;  // datasets are exported to folders under it
+};
+
+class Workbench {
+ public:
+  // Reads the saves already in settings.save_folder (the cuts of an earlier sitting) and listens.
+  Workbench(const std::filesystem::path& source, const WorkbenchSettings& settings);
+  ~Workbench();
+  Workbench(const Workbench&) = delete;
+  Workbench& operator=(const Workbench&) = delete;
+
+  int port() const { return server_.port(); }
+  std::string url() const { return server_.url(); }
+  const std::string& token() const { return server_.token(); }
+  const std::string& token_where() const { return server_.token_where(); }
+
+ private:
+  struct Cut {
+    AnnotatedSequence made;  // as cut from the source: name, frame range, boxes as they stood
+    SequenceAnnotation annotation;
+  };
+
+  void picture_route();
+  void cut_routes();
+  void stage_routes();
+  void output_routes();
+  nlohmann::json source_json() const;
+  nlohmann::json cut_json(const Cut& cut) const;
+  nlohmann::json cuts_json() const;
+  // The cut body.sequence names, else a 400 naming `sequence`.
+  Cut& cut_of(const nlohmann::json& body);
+  // body[key] (a frame of the source, as the timeline numbers it) as a frame of `cut`.
+  std::size_t frame_in(const Cut& cut, const nlohmann::json& body, const char* key = "frame") const;
+  // `change` on the cut body.sequence names, then its save; answers with the cut's state.
+  nlohmann::json edit(const nlohmann::json& body, const std::function<void(Cut&)>& change);
+  void add_cut(std::size_t first, std::size_t last, Band reliable);
+  void save(const Cut& cut) const;
+  // The cut as the export takes it, its suggestions measured on the annotated boxes.
+  AnnotatedSequence for_export(const Cut& cut) const;
+  std::vector<double> table_of(const Cut& cut) const;
+
+  AnnotationSource source_;
+  eval::SequenceFiles files_;
+  int width_ = 0;
+  int height_ = 0;
+  WorkbenchSettings settings_;
+  mutable std::mutex mutex_;  // the request threads share the cuts
+  std::vector<Cut> cuts_;
+  OperatorServer server_;  // last: it stops taking calls before the cuts go
+};
+
+}  // namespace rgbt::app

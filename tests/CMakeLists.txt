@@ -64,9 +64,9 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
 )
 gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
 
-# The annotation model on its own: a small program, so a change there builds one test file.
-rgbt_test_program(rgbt_annotation_tests GTest::gtest_main rgbt_app unit/annotation_test.cpp
-                  unit/test_data.cpp)
+# The annotation model and its workbench: a small program, so a change there builds two test files.
+rgbt_test_program(rgbt_annotation_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB"
+                  unit/annotation_test.cpp unit/workbench_test.cpp unit/test_data.cpp)
 gtest_discover_tests(rgbt_annotation_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(fuzz)
@@ -109,6 +109,12 @@ add_test(NAME cli.console-browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/console_browser_test.py
                  $<TARGET_FILE:rgbt-rig> ${CMAKE_BINARY_DIR}/console-screenshot.png)
 set_tests_properties(cli.console-browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+# The annotation workbench the same way, on a simulated capture: cut, drag two keyframes, fill,
+# stage two, an attribute, export, and the dataset's files checked.
+add_test(NAME cli.annotate-browser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/annotate_browser_test.py
+                 $<TARGET_FILE:rgbt-rig> ${CMAKE_BINARY_DIR}/annotation-screenshot.png)
+set_tests_properties(cli.annotate-browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # Builds a Release tree of its own for the package: minutes, not seconds.
 add_test(NAME cli.package-deb
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh package-deb

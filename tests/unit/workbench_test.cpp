@@ -1,0 +1,301 @@
+// The annotation workbench through real HTTP on a loopback port: the token on every change, each
+// call's refusals naming the field (and changing nothing), cuts, keyframes, fills, stage two,
+// absent marks, attributes, undo, the save after every change, the pictures, and the export.
+#include "app/annotation/workbench.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "base/json.h"
+#include "eval/box_file.h"
+#include "eval/synthetic_sequence.h"
+#include "tests/unit/test_data.h"
+
+// Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
+#include <httplib.h>
+
+namespace rgbt::app {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string token = "workbench-token-0123456789";
+
+// A generated 40-frame sequence, 320x240, as the workbench's source.
+fs::path source_sequence() {
+  const fs::path folder = test::scratch_folder() / "workbench-source";
+  if (!fs::exists(folder)) eval::write_synthetic_sequence(folder, {.frames = 40});
+  return folder;
+}
+
+struct WorkbenchBench {
+  explicit WorkbenchBench(const std::string& sitting = "sitting")
+      : root(test::scratch_folder() / sitting),
+        workbench(source_sequence(), settings(root)),
+        client("127.0.0.1", workbench.port()) {
+    client.set_read_timeout(20, 0);  // an SGT fill of a few frames, on a loaded machine
+  }
+  static WorkbenchSettings settings(const fs::path& root) {
+    WorkbenchSettings s;
+    s.http.port = ConsoleSettings::any_free_port;
+    s.http.token = token;
+    s.save_folder = root / "saves";
+    s.export_root = root;
+    return s;
+  }
+  // A call's status and JSON answer.
+  std::pair<int, nlohmann::json> post(const std::string& path, const nlohmann::json& body,
+                                      const std::string& with = token) {
+    const httplib::Result r =
+        client.Post(path, {{"Authorization", "Bearer " + with}}, body.dump(), "application/json");
+    if (!r) return {-1, {}};
+    return {r->status, nlohmann::json::parse(r->body)};
+  }
+  // The refusal's error text, expecting `status`.
+  std::string refused(const std::string& path, const nlohmann::json& body, int status = 400) {
+    const auto [code, answer] = post(path, body);
+    EXPECT_EQ(code, status) << path << " " << body.dump() << " " << answer.dump();
+    return answer.value("error", "");
+  }
+  nlohmann::json source() {
+    const httplib::Result r = client.Get("/api/source", {{"Authorization", "Bearer " + token}});
+    EXPECT_TRUE(r && r->status == 200);
+    return r ? nlohmann::json::parse(r->body) : nlohmann::json::object();
+  }
+  nlohmann::json cut(const nlohmann::json& body) {
+    const auto [code, state] = post("/api/cut", body);
+    EXPECT_EQ(code, 200) << state.dump();
+    return state;
+  }
+  std::string saved(const std::string& name) const {
+    return base::read_json(root / "saves" / (name + ".json")).dump();
+  }
+
+  fs::path root;
+  Workbench workbench;
+  httplib::Client client;
+};
+
+std::string text_of(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+nlohmann::json frame_of(const nlohmann::json& state, std::size_t source_frame) {
+  return state["frames"][source_frame - state["first_frame"].get<std::size_t>()];
+}
+
+TEST(Workbench, WithoutTheTokenNothingIsReadOrChanged) {
+  WorkbenchBench b("no-token");
+  b.cut({{"first", 1}, {"last", 10}});
+  const std::string before = b.saved("workbench-source-1-10");
+  EXPECT_EQ(b.post("/api/cut", {{"first", 11}, {"last", 20}}, "wrong-token").first, 401);
+  EXPECT_EQ(
+      b.post("/api/keyframe",
+             {{"sequence", "workbench-source-1-10"}, {"frame", 2}, {"box", {5, 5, 20, 20}}}, "")
+          .first,
+      401);
+  EXPECT_EQ(b.post("/api/export", {{"name", "d"}, {"layout", "rgbt234"}}, "x").first, 401);
+  EXPECT_EQ(b.client.Get("/api/source")->status, 401);
+  EXPECT_EQ(b.client.Get("/picture?band=visible&frame=1")->status, 401);
+  EXPECT_EQ(b.source()["cuts"].size(), 1u);
+  EXPECT_EQ(b.saved("workbench-source-1-10"), before);
+  EXPECT_FALSE(fs::exists(b.root / "d"));
+}
+
+TEST(Workbench, ACutIsRefusedByField) {
+  WorkbenchBench b("cut-refusals");
+  EXPECT_EQ(b.refused("/api/cut", {{"first", 30}, {"last", 10}}),
+            "/api/cut: last: frame 10 is before the first, 30");
+  EXPECT_EQ(b.refused("/api/cut", {{"first", 0}, {"last", 10}}),
+            "/api/cut: first: 0 is not a frame number (from 1)");
+  EXPECT_EQ(b.refused("/api/cut", {{"first", "a"}, {"last", 10}}),
+            "/api/cut: first: \"a\" is not a frame number (from 1)");
+  EXPECT_EQ(b.refused("/api/cut", {{"first", 5}}), "/api/cut: last: missing (a frame, from 1)");
+  EXPECT_EQ(b.refused("/api/cut", {{"first", 5}, {"last", 41}}),
+            "/api/cut: last: frame 41 is outside (the source has frames 1..40)");
+  EXPECT_EQ(b.refused("/api/cut", {{"first", 1}, {"last", 4}, {"reliable", "uv"}}),
+            "/api/cut: reliable: \"uv\" is not visible or infrared");
+  EXPECT_TRUE(b.source()["cuts"].empty());
+  const nlohmann::json cut = b.cut({{"first", 5}, {"last", 14}, {"reliable", "infrared"}});
+  EXPECT_EQ(cut["name"], "workbench-source-5-14");
+  EXPECT_EQ(cut["reliable"], "infrared");
+  EXPECT_EQ(cut["frames"].size(), 10u);
+  EXPECT_EQ(b.refused("/api/cut", {{"first", 5}, {"last", 14}}, 409),
+            "/api/cut: first: the cut workbench-source-5-14 exists already");
+  EXPECT_EQ(b.post("/api/cut/remove", {{"sequence", "workbench-source-5-14"}}).first, 200);
+  EXPECT_TRUE(b.source()["cuts"].empty());
+  EXPECT_FALSE(fs::exists(b.root / "saves" / "workbench-source-5-14.json"));
+}
+
+TEST(Workbench, AnEditIsRefusedByFieldAndChangesNothing) {
+  WorkbenchBench b("edit-refusals");
+  const std::string seq = "workbench-source-11-30";
+  b.cut({{"first", 11}, {"last", 30}});
+  ASSERT_EQ(
+      b.post("/api/keyframe", {{"sequence", seq}, {"frame", 11}, {"box", {20, 20, 30, 40}}}).first,
+      200);
+  const std::string before = b.saved(seq);
+  EXPECT_EQ(
+      b.refused("/api/keyframe", {{"sequence", seq}, {"frame", 12}, {"box", {300, 10, 30, 40}}}),
+      "/api/keyframe: box: [300,10,30,40] does not lie inside the 320x240 frame (1-based x, y)");
+  EXPECT_EQ(b.refused("/api/keyframe", {{"sequence", seq}, {"frame", 12}, {"box", {1, 2, 3}}}),
+            "/api/keyframe: box: [1,2,3] is not [x, y, w, h], four numbers");
+  EXPECT_EQ(b.refused("/api/adjust", {{"sequence", seq}, {"frame", 12}, {"box", {5, 5, 0, 10}}}),
+            "/api/adjust: box: [5,5,0,10] has no size (w and h must be positive)");
+  EXPECT_EQ(b.refused("/api/keyframe", {{"sequence", seq}, {"frame", 31}, {"box", {5, 5, 9, 9}}}),
+            "/api/keyframe: frame: 31 is outside workbench-source-11-30's frames 11..30");
+  EXPECT_EQ(
+      b.refused("/api/keyframe", {{"sequence", "s-1-2"}, {"frame", 12}, {"box", {5, 5, 9, 9}}}),
+      "/api/keyframe: sequence: \"s-1-2\" is none of the cuts");
+  EXPECT_EQ(b.refused("/api/absent", {{"sequence", seq}, {"frame", 12}, {"absent", "yes"}}),
+            "/api/absent: absent: \"yes\" is not true or false");
+  EXPECT_EQ(b.refused("/api/fill", {{"sequence", seq}, {"method", "sgt"}}),
+            "/api/fill: keyframes: 1 set; a fill needs two or more");
+  EXPECT_EQ(b.refused("/api/fill", {{"sequence", seq}, {"method", "guess"}}),
+            "/api/fill: method: \"guess\" is not sgt or interpolation");
+  EXPECT_EQ(b.refused("/api/attribute", {{"sequence", seq}, {"attribute", "SC"}, {"on", true}}),
+            "/api/attribute: attribute \"SC\" is none of the paper's: NO PO HO LI LR TC DEF FM SV "
+            "MB CM BC");
+  EXPECT_EQ(b.refused("/api/keyframe", nlohmann::json::array()),
+            "/api/keyframe: the body: expected a JSON object");
+  EXPECT_EQ(b.saved(seq), before);
+}
+
+TEST(Workbench, TheTwoStagesFillsAttributesAndUndoAreSavedAfterEveryChange) {
+  WorkbenchBench b("stages");
+  const std::string seq = "workbench-source-11-30";
+  b.cut({{"first", 11}, {"last", 30}});
+  const auto edit = [&](const std::string& path, nlohmann::json body) {
+    body["sequence"] = seq;
+    const auto [code, state] = b.post(path, body);
+    EXPECT_EQ(code, 200) << path << " " << state.dump();
+    EXPECT_EQ(base::read_json(b.root / "saves" / (seq + ".json")).dump(),
+              [&] {
+                nlohmann::json saved = state;
+                for (const char* shown : {"name", "suggested", "review"}) saved.erase(shown);
+                return saved.dump();
+              }())
+        << path << ": the save is not the state answered";
+    return state;
+  };
+  edit("/api/keyframe", {{"frame", 11}, {"box", {20, 30, 40, 50}}});
+  nlohmann::json state = edit("/api/keyframe", {{"frame", 30}, {"box", {77, 49, 40, 50}}});
+  EXPECT_TRUE(frame_of(state, 30)["keyframe"]);
+  state = edit("/api/fill", {{"method", "interpolation"}});
+  // 57 px right and 19 down over 19 frames: 3 and 1 a frame.
+  EXPECT_EQ(frame_of(state, 20)["visible"], nlohmann::json({47, 39, 40, 50}));
+  EXPECT_EQ(frame_of(state, 20)["infrared"], nlohmann::json({47, 39, 40, 50}));
+  state = edit("/api/adjust", {{"frame", 20}, {"box", {50, 40, 40, 50}}});
+  EXPECT_TRUE(frame_of(state, 20)["adjusted"]);
+  EXPECT_EQ(frame_of(state, 20)["infrared"], nlohmann::json({50, 40, 40, 50}));
+  EXPECT_EQ(frame_of(state, 20)["visible"], nlohmann::json({47, 39, 40, 50}));
+  state = edit("/api/fill", {{"method", "sgt"}});
+  EXPECT_EQ(frame_of(state, 20)["infrared"], nlohmann::json({50, 40, 40, 50}))
+      << "a fill kept stage two's adjustment";
+  EXPECT_EQ(frame_of(state, 30)["visible"], nlohmann::json({77, 49, 40, 50}));
+  state = edit("/api/absent", {{"frame", 25}, {"absent", true}});
+  EXPECT_TRUE(frame_of(state, 25)["absent"]);
+  state = edit("/api/attribute", {{"attribute", "CM"}, {"on", true}});
+  EXPECT_EQ(state["attributes"], nlohmann::json({"CM"}));
+  state = edit("/api/undo", nlohmann::json::object());
+  EXPECT_TRUE(state["attributes"].empty());
+  state = edit("/api/keyframe/clear", {{"frame", 30}});
+  EXPECT_FALSE(frame_of(state, 30)["keyframe"]);
+  // The suggestions and the review are numbered as the source is: FM where the fill's box moved
+  // from the absent frame's neighbour is judged, the review where the bands part.
+  EXPECT_TRUE(state["review"].is_array());
+  EXPECT_TRUE(state["suggested"].is_object());
+}
+
+TEST(Workbench, ASecondSittingTakesUpTheFirstOnesSaves) {
+  {
+    WorkbenchBench b("two-sittings");
+    b.cut({{"first", 3}, {"last", 8}});
+    b.post("/api/keyframe",
+           {{"sequence", "workbench-source-3-8"}, {"frame", 4}, {"box", {10, 10, 20, 20}}});
+  }
+  WorkbenchBench again("two-sittings");
+  const nlohmann::json cuts = again.source()["cuts"];
+  ASSERT_EQ(cuts.size(), 1u);
+  EXPECT_EQ(frame_of(cuts[0], 4)["visible"], nlohmann::json({10, 10, 20, 20}));
+  EXPECT_TRUE(frame_of(cuts[0], 4)["keyframe"]);
+}
+
+TEST(Workbench, ServesBothBandsAndTheBlendOfAnyFrame) {
+  WorkbenchBench b("pictures");
+  for (const char* band : {"visible", "infrared", "blend"}) {
+    SCOPED_TRACE(band);
+    const httplib::Result r =
+        b.client.Get(std::string("/picture?band=") + band + "&frame=40&token=" + token);
+    ASSERT_TRUE(r && r->status == 200);
+    EXPECT_EQ(r->get_header_value("Content-Type"), "image/jpeg");
+    const cv::Mat picture = cv::imdecode(std::vector<unsigned char>(r->body.begin(), r->body.end()),
+                                         cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(picture.cols, 320);
+    EXPECT_EQ(picture.rows, 240);
+    EXPECT_EQ(picture.channels(), std::string(band) == "infrared" ? 1 : 3);
+  }
+  const auto refusal = [&](const std::string& query) {
+    const httplib::Result r = b.client.Get("/picture?" + query + "&token=" + token);
+    EXPECT_EQ(r ? r->status : -1, 400) << query;
+    return r ? nlohmann::json::parse(r->body).value("error", "") : "";
+  };
+  EXPECT_EQ(refusal("band=uv&frame=1"),
+            "/picture: band: \"uv\" is not visible or infrared or blend");
+  EXPECT_EQ(refusal("band=visible&frame=41"),
+            "/picture: frame: 41 is outside the source's frames 1..40");
+  EXPECT_EQ(refusal("band=visible&frame=x"),
+            "/picture: frame: \"x\" is not a frame number (from 1)");
+}
+
+TEST(Workbench, ExportsTheAnnotatedCutsAndRefusesBadInputByField) {
+  WorkbenchBench b("export");
+  const std::string seq = "workbench-source-2-6";
+  b.cut({{"first", 2}, {"last", 6}});
+  b.post("/api/keyframe", {{"sequence", seq}, {"frame", 2}, {"box", {10, 10, 20, 20}}});
+  b.post("/api/keyframe", {{"sequence", seq}, {"frame", 6}, {"box", {18, 14, 20, 20}}});
+  b.post("/api/fill", {{"sequence", seq}, {"method", "interpolation"}});
+  b.post("/api/adjust", {{"sequence", seq}, {"frame", 4}, {"box", {15, 13, 21, 21}}});
+  b.post("/api/attribute", {{"sequence", seq}, {"attribute", "PO"}, {"on", true}});
+  EXPECT_EQ(b.refused("/api/export", {{"name", "../up"}, {"layout", "rgbt234"}}),
+            "/api/export: name: \"../up\" is not a dataset name (1 to 64 letters, digits, '.', "
+            "'_' or '-', not starting with '.')");
+  EXPECT_EQ(b.refused("/api/export", {{"name", "d"}, {"layout", "vot"}}),
+            "/api/export: layout: \"vot\" is not rgbt234 or gtot or lasher");
+  EXPECT_FALSE(fs::exists(b.root / "d"));
+  const auto [code, answer] = b.post("/api/export", {{"name", "d"}, {"layout", "rgbt234"}});
+  ASSERT_EQ(code, 200) << answer.dump();
+  EXPECT_EQ(answer["sequences"], 1);
+  const fs::path gt = b.root / "d" / "gt" / seq;
+  const std::vector<Box> visible = eval::read_boxes(gt / "visible.txt");
+  const std::vector<Box> infrared = eval::read_boxes(gt / "infrared.txt");
+  ASSERT_EQ(visible.size(), 5u);
+  EXPECT_EQ(visible[2], (Box{14, 12, 20, 20}));
+  EXPECT_EQ(infrared[2], (Box{15, 13, 21, 21}));
+  EXPECT_EQ(infrared[1], visible[1]);
+  EXPECT_EQ(text_of(b.root / "d" / "attributes" / "PO.txt"), "1\n");
+  EXPECT_EQ(text_of(b.root / "d" / "attributes" / "SequencesName.txt"), seq + "\n");
+  EXPECT_EQ(
+      b.refused("/api/export", {{"name", "d"}, {"layout", "rgbt234"}}, 409),
+      "/api/export: name: " + (b.root / "d").string() + " exists; an export writes a new folder");
+}
+
+TEST(Workbench, ServesOnlyItsCompiledInFilesAndBoundsItsInput) {
+  WorkbenchBench b("files");
+  const httplib::Result page = b.client.Get("/");
+  ASSERT_TRUE(page && page->status == 200);
+  EXPECT_NE(page->body.find("<title>rgbt-rig annotate</title>"), std::string::npos);
+  EXPECT_EQ(b.client.Get("/workbench.js")->status, 200);
+  EXPECT_EQ(b.client.Get("/operator.js")->status, 200);
+  for (const char* path : {"/console.js", "/index.html", "/../CMakeLists.txt", "/saves"})
+    EXPECT_EQ(b.client.Get(path)->status, 404) << path;
+  const httplib::Result big = b.client.Post("/api/cut", {{"Authorization", "Bearer " + token}},
+                                            std::string(10'000, ' '), "application/json");
+  EXPECT_EQ(big ? big->status : -1, 413);
+}
+
+}  // namespace
+}  // namespace rgbt::app

@@ -67,21 +67,27 @@ function showFrameState(cut) {
   $("frame-state").textContent = flags.length ? flags.join(", ") : "filled or as captured";
 }
 
+// The twelve checkboxes are made once and only updated, so a click never lands on one replaced.
 function showAttributes(cut) {
-  const box = $("attributes");
-  box.querySelectorAll("label").forEach(l => l.remove());
+  for (const name of source.attributes) {
+    const tick = $("attribute-" + name);
+    tick.disabled = !cut;
+    tick.checked = !!cut && cut.attributes.includes(name);
+    const suggestion = cut && cut.suggested[name];
+    tick.nextSibling.textContent = " " + name + (suggestion ? ` (suggested: ${suggestion})` : "");
+    tick.parentElement.className = suggestion ? "suggested" : "";
+  }
+}
+
+function makeAttributes() {
   for (const name of source.attributes) {
     const label = document.createElement("label");
     const tick = document.createElement("input");
     tick.type = "checkbox";
     tick.id = "attribute-" + name;
-    tick.disabled = !cut;
-    tick.checked = !!cut && cut.attributes.includes(name);
     tick.addEventListener("change", () => edit("/api/attribute", { attribute: name, on: tick.checked }));
-    const suggestion = cut && cut.suggested[name];
-    label.append(tick, " " + name + (suggestion ? ` (suggested: ${suggestion})` : ""));
-    if (suggestion) label.className = "suggested";
-    box.append(label);
+    label.append(tick, " " + name);
+    $("attributes").append(label);
   }
 }
 
@@ -268,6 +274,7 @@ async function start() {
   if (!source) return;
   $("source-name").textContent = `${source.name}: ${source.frames} frames, ${source.width}×${source.height}${source.session ? ", a capture session" : ""}`;
   $("scrub").max = source.frames;
+  makeAttributes();
   listSequences(source.cuts.length ? source.cuts[0].name : undefined);
   for (const [id, act] of Object.entries(actions)) $(id).addEventListener("click", act);
   $("scrub").addEventListener("input", () => goTo(Number($("scrub").value)));

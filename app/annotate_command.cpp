@@ -69,7 +69,8 @@ void run_workbench(const AnnotateOptions& options) {
   sigaddset(&stop, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop, nullptr);
   const Workbench workbench(source, settings);
-  std::cout << "annotate: " << workbench.url() << " (token: " << workbench.token_where()
+  std::cout << "annotate: " << workbench.server().url()
+            << " (token: " << workbench.server().token_where()
             << "; saves: " << settings.save_folder.string() << ")" << std::endl;
   int signal = 0;
   sigwait(&stop, &signal);

@@ -30,10 +30,8 @@ class Workbench {
   Workbench(const Workbench&) = delete;
   Workbench& operator=(const Workbench&) = delete;
 
-  int port() const { return server_.port(); }
-  std::string url() const { return server_.url(); }
-  const std::string& token() const { return server_.token(); }
-  const std::string& token_where() const { return server_.token_where(); }
+  // Where it listens and its token.
+  const OperatorServer& server() const { return server_; }
 
  private:
   struct Cut {

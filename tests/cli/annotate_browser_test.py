@@ -12,38 +12,16 @@ import subprocess
 import sys
 import tempfile
 import time
-import urllib.error
 import urllib.request
 
-try:
-    from selenium import webdriver
-    from selenium.webdriver.common.action_chains import ActionChains
-    from selenium.webdriver.common.by import By
-    from selenium.webdriver.common.keys import Keys
-except ImportError:
-    print("SKIPPED: python3-selenium is not installed (scripts/install-deps.sh)")
-    sys.exit(77)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from browser_support import fail, headless_chromium, served_line, wait_for  # noqa: E402
+from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.common.keys import Keys  # noqa: E402
 
 rig, screenshot = sys.argv[1], sys.argv[2]
-if not shutil.which("chromium") or not shutil.which("chromedriver"):
-    print("SKIPPED: chromium and chromium-driver are not installed (scripts/install-deps.sh)")
-    sys.exit(77)
 started = time.monotonic()
-
-
-def fail(why):
-    print("FAIL: " + why, file=sys.stderr)
-    sys.exit(1)
-
-
-def wait_for(what, check, seconds=15.0):
-    """Polls `check` until it holds: on a loaded machine a step takes what it takes."""
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        if check():
-            return
-        time.sleep(0.05)
-    fail("waited %.0f s for %s" % (seconds, what))
 
 
 work = tempfile.mkdtemp()
@@ -57,16 +35,7 @@ bench = subprocess.Popen([rig, "annotate", session, "--listen", "127.0.0.1:0", "
                           token_file, "--export-root", work], stdout=out, stderr=subprocess.STDOUT)
 browser = None
 try:
-    line = ""
-
-    def workbench_line():
-        global line
-        out.seek(0)
-        line = next((l for l in out.read().splitlines() if l.startswith("annotate: ")), "")
-        return line != ""
-
-    wait_for("the workbench's line", workbench_line)
-    url = re.match(r"annotate: (\S+) ", line).group(1)
+    url = re.match(r"annotate: (\S+) ", served_line(out, "annotate: ")).group(1)
     token = open(token_file).read().strip()
 
     def source():
@@ -79,11 +48,7 @@ try:
         cuts = source()["cuts"]
         return cuts[0] if cuts else None
 
-    options = webdriver.ChromeOptions()
-    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1400,1150",
-                     "--disable-dev-shm-usage"):
-        options.add_argument(argument)
-    browser = webdriver.Chrome(options=options)
+    browser = headless_chromium("1400,1150")
     browser.get(url + "#token=" + token)
     wait_for("the page", lambda: browser.find_element(By.TAG_NAME, "body").get_attribute(
         "data-ready") == "yes")

@@ -13,23 +13,12 @@ import time
 import urllib.error
 import urllib.request
 
-try:
-    from selenium import webdriver
-    from selenium.webdriver.common.action_chains import ActionChains
-    from selenium.webdriver.common.by import By
-except ImportError:
-    print("SKIPPED: python3-selenium is not installed (scripts/install-deps.sh)")
-    sys.exit(77)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from browser_support import fail, headless_chromium, served_line, wait_for  # noqa: E402
+from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
 
 rig, screenshot = sys.argv[1], sys.argv[2]
-if not shutil.which("chromium") or not shutil.which("chromedriver"):
-    print("SKIPPED: chromium and chromium-driver are not installed (scripts/install-deps.sh)")
-    sys.exit(77)
-
-
-def fail(why):
-    print("FAIL: " + why, file=sys.stderr)
-    sys.exit(1)
 
 
 def api(url, path, token, body=None):
@@ -45,15 +34,6 @@ def api(url, path, token, body=None):
         return error.code, json.load(error)
 
 
-def wait_for(what, check, seconds=10.0):
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        if check():
-            return
-        time.sleep(0.1)
-    fail("waited %.0f s for %s" % (seconds, what))
-
-
 work = tempfile.mkdtemp()
 token_file = os.path.join(work, "console.token")
 config = os.path.join(work, "rig.yaml")
@@ -65,23 +45,10 @@ run = subprocess.Popen([rig, "run", "--config", config, "--seconds", "120", "--c
                         "127.0.0.1:0"], stdout=out, stderr=subprocess.DEVNULL)
 browser = None
 try:
-    line = ""
-
-    def console_line():
-        global line
-        out.seek(0)
-        line = next((l for l in out.read().splitlines() if l.startswith("console: ")), "")
-        return line != ""
-
-    wait_for("the console's line", console_line)
-    url = re.match(r"console: (\S+) ", line).group(1)
+    url = re.match(r"console: (\S+) ", served_line(out, "console: ")).group(1)
     token = open(token_file).read().strip()
 
-    options = webdriver.ChromeOptions()
-    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1400,900",
-                     "--disable-dev-shm-usage"):
-        options.add_argument(argument)
-    browser = webdriver.Chrome(options=options)
+    browser = headless_chromium("1400,900")
     browser.get(url + "#token=" + token)
     wait_for("the status panel", lambda: "Hz" in browser.find_element(By.ID, "status").text)
 

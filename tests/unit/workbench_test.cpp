@@ -34,7 +34,7 @@ struct WorkbenchBench {
   explicit WorkbenchBench(const std::string& sitting = "sitting")
       : root(test::scratch_folder() / sitting),
         workbench(source_sequence(), settings(root)),
-        client("127.0.0.1", workbench.port()) {
+        client("127.0.0.1", workbench.server().port()) {
     client.set_read_timeout(20, 0);  // an SGT fill of a few frames, on a loaded machine
   }
   static WorkbenchSettings settings(const fs::path& root) {

@@ -1,9 +1,11 @@
-// Measures FM, SV, LR and CM on a sequence's boxes and turntable record.
+// Measures FM, SV, LR, CM and LI on a sequence's boxes, turntable record and pictures.
 #include "app/annotation/attribute_suggestions.h"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 
 namespace rgbt::app {
@@ -25,8 +27,21 @@ std::optional<std::size_t> first_showing(const std::vector<Box>& boxes,
 
 }  // namespace
 
+double box_luma(const cv::Mat& visible, const Box& box) {
+  if (!is_valid(box)) return std::numeric_limits<double>::quiet_NaN();
+  const cv::Rect inside =
+      cv::Rect(static_cast<int>(std::floor(box.x - 1)), static_cast<int>(std::floor(box.y - 1)),
+               static_cast<int>(std::ceil(box.w)), static_cast<int>(std::ceil(box.h))) &
+      cv::Rect(0, 0, visible.cols, visible.rows);
+  if (inside.empty()) return std::numeric_limits<double>::quiet_NaN();
+  cv::Mat grey;
+  cv::cvtColor(visible(inside), grey, cv::COLOR_BGR2GRAY);
+  return cv::mean(grey)[0];
+}
+
 std::map<std::string, std::size_t> suggest_attributes(const std::vector<Box>& boxes,
-                                                      const std::vector<double>& table_deg) {
+                                                      const std::vector<double>& table_deg,
+                                                      const std::vector<double>& luma) {
   std::map<std::string, std::size_t> found;
   const auto note = [&found](const char* attribute, std::optional<std::size_t> frame) {
     if (frame) found[attribute] = *frame + 1;
@@ -50,6 +65,10 @@ std::map<std::string, std::size_t> suggest_attributes(const std::vector<Box>& bo
   const auto moved = std::find_if(table_deg.begin(), table_deg.end(),
                                   [&table_deg](double deg) { return deg != table_deg.front(); });
   if (moved != table_deg.end()) note("CM", static_cast<std::size_t>(moved - table_deg.begin()));
+  // NaN (no box) compares false: a frame without a box is never dark.
+  const auto dark =
+      std::find_if(luma.begin(), luma.end(), [](double l) { return l < low_illumination_luma; });
+  if (dark != luma.end()) note("LI", static_cast<std::size_t>(dark - luma.begin()));
   return found;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <map>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,22 @@ inline constexpr double scale_ratio_high = 1.0;
 // of fewer than 400 pixels.
 inline constexpr double low_resolution_px = 400.0;
 
+// Low illumination: the paper gives no number either. A box whose mean luma on the CCD is under
+// 50 of 255 holds light at about 3% of full scale once the sRGB curve is undone
+// ((50/255)^2.2), five stops below white: there a CCD's noise is of the size of the target's
+// own contrast, and the frames look dark to a person.
+inline constexpr double low_illumination_luma = 50.0;
+
+// The mean luma (0..255) of the CCD's 8-bit BGR picture inside `box` (1-based), the part of it
+// in the frame; NaN for a frame without a box.
+double box_luma(const cv::Mat& visible, const Box& box);
+
 // Attribute → the first frame (1-based) that shows it, for FM, SV, LR from `boxes` (frames
-// without a valid box are skipped) and CM from `table_deg`, the turntable's angle per frame
-// (empty when the source has no turntable record): the camera moved when the angle changed.
+// without a valid box are skipped), CM from `table_deg`, the turntable's angle per frame (empty
+// when the source has no turntable record): the camera moved when the angle changed; and LI from
+// `luma`, box_luma per frame (empty when the pictures were not read; NaN where no box is).
 std::map<std::string, std::size_t> suggest_attributes(const std::vector<Box>& boxes,
-                                                      const std::vector<double>& table_deg);
+                                                      const std::vector<double>& table_deg,
+                                                      const std::vector<double>& luma = {});
 
 }  // namespace rgbt::app

@@ -3,6 +3,7 @@
 #include "app/annotation/workbench.h"
 
 #include <cstdlib>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -77,7 +78,7 @@ Workbench::~Workbench() { server_.stop(); }
 void Workbench::add_cut(std::size_t first, std::size_t last, Band reliable) {
   AnnotatedSequence made = named_cut(source_, first, last);
   SequenceAnnotation annotation(made, width_, height_, reliable);
-  cuts_.push_back({std::move(made), std::move(annotation)});
+  cuts_.push_back({std::move(made), std::move(annotation), {}});
 }
 
 void Workbench::save(const Cut& cut) const {
@@ -90,9 +91,27 @@ std::vector<double> Workbench::table_of(const Cut& cut) const {
   return {from, from + static_cast<std::ptrdiff_t>(cut.made.last - cut.made.first + 1)};
 }
 
+std::vector<double> Workbench::luma_of(const Cut& cut, const std::vector<Box>& boxes) const {
+  if (files_.visible.empty()) return {};
+  cut.luma.resize(boxes.size(), {absent_target(), 0.0});
+  std::vector<double> luma;
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    auto& [measured_in, value] = cut.luma[k];
+    if (!is_valid(boxes[k])) {
+      value = std::numeric_limits<double>::quiet_NaN();
+    } else if (!(measured_in == boxes[k])) {
+      const fs::path& picture = files_.visible[cut.made.first - 1 + k];
+      value = box_luma(cv::imread(picture.string(), cv::IMREAD_COLOR), boxes[k]);
+    }
+    measured_in = boxes[k];
+    luma.push_back(value);
+  }
+  return luma;
+}
+
 AnnotatedSequence Workbench::for_export(const Cut& cut) const {
   AnnotatedSequence s = cut.annotation.as_sequence();
-  s.suggested = suggest_attributes(s.visible, table_of(cut));
+  s.suggested = suggest_attributes(s.visible, table_of(cut), luma_of(cut, s.visible));
   return s;
 }
 

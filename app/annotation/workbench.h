@@ -37,6 +37,8 @@ class Workbench {
   struct Cut {
     AnnotatedSequence made;  // as cut from the source: name, frame range, boxes as they stood
     SequenceAnnotation annotation;
+    // Each frame's box luma (LI) and the box it was measured in: re-read only where it moved.
+    mutable std::vector<std::pair<Box, double>> luma;
   };
 
   void picture_route();
@@ -57,6 +59,7 @@ class Workbench {
   // The cut as the export takes it, its suggestions measured on the annotated boxes.
   AnnotatedSequence for_export(const Cut& cut) const;
   std::vector<double> table_of(const Cut& cut) const;
+  std::vector<double> luma_of(const Cut& cut, const std::vector<Box>& boxes) const;
 
   AnnotationSource source_;
   eval::SequenceFiles files_;

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <opencv2/core.hpp>
 #include <thread>
 
 #include "app/annotation/attribute_suggestions.h"
@@ -123,6 +125,23 @@ TEST(AttributeSuggestions, ASteadyBoxOnAStillTableSuggestsNothing) {
   std::vector<Box> boxes;
   for (int k = 0; k < 5; ++k) boxes.push_back(Box{100.0 + 20 * k, 100, 20, 20});
   EXPECT_TRUE(suggest_attributes(boxes, std::vector<double>(5, 3.0)).empty());
+}
+
+TEST(AttributeSuggestions, LowIlluminationIsTheBoxsMeanLumaUnder50) {
+  // A 100x80 frame of grey 200 with a 10x10 patch of BGR (30, 40, 50) at 1-based (21, 11): its
+  // luma 0.299·50 + 0.587·40 + 0.114·30 = 41.8. A 20x10 box half on the patch reads
+  // (41.8 + 200) / 2 = 120.9.
+  cv::Mat frame(80, 100, CV_8UC3, cv::Scalar(200, 200, 200));
+  frame(cv::Rect(20, 10, 10, 10)).setTo(cv::Scalar(30, 40, 50));
+  EXPECT_NEAR(box_luma(frame, Box{21, 11, 10, 10}), 42, 0.5);
+  EXPECT_NEAR(box_luma(frame, Box{21, 11, 20, 10}), 121, 0.5);
+  EXPECT_NEAR(box_luma(frame, Box{95, 75, 30, 30}), 200, 0.5) << "the part in the frame";
+  EXPECT_TRUE(std::isnan(box_luma(frame, absent_target())));
+  const std::vector<Box> boxes(4, Box{100, 100, 20, 20});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(suggest_attributes(boxes, {}, {120.9, nan, 50.0, 49.9}),
+            (std::map<std::string, std::size_t>{{"LI", 4}}));
+  EXPECT_TRUE(suggest_attributes(boxes, {}, {120.9, nan, 50.0, 51}).empty());
 }
 
 TEST(DatasetExport, RefusesBadInputByField) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "base/json.h"
 #include "eval/box_file.h"
@@ -249,6 +250,30 @@ TEST(Workbench, ServesBothBandsAndTheBlendOfAnyFrame) {
             "/picture: frame: 41 is outside the source's frames 1..40");
   EXPECT_EQ(refusal("band=visible&frame=x"),
             "/picture: frame: \"x\" is not a frame number (from 1)");
+}
+
+TEST(Workbench, SuggestsLowIlluminationWhereTheBoxOnTheCcdTurnsDark) {
+  // The generated sequence darkens over its middle third; the first frame whose true box has a
+  // mean luma under 50, read here straight from the files, is the one LI names.
+  WorkbenchBench b("low-light");
+  const std::vector<Box> truth = eval::read_boxes(source_sequence() / "visible.txt");
+  std::size_t dark = 0;
+  for (std::size_t k = 0; k < truth.size() && dark == 0; ++k) {
+    char name[48];
+    std::snprintf(name, sizeof name, "visible/%05zuv.png", k + 1);
+    const cv::Mat grey = cv::imread((source_sequence() / name).string(), cv::IMREAD_GRAYSCALE);
+    const Box& t = truth[k];
+    const cv::Rect inside = cv::Rect(static_cast<int>(t.x) - 1, static_cast<int>(t.y) - 1,
+                                     static_cast<int>(t.w), static_cast<int>(t.h)) &
+                            cv::Rect(0, 0, grey.cols, grey.rows);
+    if (cv::mean(grey(inside))[0] < 50) dark = k + 1;
+  }
+  ASSERT_GT(dark, 10u);
+  ASSERT_LT(dark, 30u);
+  const nlohmann::json cut = b.cut({{"first", 5}, {"last", 40}});
+  EXPECT_EQ(cut["suggested"].value("LI", 0), dark);
+  // Before the darkening, none.
+  EXPECT_EQ(b.cut({{"first", 1}, {"last", 10}})["suggested"].count("LI"), 0u);
 }
 
 TEST(Workbench, ExportsTheAnnotatedCutsAndRefusesBadInputByField) {

@@ -59,8 +59,10 @@ void run_workbench(const AnnotateOptions& options) {
   parse_console_listen(options.listen, settings.http, "--listen");
   settings.http.token_file = options.token_file;
   const std::filesystem::path source = std::filesystem::path(options.source).lexically_normal();
+  // Beside the source, never in it: "walk-01/" saves to walk-01.annotation.
+  const std::filesystem::path named = source.has_filename() ? source : source.parent_path();
   settings.save_folder = options.save.empty()
-                             ? std::filesystem::path(source.string() + ".annotation")
+                             ? std::filesystem::path(named.string() + ".annotation")
                              : std::filesystem::path(options.save);
   settings.export_root = options.export_root;
   sigset_t stop;

@@ -167,7 +167,8 @@ void check_attribute(const std::string& name) {
 
 AnnotationSource read_annotation_source(const fs::path& folder) {
   AnnotationSource source;
-  source.folder = folder;
+  // "walk-01/" names walk-01: its cuts are named after it.
+  source.folder = folder.has_filename() ? folder : folder.parent_path();
   source.session = is_session(folder);
   const std::size_t frames = source.session ? complete_frames(folder, "annotate") : 0;
   const eval::SequenceTruth truth = eval::load_rgbt234_sequence(folder, frames);

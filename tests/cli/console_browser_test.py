@@ -13,6 +13,8 @@ import time
 import urllib.error
 import urllib.request
 
+# browser_support beside this file, without leaving its bytecode in the source tree.
+sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from browser_support import fail, headless_chromium, served_line, wait_for  # noqa: E402
 from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402

@@ -10,6 +10,7 @@
 
 #include "app/annotation/attribute_suggestions.h"
 #include "app/console/view_encoder.h"
+#include "base/input_error.h"
 #include "base/json.h"
 #include "eval/dataset.h"
 
@@ -22,6 +23,9 @@ namespace {
 
 // The calls are a person's clicks; the fill's tracker run is the longest and holds one thread.
 constexpr std::size_t http_threads = 4;
+// The contact sheet's frames: twelve at half size fit a screen beside the page.
+constexpr int sheet_columns = 4;
+constexpr int sheet_rows = 3;
 
 std::string frames_text(std::size_t first, std::size_t last) {
   return std::to_string(first) + ".." + std::to_string(last);
@@ -61,12 +65,16 @@ Workbench::Workbench(const fs::path& source, const WorkbenchSettings& settings)
     const fs::path& file = entry.path();
     if (file.extension() != ".json" || file.filename().string().front() == '.') continue;
     const nlohmann::json saved = base::read_json(file);
-    add_cut(saved.value("first_frame", std::size_t{0}), saved.value("last_frame", std::size_t{0}),
-            saved.value("reliable", "visible") == std::string("infrared") ? Band::infrared
-                                                                          : Band::visible);
+    try {
+      add_cut(saved.value("first_frame", std::size_t{0}), saved.value("last_frame", std::size_t{0}),
+              saved.value("reliable", "visible") == std::string("infrared") ? Band::infrared
+                                                                            : Band::visible);
+    } catch (const std::exception& misfit) {  // a save of another source, or of a longer one
+      throw base::InputError(file, 0, std::string("first_frame, last_frame: ") + misfit.what());
+    }
     cuts_.back().annotation.load(file);
   }
-  picture_route();
+  picture_routes();
   cut_routes();
   stage_routes();
   output_routes();
@@ -180,27 +188,74 @@ nlohmann::json Workbench::edit(const nlohmann::json& body,
   return cut_json(cut);
 }
 
-void Workbench::picture_route() {
-  server_.http().Get("/picture", [this](const httplib::Request& req, httplib::Response& res) {
+void Workbench::picture_get(const char* path,
+                            const std::function<cv::Mat(const nlohmann::json&)>& draw) {
+  server_.http().Get(path, [this, path, draw](const httplib::Request& req, httplib::Response& res) {
     if (!server_.may_read(req, res)) return;
     try {
-      const std::string band = choice_of(query_of(req), "band", {"visible", "infrared", "blend"});
-      const std::size_t frame = frame_number_of(query_of(req), "frame");
-      if (frame > source_.frames())
-        throw Refusal{400, "frame: " + std::to_string(frame) + " is outside the source's frames " +
-                               frames_text(1, source_.frames())};
-      const FrameSet pair = eval::decode_frame(files_, frame - 1);
-      const cv::Mat picture = band == "visible"    ? pair.visible
-                              : band == "infrared" ? pair.infrared
-                                                   : heat_blend(pair.visible, pair.infrared);
       std::vector<unsigned char> jpeg;
-      cv::imencode(".jpg", picture, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
+      cv::imencode(".jpg", draw(query_of(req)), jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
       res.set_header("Cache-Control", "no-store");
       res.set_content(reinterpret_cast<const char*>(jpeg.data()), jpeg.size(), "image/jpeg");
     } catch (const Refusal& refusal) {
-      answer(res, refusal.status, {{"error", "/picture: " + refusal.why}});
+      answer(res, refusal.status, {{"error", std::string(path) + ": " + refusal.why}});
     }
   });
+}
+
+void Workbench::picture_routes() {
+  picture_get("/picture", [this](const nlohmann::json& query) {
+    const std::string band = choice_of(query, "band", {"visible", "infrared", "blend"});
+    const std::size_t frame = frame_number_of(query, "frame");
+    if (frame > source_.frames())
+      throw Refusal{400, "frame: " + std::to_string(frame) + " is outside the source's frames " +
+                             frames_text(1, source_.frames())};
+    const FrameSet pair = eval::decode_frame(files_, frame - 1);
+    return band == "visible"    ? pair.visible
+           : band == "infrared" ? pair.infrared
+                                : heat_blend(pair.visible, pair.infrared);
+  });
+  picture_get("/contact-sheet", [this](const nlohmann::json& query) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return contact_sheet(cut_of(query));
+  });
+}
+
+// Frames sampled evenly over the cut, first and last among them, at half size: the CCD with both
+// bands' boxes (stage one green, the other band yellow) and the frame's number.
+cv::Mat Workbench::contact_sheet(const Cut& cut) const {
+  const int w = width_ / 2;
+  const int h = height_ / 2;
+  cv::Mat sheet(h * sheet_rows, w * sheet_columns, CV_8UC3, cv::Scalar::all(0));
+  const std::size_t frames = cut.annotation.frames();
+  const std::size_t cells = std::min<std::size_t>(sheet_rows * sheet_columns, frames);
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::size_t k = cells == 1 ? 1 : 1 + c * (frames - 1) / (cells - 1);
+    const FrameAnnotation& f = cut.annotation.frame(k);
+    cv::Mat cell;
+    cv::resize(eval::decode_frame(files_, cut.made.first + k - 2).visible, cell, {w, h}, 0, 0,
+               cv::INTER_AREA);
+    const Band other = cut.annotation.reliable() == Band::visible ? Band::infrared : Band::visible;
+    for (const auto& [band, colour] :
+         {std::pair{cut.annotation.reliable(), cv::Scalar(80, 220, 60)},
+          std::pair{other, cv::Scalar(0, 220, 255)}}) {
+      const Box& b = band == Band::visible ? f.visible : f.infrared;
+      if (f.absent || !is_valid(b)) continue;
+      cv::rectangle(cell,
+                    cv::Rect(static_cast<int>((b.x - 1) / 2), static_cast<int>((b.y - 1) / 2),
+                             static_cast<int>(b.w / 2), static_cast<int>(b.h / 2)),
+                    colour, 1);
+    }
+    const std::string label = std::to_string(cut.made.first + k - 1) + (f.absent     ? " absent"
+                                                                        : f.adjusted ? " adj"
+                                                                                     : "");
+    cv::putText(cell, label, {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {255, 255, 255}, 1,
+                cv::LINE_AA);
+    const int column = static_cast<int>(c) % sheet_columns;
+    const int row = static_cast<int>(c) / sheet_columns;
+    cell.copyTo(sheet(cv::Rect(column * w, row * h, w, h)));
+  }
+  return sheet;
 }
 
 void Workbench::cut_routes() {

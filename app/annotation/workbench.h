@@ -4,8 +4,10 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -41,7 +43,10 @@ class Workbench {
     mutable std::vector<std::pair<Box, double>> luma;
   };
 
-  void picture_route();
+  // A JPEG drawn from the request's query at `path`, behind may_read; a Refusal answered as JSON.
+  void picture_get(const char* path, const std::function<cv::Mat(const nlohmann::json&)>& draw);
+  void picture_routes();
+  cv::Mat contact_sheet(const Cut& cut) const;
   void cut_routes();
   void stage_routes();
   void output_routes();

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "base/atomic_file.h"
 #include "base/json.h"
 #include "eval/box_file.h"
 #include "eval/synthetic_sequence.h"
@@ -225,7 +226,26 @@ TEST(Workbench, ASecondSittingTakesUpTheFirstOnesSaves) {
   EXPECT_TRUE(frame_of(cuts[0], 4)["keyframe"]);
 }
 
-TEST(Workbench, ServesBothBandsAndTheBlendOfAnyFrame) {
+TEST(Workbench, RefusesASaveThatDoesNotFitItsSourceNamingTheFile) {
+  const fs::path root = test::scratch_folder() / "misfit";
+  fs::create_directories(root / "saves");
+  const fs::path save = root / "saves" / "other-30-50.json";
+  base::write_file_atomically(save,
+                              R"({"format": "rgbt-rig sequence annotation 1", "first_frame": 30,)"
+                              R"( "last_frame": 50, "frames": []})");
+  try {
+    const Workbench workbench(source_sequence(), WorkbenchBench::settings(root));
+    ADD_FAILURE() << "a save of frames 30..50 was taken for a source of 40";
+  } catch (const std::runtime_error& refused) {
+    EXPECT_EQ(
+        std::string(refused.what())
+            .rfind(save.string() + ": first_frame, last_frame: cut last frame 50 is outside", 0),
+        0u)
+        << refused.what();
+  }
+}
+
+TEST(Workbench, ServesBothBandsTheBlendAndAContactSheet) {
   WorkbenchBench b("pictures");
   for (const char* band : {"visible", "infrared", "blend"}) {
     SCOPED_TRACE(band);
@@ -248,6 +268,19 @@ TEST(Workbench, ServesBothBandsAndTheBlendOfAnyFrame) {
             "/picture: band: \"uv\" is not visible or infrared or blend");
   EXPECT_EQ(refusal("band=visible&frame=41"),
             "/picture: frame: 41 is outside the source's frames 1..40");
+  b.cut({{"first", 3}, {"last", 30}});
+  const httplib::Result sheet =
+      b.client.Get("/contact-sheet?sequence=workbench-source-3-30&token=" + token);
+  ASSERT_TRUE(sheet && sheet->status == 200);
+  const cv::Mat twelve = cv::imdecode(
+      std::vector<unsigned char>(sheet->body.begin(), sheet->body.end()), cv::IMREAD_COLOR);
+  EXPECT_EQ(twelve.cols, 4 * 160);  // four columns and three rows of half-size frames
+  EXPECT_EQ(twelve.rows, 3 * 120);
+  EXPECT_EQ(b.client.Get("/contact-sheet?sequence=workbench-source-3-30")->status, 401);
+  const httplib::Result unknown = b.client.Get("/contact-sheet?sequence=s-1-2&token=" + token);
+  ASSERT_TRUE(unknown && unknown->status == 400);
+  EXPECT_EQ(nlohmann::json::parse(unknown->body)["error"],
+            "/contact-sheet: sequence: \"s-1-2\" is none of the cuts");
   EXPECT_EQ(refusal("band=visible&frame=x"),
             "/picture: frame: \"x\" is not a frame number (from 1)");
 }

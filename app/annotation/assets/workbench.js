@@ -122,7 +122,9 @@ function drawTimeline() {
     g.stroke();
   };
   plot(source.table_deg, "#59f");
-  plot(Array.from({ length: n }, (_, k) => { const b = boxesAt(k + 1).visible; return b ? Math.sqrt(b[2] * b[3]) : NaN; }), "#6d6");
+  const along = measure => Array.from({ length: n }, (_, k) => { const b = boxesAt(k + 1).visible; return b ? measure(b) : NaN; });
+  plot(along(b => Math.sqrt(b[2] * b[3])), "#6d6");
+  plot(along(b => b[0] + b[2] / 2), "#e93");
   const cut = sequence();
   if (cut) {
     g.fillStyle = "#fff";
@@ -261,6 +263,12 @@ const actions = {
   undo: () => edit("/api/undo", {}),
   save: () => call("/api/save"),
   export: exportDataset,
+  "sheet-show": () => {
+    const cut = sequence();
+    if (!cut) return say("cut a sequence first");
+    $("sheet").src = `/contact-sheet?sequence=${encodeURIComponent(cut.name)}${token ? "&token=" + encodeURIComponent(token) : ""}`;
+    $("sheet").hidden = false;
+  },
 };
 const keys = {
   ArrowLeft: e => goTo(current - (e.shiftKey ? 10 : 1)), ArrowRight: e => goTo(current + (e.shiftKey ? 10 : 1)),

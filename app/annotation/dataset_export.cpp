@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "app/session_folder.h"
 #include "base/atomic_file.h"
 #include "base/input_error.h"
+#include "base/utc_time.h"
 #include "eval/box_file.h"
 #include "eval/sequence_images.h"
 
@@ -165,7 +167,8 @@ void check_attribute(const std::string& name) {
 
 AnnotationSource read_annotation_source(const fs::path& folder) {
   AnnotationSource source;
-  source.folder = folder;
+  // "walk-01/" names walk-01: its cuts are named after it.
+  source.folder = folder.has_filename() ? folder : folder.parent_path();
   source.session = is_session(folder);
   const std::size_t frames = source.session ? complete_frames(folder, "annotate") : 0;
   const eval::SequenceTruth truth = eval::load_rgbt234_sequence(folder, frames);
@@ -227,6 +230,17 @@ AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first
   s.suggested = suggest_attributes(s.visible, table);
   s.stage = source.session ? "first, by the tracker during capture, not reviewed"
                            : "as found in the source folder";
+  return s;
+}
+
+ExportRecord export_record_now() {
+  const char* user = std::getenv("USER");
+  return {user != nullptr && *user != '\0' ? user : "unknown", base::utc_now()};
+}
+
+AnnotatedSequence named_cut(const AnnotationSource& source, std::size_t first, std::size_t last) {
+  AnnotatedSequence s = cut_sequence(source, first, last);
+  s.name += "-" + std::to_string(first) + "-" + std::to_string(last);
   return s;
 }
 

@@ -49,6 +49,7 @@ add_library(rgbt_app STATIC
   session_recorder.cpp
   simulated_rig.cpp
   track_command.cpp
+  thermal_reuse.cpp
   tracking_job.cpp
   weight_maps.cpp
   yaml_reader.cpp

@@ -39,6 +39,8 @@ void LoopReport::add(const CycleRecord& r) {
   if (!r.tracked) return;
   centre_errors_.push_back(r.centre_error_px);
   tracker_us_.push_back(static_cast<double>(r.tracker_ns) / 1000.0);
+  if (r.paired) thermal_age_ms_.push_back(static_cast<double>(r.thermal_age_ns) / 1e6);
+  thermal_reused_ += r.thermal == ThermalUse::reused ? 1 : 0;
   if (r.truth_visible) {
     ++truth_frames_;
     successes_ += r.overlap > 0.5 ? 1 : 0;
@@ -54,12 +56,14 @@ std::string LoopReport::status_line(const RigLoop& loop) {
   const rt::PeriodicLoop& t = loop.timing();
   return format(
       "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  drops %llu"
-      "  unpaired %llu"
+      "  unpaired %llu  ir reused %llu age %3.0f ms"
       "  conf %.2f  w %.2f/%.2f  bg %2d/%zu  table %7.2f deg%s%s%s",
       static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, t.lateness().percentile_us(0.99),
       t.compute().percentile_us(0.99) / 1000.0, static_cast<unsigned long long>(t.misses()),
       static_cast<unsigned long long>(loop.camera_drops()),
-      static_cast<unsigned long long>(loop.unpaired()), latest_.confidence, latest_.visible_weight,
+      static_cast<unsigned long long>(loop.unpaired()),
+      static_cast<unsigned long long>(thermal_reused_),
+      static_cast<double>(latest_.thermal_age_ns) / 1e6, latest_.confidence, latest_.visible_weight,
       latest_.infrared_weight, latest_.patch_weights.suppressed, PatchWeights{}.size(),
       latest_.table_deg, *latest_.safety ? "  HELD: " : "", latest_.safety,
       drift_text(latest_.drift).c_str());
@@ -81,6 +85,10 @@ LoopFigures LoopReport::figures(const RigLoop& loop) const {
   f.drops = loop.camera_drops() + loop.records_dropped();
   f.unpaired = loop.unpaired();
   f.tracked = centre_errors_.size();
+  f.thermal_reused = thermal_reused_;
+  f.thermal_age_ms[0] = quantile(thermal_age_ms_, 0.5);
+  f.thermal_age_ms[1] = quantile(thermal_age_ms_, 0.95);
+  f.thermal_age_ms[2] = quantile(thermal_age_ms_, 1.0);
   f.centre_error_px[0] = quantile(centre_errors_, 0.5);
   f.centre_error_px[1] = quantile(centre_errors_, 0.95);
   if (truth_frames_ > 0)
@@ -98,13 +106,16 @@ std::string summary_text(const LoopFigures& f) {
       "loop lateness p50 %.0f us, p99 %.0f us, max %.0f us\n"
       "loop compute  p50 %.2f ms, p99 %.2f ms, max %.2f ms (the tracker: p50 %.2f ms, p99 %.2f "
       "ms)\n"
+      "thermal frames reused %llu times, their age p50 %.0f ms, p95 %.0f ms, max %.0f ms\n"
       "centring error p50 %.1f px, p95 %.1f px\n",
       static_cast<unsigned long long>(f.cycles), f.seconds,
       static_cast<unsigned long long>(f.tracked), static_cast<unsigned long long>(f.unpaired),
       static_cast<unsigned long long>(f.drops), static_cast<unsigned long long>(f.misses),
       f.lateness_us[0], f.lateness_us[1], f.lateness_us[2], f.compute_us[0] / 1000.0,
       f.compute_us[1] / 1000.0, f.compute_us[2] / 1000.0, f.tracker_us[0] / 1000.0,
-      f.tracker_us[1] / 1000.0, f.centre_error_px[0], f.centre_error_px[1]);
+      f.tracker_us[1] / 1000.0, static_cast<unsigned long long>(f.thermal_reused),
+      f.thermal_age_ms[0], f.thermal_age_ms[1], f.thermal_age_ms[2], f.centre_error_px[0],
+      f.centre_error_px[1]);
   if (f.tracking_success >= 0.0)
     text += format("tracking success %.1f%% of frames (overlap > 0.5 with the simulator's box)\n",
                    100.0 * f.tracking_success);
@@ -133,6 +144,10 @@ void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
                      ",\"tracker_us\":{\"p50\":" + json_number(f.tracker_us[0]) +
                      ",\"p99\":" + json_number(f.tracker_us[1]) + "},\"drops\":" + count(f.drops) +
                      ",\"unpaired\":" + count(f.unpaired) + ",\"tracked\":" + count(f.tracked) +
+                     ",\"thermal_reused\":" + count(f.thermal_reused) +
+                     ",\"thermal_age_ms\":{\"p50\":" + json_number(f.thermal_age_ms[0]) +
+                     ",\"p95\":" + json_number(f.thermal_age_ms[1]) +
+                     ",\"max\":" + json_number(f.thermal_age_ms[2]) + "}" +
                      ",\"centre_error_px\":{\"p50\":" + json_number(f.centre_error_px[0]) +
                      ",\"p95\":" + json_number(f.centre_error_px[1]) + "}";
   if (f.tracking_success >= 0.0) json += ",\"tracking_success\":" + json_number(f.tracking_success);

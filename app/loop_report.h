@@ -18,7 +18,9 @@ struct LoopFigures {
   double compute_us[3] = {0, 0, 0};
   double tracker_us[2] = {0, 0};  // p50, p99 of the tracker's share
   std::uint64_t drops = 0;        // camera drops, frames without a free slot, records not published
-  std::uint64_t unpaired = 0;     // CCD frames with no thermal frame within the skew
+  std::uint64_t unpaired = 0;     // CCD frames with no thermal frame young enough to use
+  std::uint64_t thermal_reused = 0;      // tracked with a thermal frame from beyond the skew
+  double thermal_age_ms[3] = {0, 0, 0};  // p50, p95, max of the thermal frames tracked with
   std::uint64_t tracked = 0;
   double centre_error_px[2] = {0, 0};  // p50, p95
   double tracking_success = -1.0;      // frames with overlap > 0.5 against the truth; sim only
@@ -38,6 +40,8 @@ class LoopReport {
   std::vector<double> centre_errors_;
   std::vector<double> tracker_us_;
   std::vector<double> drift_us_;
+  std::vector<double> thermal_age_ms_;
+  std::uint64_t thermal_reused_ = 0;
   std::uint64_t truth_frames_ = 0;
   std::uint64_t successes_ = 0;
   std::int64_t first_ns_ = 0;

@@ -199,11 +199,13 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
         [&](const YAML::Node& n) {
           double period_ms = static_cast<double>(c.loop.period_ns) / 1e6;
           double skew_ms = static_cast<double>(c.loop.skew_ns) / 1e6;
+          double thermal_age_ms = static_cast<double>(c.loop.thermal_max_age_ns) / 1e6;
           double phase_ms = static_cast<double>(c.loop.phase_ns) / 1e6;
           double stall_ms = static_cast<double>(c.loop.camera_stall_ns) / 1e6;
           r.section(n, "loop",
                     {{"period_ms", r.value(period_ms, cycle_ms)},
                      {"skew_ms", r.value(skew_ms, delay_ms)},
+                     {"thermal_max_age_ms", r.value(thermal_age_ms, delay_ms)},
                      {"phase_ms", r.value(phase_ms, delay_ms)},
                      {"camera_stall_ms", r.value(stall_ms, stall_window_ms)},
                      {"degrade_after_misses", r.value(c.loop.degrade_after, miss_count)},
@@ -213,6 +215,7 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                      {"step_rt", rt_section(r, "loop.step_rt", c.step_rt)}});
           c.loop.period_ns = static_cast<std::int64_t>(period_ms * 1e6);
           c.loop.skew_ns = static_cast<std::int64_t>(skew_ms * 1e6);
+          c.loop.thermal_max_age_ns = static_cast<std::int64_t>(thermal_age_ms * 1e6);
           c.loop.phase_ns = static_cast<std::int64_t>(phase_ms * 1e6);
           c.loop.camera_stall_ns = static_cast<std::int64_t>(stall_ms * 1e6);
         }},

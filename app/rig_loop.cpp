@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
+#include "calibration/turn_compensation.h"
 #include "eval/metrics.h"
 #include "rt/monotonic_clock.h"
 
@@ -30,6 +30,7 @@ RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrar
       table_(table),
       servo_(servo),
       config_(config),
+      thermal_(table, servo.config().focal_px, config.skew_ns, config.thermal_max_age_ns, infrared),
       loop_(clock, config.period_ns, config.phase_ns) {}
 
 // The turntable runs only while the loop is healthy: both cameras delivering, deadlines kept.
@@ -48,23 +49,36 @@ const char* RigLoop::safety_check(std::int64_t now_ns) {
   return why;
 }
 
+// Nothing seen this cycle: the servo holds its rate briefly and then stops the table, as for a
+// target lost from view; a table left at its last rate would run to its limit.
+void RigLoop::hold(const CycleRecord& record) {
+  if (*record.safety == '\0' && !idle_)
+    table_.set_rate(servo_.update({}, table_.angle_deg(), table_.angle_deg(), clock_.now_ns()));
+}
+
+// Every CCD frame is tracked; the thermal band is the newest frame young enough, moved for the
+// table's turn, or absent (an empty image, which the tracker weighs 0 as a blind band).
 void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record) {
-  record.paired = ir != nullptr && std::abs(ir->timestamp_ns - v.timestamp_ns) <= config_.skew_ns;
+  const ThermalChoice thermal = thermal_.choose(v, ir);
+  record.paired = thermal.frame != nullptr;
+  record.thermal = thermal.use;
+  record.thermal_age_ns = thermal.age_ns;
+  record.thermal_shift_px = thermal.shift_px;
   record.visible_sequence = v.sequence;
   record.truth_visible = v.truth.visible;
   record.truth = {v.truth.x, v.truth.y, v.truth.w, v.truth.h};
-  if (!record.paired) {
-    ++unpaired_;  // the tracker sees registered pairs only
-    // Nothing seen this cycle: the servo holds its rate briefly and then stops the table, as for
-    // a target lost from view; a table left at its last rate would run to its limit.
-    if (*record.safety == '\0' && !idle_)
-      table_.set_rate(servo_.update({}, table_.angle_deg(), table_.angle_deg(), clock_.now_ns()));
+  paired_sequence_ = v.sequence;
+  if (record.paired) {
+    record.infrared_sequence = ir->sequence;
+  } else {
+    ++unpaired_;
+  }
+  if (idle_) return;                  // the table is the operator's, or holds
+  if (!started_ && !record.paired) {  // the tracker starts on both bands
+    hold(record);
     return;
   }
-  record.infrared_sequence = ir->sequence;
-  paired_sequence_ = v.sequence;
-  if (idle_) return;  // the table is the operator's, or holds
-  const FrameSet pair{v.image, ir->image};
+  const FrameSet pair{v.image, record.paired ? thermal.frame->image : cv::Mat()};
   TrackResult result;
   const std::int64_t tracking_from = rt::monotonic_ns();
   if (!started_) {
@@ -77,7 +91,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     result = tracker_.update(pair);
   }
   record.tracker_ns = rt::monotonic_ns() - tracking_from;
-  if (drift_ != nullptr) watch_drift(v, *ir, record);
+  if (drift_ != nullptr && record.paired) watch_drift(v, *ir, record);
   record.tracked = true;
   record.box = result.box;
   record.confidence = result.confidence;
@@ -99,7 +113,9 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     table_.set_rate(
         servo_.update(seen, record.table_at_exposure_deg, table_.angle_deg(), clock_.now_ns()));
   }
-  if (tap_ != nullptr) tap_->offer(v, *ir, record);
+  // The recorder keeps the thermal frame as the camera gave it, with its own time: a replay moves
+  // it again as this cycle did.
+  if (tap_ != nullptr && record.paired) tap_->offer(v, *ir, record);
 }
 
 // A drift estimate under way runs one stage a cycle, and only then a due one starts on this pair
@@ -109,9 +125,10 @@ void RigLoop::watch_drift(const CapturedFrame& v, const CapturedFrame& ir, Cycle
   const std::int64_t drift_from = rt::monotonic_ns();
   bool worked = drift_->advance();
   if (!worked && drift_->due(record.cycle)) {
-    const double turned_rad = (table_.angle_at(ir.timestamp_ns) - table_.angle_at(v.timestamp_ns)) *
-                              std::numbers::pi / 180.0;
-    worked = drift_->observe(v.image, ir.image, servo_.config().focal_px * std::tan(turned_rad));
+    const double turned_px =
+        calibration::turn_shift_px(servo_.config().focal_px, table_.angle_at(ir.timestamp_ns),
+                                   table_.angle_at(v.timestamp_ns));
+    worked = drift_->observe(v.image, ir.image, turned_px);
   }
   if (worked) record.drift_ns = rt::monotonic_ns() - drift_from;
   record.drift = drift_->state();

@@ -1,8 +1,9 @@
-// The rig's fixed-period loop: each cycle pairs the newest CCD and thermal frames, runs the
-// tracker, turns the box into a turntable rate through the servo, and publishes a record for
-// the non-RT consumers (status, recorder) without ever waiting for them. A streak of missed
-// deadlines degrades it: tracking every other cycle, then the turntable stopped, until the last
-// 30 cycles (a second) are clear again.
+// The rig's fixed-period loop: each cycle pairs the newest CCD frame with the newest thermal frame
+// young enough (moved for the table's turn between them; none, and the band unweighted, when
+// there is no such frame), runs the tracker, turns the box into a turntable rate through the servo,
+// and publishes a record for the non-RT consumers (status, recorder) without ever waiting for them.
+// A streak of missed deadlines degrades it: tracking every other cycle, then the turntable stopped,
+// until the last 30 cycles (a second) are clear again.
 #pragma once
 
 #include <array>
@@ -11,6 +12,7 @@
 
 #include "app/capture_thread.h"
 #include "app/loop_command.h"
+#include "app/thermal_reuse.h"
 #include "calibration/drift_monitor.h"
 #include "drivers/turntable/turntable.h"
 #include "drivers/turntable/visual_servo.h"
@@ -22,7 +24,12 @@ namespace rgbt::app {
 
 struct RigLoopConfig {
   std::int64_t period_ns = 33'333'333;
-  std::int64_t skew_ns = 20'000'000;   // a CCD and a thermal frame further apart are not a pair
+  std::int64_t skew_ns = 20'000'000;  // a CCD and a thermal frame further apart are not a pair:
+                                      // the thermal frame is one reused from earlier
+  // A thermal frame exposed longer than this before (or after) the CCD frame is not used: the band
+  // has no weight that cycle. 150 ms: a Lepton's 8.7 Hz frames are 115 ms apart, so the newest is
+  // never older than that plus its delivery, while one lost frame (230 ms) is caught (docs/rig.md).
+  std::int64_t thermal_max_age_ns = 150'000'000;
   std::int64_t phase_ns = 15'000'000;  // the first deadline after start: mid-frame, when the
                                        // cameras started together just before, so both frames
                                        // of a pair have arrived when the loop wakes
@@ -47,7 +54,10 @@ struct CycleRecord {
   std::int64_t compute_ns = 0;  // of the previous cycle
   std::int64_t tracker_ns = 0;  // the tracker's share of this cycle, on the real clock
   std::uint64_t skipped = 0;
-  bool paired = false;
+  bool paired = false;  // tracked with a thermal frame, its pair or one reused (`thermal`)
+  ThermalUse thermal = ThermalUse::none;
+  std::int64_t thermal_age_ns = 0;  // the CCD frame's exposure minus the thermal frame's
+  double thermal_shift_px = 0.0;    // the thermal frame moved right this far for the table's turn
   bool tracked = false;
   bool idle = false;  // no target: waiting for one, or the operator drives the table
   Box box;
@@ -117,6 +127,7 @@ class RigLoop {
   const rt::PeriodicLoop& timing() const { return loop_; }
   rt::SpscRing<CycleRecord, 512>& records() { return records_; }
   std::uint64_t records_dropped() const { return records_dropped_; }
+  // CCD frames tracked without a thermal frame, or not tracked for want of one to start on.
   std::uint64_t unpaired() const { return unpaired_; }
   std::uint64_t camera_drops() const { return visible_.dropped() + infrared_.dropped(); }
   // When the last cycle began, on CLOCK_MONOTONIC whatever clock the loop runs on.
@@ -129,6 +140,7 @@ class RigLoop {
   };
   Pair closest_pair(const CapturedFrame* ccd, const CapturedFrame* thermal) const;
   void track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record);
+  void hold(const CycleRecord& record);
   void watch_drift(const CapturedFrame& v, const CapturedFrame& ir, CycleRecord& record);
   const char* safety_check(std::int64_t now_ns);
   void apply(const LoopCommand& command);
@@ -140,6 +152,7 @@ class RigLoop {
   drivers::Turntable& table_;
   drivers::AxisServo& servo_;
   RigLoopConfig config_;
+  ThermalReuse thermal_;
   rt::PeriodicLoop loop_;
   bool pump_ = false;
   PairTap* tap_ = nullptr;

@@ -7,6 +7,7 @@ add_library(rgbt_calibration
   collimator_target.cpp
   drift_monitor.cpp
   thermal_registration.cpp
+  turn_compensation.cpp
 )
 target_include_directories(rgbt_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_calibration PUBLIC opencv_core Eigen3::Eigen PRIVATE opencv_imgproc)

@@ -57,6 +57,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/session_folder_test.cpp
   unit/sgt_test.cpp
   unit/sim_camera_test.cpp
+  unit/thermal_reuse_test.cpp
   unit/tracking_test.cpp
   unit/turntable_test.cpp
   unit/v4l2_camera_test.cpp
@@ -87,7 +88,8 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume
                  track-reset-protocol cameras-none camera-test-fake convert-round-trip
                  convert-bad-input convert-overflowing-count convert-streams
-                 camera-test-recording run-sim-virtual run-sim-thermal-boson640 run-thermal-size-refused
+                 camera-test-recording run-sim-virtual run-sim-thermal-boson640 run-sim-thermal-lepton-8hz
+                 run-thermal-size-refused
                  run-sim-occlusion capture-session
                  capture-killed capture-disk-full replay-deterministic config-check config-check-ranges
                  config-check-profiles

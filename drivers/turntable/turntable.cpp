@@ -138,6 +138,12 @@ double Turntable::angle_deg() const {
   return static_cast<double>(position_steps()) / steps_per_degree_;
 }
 
+bool StepHistory::covers(std::int64_t t_ns) const {
+  const std::uint64_t n = count_.load(std::memory_order_acquire);
+  if (n <= capacity / 2) return true;  // every step since the start is kept
+  return t_ns >= entries_[(n - capacity / 2) % capacity].t_ns.load(std::memory_order_relaxed);
+}
+
 double Turntable::angle_at(std::int64_t t_ns) const {
   return history_.position_at(t_ns) / steps_per_degree_;
 }

@@ -47,6 +47,9 @@ class StepHistory {
   void record(std::int64_t t_ns, std::int64_t position);
   // The position at `t_ns`, interpolated between steps; before the oldest record, the oldest.
   double position_at(std::int64_t t_ns) const;
+  // Whether the ring still holds the steps since `t_ns`: once it has wrapped, the position
+  // before its oldest record is not known.
+  bool covers(std::int64_t t_ns) const;
 
  private:
   struct Entry {
@@ -85,6 +88,8 @@ class Turntable {
   const TurntableMechanics& mechanics() const { return m_; }
   double angle_deg() const;
   double angle_at(std::int64_t t_ns) const;
+  // Whether angle_at(t_ns) is the table's angle then, not a guess from before the history.
+  bool angle_known_at(std::int64_t t_ns) const { return history_.covers(t_ns); }
   double rate_deg_s() const;
   std::int64_t position_steps() const { return position_.load(std::memory_order_acquire); }
   TurntableState state() const { return state_.load(std::memory_order_acquire); }

@@ -266,9 +266,12 @@ namespace {
 // turntable steps on this thread too: `cycles` cycles of pairing, registering the misaligned
 // thermal camera, SGT, servo, stepping and watching the alignment; with `console`, also taking
 // its commands and copying every cycle's frames into the live view while a viewer watches.
-void expect_no_allocations_over(int cycles, bool console) {
+// `slow_thermal`: a Lepton's 8.7 Hz thermal camera, whose frames the loop reuses, moved for the
+// table's turn, and, past an age limit of 80 ms (a third of the cycles), leaves out.
+void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = false) {
   rt::VirtualClock clock(1'000'000'000);
   RigConfig config = default_rig_config();
+  if (slow_thermal) config.sim.thermal_fps = 8.7;
   config.sim.width = 320;
   config.sim.height = 240;
   config.sim.misalign_x_px = 1.5;
@@ -292,7 +295,9 @@ void expect_no_allocations_over(int cycles, bool console) {
   drivers::convert_on_calling_thread();
   sim.ccd().start();
   sim.thermal().start();
-  RigLoop loop(sim.rig(), visible, thermal, tracker, sim.table(), servo, {});
+  RigLoopConfig loop_config;
+  if (slow_thermal) loop_config.thermal_max_age_ns = 80'000'000;
+  RigLoop loop(sim.rig(), visible, thermal, tracker, sim.table(), servo, loop_config);
   loop.pump_cameras_in_loop(true);
   loop.watch_alignment(&monitor);
   ConsoleSettings settings;
@@ -328,9 +333,15 @@ void expect_no_allocations_over(int cycles, bool console) {
   counting = true;
   Eigen::internal::set_is_malloc_allowed(false);
   int tracked = 0;
+  int reused = 0;
+  int too_old = 0;
   for (int k = 0; k < cycles; ++k) {
     ASSERT_TRUE(loop.cycle());
-    while (loop.records().pop(record)) tracked += record.tracked ? 1 : 0;
+    while (loop.records().pop(record)) {
+      tracked += record.tracked ? 1 : 0;
+      reused += record.thermal == ThermalUse::reused ? 1 : 0;
+      too_old += record.thermal == ThermalUse::too_old ? 1 : 0;
+    }
     // Real time for the console's encoder to take views while the virtual clock runs flat out.
     if (console) std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
@@ -339,7 +350,14 @@ void expect_no_allocations_over(int cycles, bool console) {
   counted_thread = std::thread::id{};
   EXPECT_EQ(allocations.load(), 0);
   EXPECT_EQ(tracked, cycles);
-  EXPECT_GE(monitor.state().estimates, static_cast<std::uint64_t>(cycles / 10));
+  if (slow_thermal) {  // both of the new paths were taken
+    EXPECT_GT(reused, cycles / 3);
+    EXPECT_GT(too_old, cycles / 6);
+  }
+  // An estimate starts only on a cycle with a thermal frame and the table still between the two
+  // exposures: with the slow camera, on fewer cycles than every 10th (18 of 300 here).
+  const int every = slow_thermal ? 20 : 10;
+  EXPECT_GE(monitor.state().estimates, static_cast<std::uint64_t>(cycles / every));
   EXPECT_TRUE(monitor.state().known);
   if (console) {
     EXPECT_GT(views_seen.load() - views_before, 10);  // the viewer saw the loop's frames
@@ -349,6 +367,10 @@ void expect_no_allocations_over(int cycles, bool console) {
 }
 
 TEST(RigLoopAllocations, NoneOverAThousandCycles) { expect_no_allocations_over(1000, false); }
+
+TEST(RigLoopAllocations, NoneWhileReusingASlowThermalCamerasFrames) {
+  expect_no_allocations_over(300, false, true);
+}
 
 // 300 cycles: the loop's path with the console differs from the above by the view's copy and the
 // command ring alone, each taken every cycle here.

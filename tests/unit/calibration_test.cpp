@@ -37,6 +37,7 @@ double coverage_at(double px, double py, const Look& look) {
   if (look.shape == TargetShape::cross)
     return overlap(px, -t, t) * overlap(py, -arm, arm) +
            overlap(px, -arm, arm) * overlap(py, -t, t) - overlap(px, -t, t) * overlap(py, -t, t);
+  if (std::abs(px) > t + 1.0 || std::abs(py) > t + 1.0) return 0.0;  // outside the spot
   constexpr int over = 8;
   int inside = 0;
   for (int j = 0; j < over; ++j)
@@ -82,10 +83,11 @@ TargetSpec spec_for(const Look& look) {
 }
 
 // The target's position averaged over `frames` rendered frames, as calibrate measures it.
-cv::Point2d measured(cv::Point2d centre, const Look& look, std::mt19937& random, int frames = 10) {
+cv::Point2d measured(cv::Point2d centre, const Look& look, std::mt19937& random, int frames = 10,
+                     cv::Size size = {320, 240}) {
   std::vector<TargetDetection> seen;
   for (int i = 0; i < frames; ++i) {
-    const DetectionResult r = detect_target(render(centre, look, random), spec_for(look));
+    const DetectionResult r = detect_target(render(centre, look, random, size), spec_for(look));
     EXPECT_TRUE(r.found) << r.reason;
     if (r.found) seen.push_back(r.target);
   }
@@ -235,6 +237,35 @@ TEST(AlignmentFit, RecoversASimilarityFromASweep) {
   EXPECT_LT(rms_over_frame(fit.model, truth, 320, 240), 0.1);
   EXPECT_LT(fit.rms_px, 0.1);
   EXPECT_TRUE(fit.model.matrix.leftCols<2>().isApprox(linear, 1e-3));
+}
+
+// A Lepton's 160 × 120 frame behind its 57° lens beside a 640 × 480 CCD at 40°: the collimator's
+// spot, seen at a sweep of positions across the field in frames of the two sizes, gives the two
+// lenses' scale, 5.97, within 0.2 %.
+TEST(AlignmentFit, RecoversTheScaleBetweenFramesOfTwoSizes) {
+  std::mt19937 random(13);
+  const double ccd_focal = 320.0 / std::tan(20.0 * M_PI / 180.0);
+  const double thermal_focal = 80.0 / std::tan(28.5 * M_PI / 180.0);
+  const AlignmentModel truth = lens_alignment(640, 480, ccd_focal, 160, 120, thermal_focal);
+  ASSERT_NEAR(truth.scale(), 5.97, 0.01);
+  Look thermal = thermal_look();
+  thermal.size = 1.5;  // the collimator's spot, a few of the thermal camera's pixels across…
+  Look ccd;
+  ccd.size = thermal.size * truth.scale();  // …and as much of the CCD's field
+  ccd.blur_sigma = 2.0;
+  std::vector<TargetPair> points;
+  // Within the CCD's narrower field: thermal columns 26–133 and rows 20–99.
+  for (const cv::Point2d ir :
+       {cv::Point2d(38.3, 31.6), cv::Point2d(121.7, 33.1), cv::Point2d(80.4, 60.2),
+        cv::Point2d(40.9, 87.3), cv::Point2d(119.2, 88.4)}) {
+    const Eigen::Vector2d v = truth.map({ir.x, ir.y});
+    const cv::Point2d seen_ir = measured(ir, thermal, random, 4, {160, 120});
+    const cv::Point2d seen_v = measured({v.x(), v.y()}, ccd, random, 4, {640, 480});
+    points.push_back({{seen_ir.x, seen_ir.y}, {seen_v.x, seen_v.y}});
+  }
+  const AlignmentFit fit = fit_alignment(points, AlignmentKind::similarity);
+  EXPECT_NEAR(fit.model.scale() / truth.scale(), 1.0, 0.002) << fit.model.scale();
+  EXPECT_LT(rms_over_frame(fit.model, truth, 160, 120), 0.5);
 }
 
 TEST(AlignmentFit, OneBadPositionDoesNotPullTheModel) {

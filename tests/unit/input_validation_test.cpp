@@ -44,6 +44,8 @@ TEST(RigConfigValidation, RefusesEachValueOutOfRangeNamingLineKeyAndRange) {
       {"servo:\n  max_rate_deg_s: -60\n", "2: servo.max_rate_deg_s: -60 is outside (0, 3600]"},
       {"turntable:\n  max_rate_deg_s: 0\n", "2: turntable.max_rate_deg_s: 0 is outside (0, 3600]"},
       {"loop: {skew_ms: -1}\n", "1: loop.skew_ms: -1 is outside [0, 1000]"},
+      {"loop:\n  thermal_max_age_ms: 2000\n",
+       "2: loop.thermal_max_age_ms: 2000 is outside [0, 1000]"},
       {"sim: {dropout_probability: 1.5}\n",
        "1: sim.dropout_probability: 1.5 is outside [0, 1] (a probability)"},
       {"cameras: {hfov_deg: 0}\n", "1: cameras.hfov_deg: 0 is outside (0, 180) (a pinhole lens)"},

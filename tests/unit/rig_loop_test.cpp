@@ -45,7 +45,8 @@ TEST(RigLoop, PairsFreeRunningCamerasWhateverTheirPhase) {
 // instead of leaving it at its last rate to run into a limit.
 TEST(RigLoop, ATableWithNothingPairedComesToRest) {
   RigLoopConfig strict;
-  strict.skew_ns = 1'000'000;  // 1 ms: a thermal camera 8 ms behind never pairs
+  strict.skew_ns = 1'000'000;             // 1 ms: a thermal camera 8 ms behind never pairs…
+  strict.thermal_max_age_ns = 1'000'000;  // …nor is reused, so the tracker never starts
   Bench b(Bench::lagged(8.0), strict);
   b.cycles(2);
   b.sim.table().set_rate(20.0);

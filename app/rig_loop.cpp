@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "calibration/turn_compensation.h"
 #include "eval/metrics.h"
@@ -86,6 +87,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     result.box = has_start_box_ ? start_box_ : record.truth;
     result.confidence = 1.0;
     tracker_.init(pair, result.box);
+    thermal_.lost_target();
     started_ = true;
   } else {
     result = tracker_.update(pair);
@@ -108,6 +110,12 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   seen.exposure_ns = v.timestamp_ns;
   record.centre_error_px = std::abs(seen.target_px - seen.image_centre_px);
   record.table_at_exposure_deg = table_.angle_at(v.timestamp_ns);
+  if (seen.seen) {
+    const double off_axis_deg =
+        std::atan((seen.target_px - seen.image_centre_px) / servo_.config().focal_px) * 180.0 /
+        std::numbers::pi;
+    thermal_.saw_target(v.timestamp_ns, record.table_at_exposure_deg + off_axis_deg);
+  }
   if (v.truth.visible) record.overlap = eval::overlap(result.box, record.truth);
   if (*record.safety == '\0') {
     table_.set_rate(

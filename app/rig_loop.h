@@ -26,10 +26,10 @@ struct RigLoopConfig {
   std::int64_t period_ns = 33'333'333;
   std::int64_t skew_ns = 20'000'000;  // a CCD and a thermal frame further apart are not a pair:
                                       // the thermal frame is one reused from earlier
-  // A thermal frame exposed longer than this before (or after) the CCD frame is not used: the band
-  // has no weight that cycle. 150 ms: a Lepton's 8.7 Hz frames are 115 ms apart, so the newest is
-  // never older than that plus its delivery, while one lost frame (230 ms) is caught (docs/rig.md).
-  std::int64_t thermal_max_age_ns = 150'000'000;
+  // A thermal frame exposed longer than this before (or after) the CCD frame is not used: the
+  // band has no weight that cycle. 60 ms: with a Lepton's 8.7 Hz beside a 30 Hz CCD, older
+  // frames cost the simulated rig its target at the thermal crossover (docs/rig.md).
+  std::int64_t thermal_max_age_ns = 60'000'000;
   std::int64_t phase_ns = 15'000'000;  // the first deadline after start: mid-frame, when the
                                        // cameras started together just before, so both frames
                                        // of a pair have arrived when the loop wakes

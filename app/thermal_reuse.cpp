@@ -28,8 +28,11 @@ ThermalChoice ThermalReuse::choose(const CapturedFrame& ccd, const CapturedFrame
     choice.use = ThermalUse::uncompensated;
     return choice;
   }
+  // The table's angle between the exposures, less the target's own turn: where the target lies
+  // relative to the table is what the frame is moved for.
   const double exposed_deg = table_.angle_at(thermal->timestamp_ns);
-  const double now_deg = table_.angle_at(ccd.timestamp_ns);
+  const double now_deg = table_.angle_at(ccd.timestamp_ns) -
+                         target_rate_deg_s() * static_cast<double>(choice.age_ns) / 1e9;
   choice.shift_px = calibration::turn_shift_px(focal_px_, exposed_deg, now_deg);
   pan_.turn(exposed_deg, now_deg);
   pan_.move(thermal->image, moved_.image);
@@ -40,6 +43,20 @@ ThermalChoice ThermalReuse::choose(const CapturedFrame& ccd, const CapturedFrame
   choice.use = std::llabs(choice.age_ns) <= skew_ns_ ? ThermalUse::paired : ThermalUse::reused;
   choice.frame = &moved_;
   return choice;
+}
+
+void ThermalReuse::saw_target(std::int64_t exposure_ns, double bearing_deg) {
+  bearings_[seen_ % bearings_.size()] = {exposure_ns, bearing_deg};
+  ++seen_;
+}
+
+double ThermalReuse::target_rate_deg_s() const {
+  if (seen_ < 2) return 0.0;
+  const std::size_t n = bearings_.size();
+  const Bearing& newest = bearings_[(seen_ - 1) % n];
+  const Bearing& oldest = bearings_[seen_ > n ? seen_ % n : 0];
+  const auto seconds = static_cast<double>(newest.exposure_ns - oldest.exposure_ns) / 1e9;
+  return seconds > 0.0 ? (newest.deg - oldest.deg) / seconds : 0.0;
 }
 
 }  // namespace rgbt::app

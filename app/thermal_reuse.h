@@ -1,8 +1,10 @@
 // The thermal band for a CCD frame when the thermal camera is slower than the loop: the newest
-// thermal frame no older than a limit, moved by the table's turn between the two exposures, or
-// none (the tracker then gives the band no weight) when it is older or its turn is not known.
+// thermal frame no older than a limit, moved by the table's turn between the two exposures less
+// the target's own turn, or none (the tracker then gives the band no weight) when it is older or
+// the table's turn is not known.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "app/capture_thread.h"
@@ -39,6 +41,14 @@ class ThermalReuse {
   // pixels is moved once, whatever the shift.
   ThermalChoice choose(const CapturedFrame& ccd, const CapturedFrame* thermal);
 
+  // The target's bearing (the table's angle plus its angle off the axis) in a frame exposed at
+  // `exposure_ns`, as the tracker found it. A target the table follows turns with it: moved for
+  // the table's turn alone, an older frame would put the target that far from where it is.
+  void saw_target(std::int64_t exposure_ns, double bearing_deg);
+  void lost_target() { seen_ = 0; }  // a new target, or none
+  // The target's turn rate over the last bearings seen, 0 before two.
+  double target_rate_deg_s() const;
+
  private:
   const drivers::Turntable& table_;
   double focal_px_;
@@ -46,6 +56,14 @@ class ThermalReuse {
   std::int64_t skew_ns_;
   std::int64_t max_age_ns_;
   CapturedFrame moved_;
+  struct Bearing {
+    std::int64_t exposure_ns = 0;
+    double deg = 0.0;
+  };
+  // 10 frames, a third of a second at 30 Hz: a box's jitter of a pixel on a 40° CCD of 320
+  // columns reads as 0.4°/s over it, a tenth of a pixel over a 115 ms old thermal frame.
+  std::array<Bearing, 10> bearings_{};
+  std::size_t seen_ = 0;  // bearings recorded since the last lost_target()
 };
 
 }  // namespace rgbt::app

@@ -12,7 +12,7 @@ start_box: {x: 281, y: 181, w: 80, h: 120}  # where the target is when tracking 
 loop:
   period_ms: 33.333
   skew_ms: 20
-  thermal_max_age_ms: 150  # a slower thermal camera's frame is reused, moved for the turn, this long
+  thermal_max_age_ms: 60  # a slower thermal camera's frame is reused, moved for the turn, this long
   rt:
     fifo_priority: 80   # needs LimitRTPRIO (config/rgbt-rig.service) or CAP_SYS_NICE
     lock_memory: true   # needs LimitMEMLOCK=infinity or CAP_IPC_LOCK

@@ -7,7 +7,7 @@ tracker: sgt
 loop:
   period_ms: 33.333
   skew_ms: 20            # a CCD and a thermal frame further apart are not a pair
-  thermal_max_age_ms: 150  # an older thermal frame is not reused: the band has no weight
+  thermal_max_age_ms: 60  # an older thermal frame is not reused: the band has no weight
   phase_ms: 15           # the first deadline after the cameras start
   camera_stall_ms: 1000  # no frame this long: the turntable is disabled
   degrade_after_misses: 3   # overruns within the last second: track every other cycle

@@ -283,27 +283,31 @@ PY
     ;;
   run-sim-thermal-lepton-8hz)
     # A 160x120 band behind a 57 deg lens at 8.7 Hz (a Lepton 3.5) beside the 320x240 CCD at
-    # 30 Hz: every CCD frame is tracked, most with a thermal frame reused from an earlier cycle
-    # and moved for the table's turn since it was exposed, and the closed-loop goals hold.
-    printf 'sim: {thermal_width: 160, thermal_height: 120, thermal_hfov_deg: 57, thermal_fps: 8.7}\n' \
-      >"$work/l.yaml"
-    "$rig" run --config "$work/l.yaml" --virtual-clock --seconds 12 --width 320 --height 240 \
-      --stats "$work/stats.json" >"$work/out.txt" 2>/dev/null || fail "run exited $?"
-    expect_in "thermal frames reused" "$work/out.txt"
-    python3 - "$work/stats.json" <<'PY' || fail "the loop did not keep the target"
+    # 30 Hz, through the whole scenario (the crossover, the pole) at two loop phases: every CCD
+    # frame is tracked, a third of them with a thermal frame reused from an earlier cycle and
+    # moved for the turn since it was exposed, the rest within the skew or on the CCD alone, and
+    # the closed-loop goals hold.
+    for phase in 5 25; do
+      printf 'sim: {thermal_width: 160, thermal_height: 120, thermal_hfov_deg: 57, thermal_fps: 8.7}\nloop: {phase_ms: %s}\n' \
+        "$phase" >"$work/l.yaml"
+      "$rig" run --config "$work/l.yaml" --virtual-clock --seconds 22 --width 320 --height 240 \
+        --stats "$work/stats.json" >"$work/out.txt" 2>/dev/null || fail "run exited $?"
+      expect_in "thermal frames reused" "$work/out.txt"
+      python3 - "$work/stats.json" "$phase" <<'PY' || fail "the loop did not keep the target"
 import json, sys
 s = json.load(open(sys.argv[1]))
 age = s["thermal_age_ms"]
-print("160x120 at 8.7 Hz: tracking success", s["tracking_success"], "centre error p95",
-      s["centre_error_px"]["p95"], "px; tracked", s["tracked"], "of", s["cycles"], "cycles,",
-      "thermal reused", s["thermal_reused"], "unpaired", s["unpaired"], "age", age)
+print("160x120 at 8.7 Hz, phase", sys.argv[2], "ms: tracking success", s["tracking_success"],
+      "centre error p95", s["centre_error_px"]["p95"], "px; tracked", s["tracked"], "of",
+      s["cycles"], "cycles, thermal reused", s["thermal_reused"], "unpaired", s["unpaired"],
+      "age", age)
 assert s["tracking_success"] >= 0.95, s
 assert s["centre_error_px"]["p95"] <= 0.05 * 320, s
 assert s["tracked"] >= s["cycles"] - 2, s
-assert s["unpaired"] == 0, s
-assert s["thermal_reused"] >= s["tracked"] / 2, s
-assert age["max"] <= 150, s
+assert s["thermal_reused"] >= s["tracked"] / 4, s
+assert age["max"] <= 60, s
 PY
+    done
     ;;
   run-thermal-size-refused)
     # A calibration made with a 160x120 core, on the rig once a 640x512 one sits there.

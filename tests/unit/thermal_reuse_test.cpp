@@ -150,11 +150,11 @@ TEST(ThermalReuse, AThermalFrameTooOldGivesTheThermalBandNoWeight) {
     ++too_old;
     EXPECT_TRUE(r.tracked) << "cycle " << r.cycle;
     EXPECT_FALSE(r.paired);
-    EXPECT_GT(r.thermal_age_ns, 150'000'000);
+    EXPECT_GT(r.thermal_age_ns, RigLoopConfig{}.thermal_max_age_ns);
     EXPECT_EQ(r.infrared_weight, 0.0) << "cycle " << r.cycle;
     EXPECT_GT(r.visible_weight, 0.0);
   }
-  EXPECT_GE(too_old, 9);  // all but the first 150 ms
+  EXPECT_GE(too_old, 12);  // all but the first 60 ms
 }
 
 // The table's angle history keeps its last 4,096 steps for certain (92° at 44.4 steps/°): a

@@ -11,6 +11,7 @@
 
 #include "app/rig_loop.h"
 #include "app/simulated_rig.h"
+#include "tests/unit/rig_bench.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::app {
@@ -116,10 +117,7 @@ TEST(ThermalReuse, MovesAnOlderThermalFrameByTheTablesTurnSinceItsExposure) {
 // tracked on their own and the thermal band has no weight, where it had some before.
 TEST(ThermalReuse, AThermalFrameTooOldGivesTheThermalBandNoWeight) {
   rt::VirtualClock clock(1'000'000'000);
-  RigConfig config = default_rig_config();
-  config.sim.width = 160;
-  config.sim.height = 120;
-  SimulatedRig sim(clock, config);
+  SimulatedRig sim(clock, Bench::small());
   sim.home();
   CaptureThread visible(sim.ccd(), CaptureBand::visible);
   CaptureThread thermal(sim.thermal(), CaptureBand::thermal);
@@ -161,10 +159,7 @@ TEST(ThermalReuse, AThermalFrameTooOldGivesTheThermalBandNoWeight) {
 // thermal frame exposed before them cannot be moved for the turn, and is not used.
 TEST(ThermalReuse, AFrameFromBeforeTheAngleHistoryIsNotUsed) {
   rt::VirtualClock clock(1'000'000'000);
-  RigConfig config = default_rig_config();
-  config.sim.width = 160;
-  config.sim.height = 120;
-  SimulatedRig sim(clock, config);
+  SimulatedRig sim(clock, Bench::small());
   sim.home();
   CaptureThread thermal(sim.thermal(), CaptureBand::thermal);
   sim.table().enable();

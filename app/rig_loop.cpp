@@ -21,6 +21,21 @@ PatchWeightSummary summarise(const PatchWeights& weights) {
   return summary;
 }
 
+namespace {
+
+// A thermal camera as fast as the loop has a frame within the skew of every CCD frame: one from
+// beyond it arrived late, and the cycle runs on the CCD alone rather than on it. Moved for the
+// turn, such frames (33 ms old) cost the real-time console test its target after a drag: 28–42%
+// success, 100% without (docs/rig.md).
+std::int64_t thermal_age_limit(const RigLoopConfig& config, const CaptureThread& thermal) {
+  const double frames_per_cycle = static_cast<double>(thermal.camera().granted().fps) *
+                                  static_cast<double>(config.period_ns) / 1e9;
+  return frames_per_cycle >= 1.0 ? std::min(config.skew_ns, config.thermal_max_age_ns)
+                                 : config.thermal_max_age_ns;
+}
+
+}  // namespace
+
 RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrared,
                  Tracker& tracker, drivers::Turntable& table, drivers::AxisServo& servo,
                  const RigLoopConfig& config)
@@ -31,7 +46,8 @@ RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrar
       table_(table),
       servo_(servo),
       config_(config),
-      thermal_(table, servo.config().focal_px, config.skew_ns, config.thermal_max_age_ns, infrared),
+      thermal_(table, servo.config().focal_px, config.skew_ns, thermal_age_limit(config, infrared),
+               infrared),
       loop_(clock, config.period_ns, config.phase_ns) {}
 
 // The turntable runs only while the loop is healthy: both cameras delivering, deadlines kept.

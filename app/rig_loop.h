@@ -28,7 +28,8 @@ struct RigLoopConfig {
                                       // the thermal frame is one reused from earlier
   // A thermal frame exposed longer than this before (or after) the CCD frame is not used: the
   // band has no weight that cycle. 60 ms: with a Lepton's 8.7 Hz beside a 30 Hz CCD, older
-  // frames cost the simulated rig its target at the thermal crossover (docs/rig.md).
+  // frames cost the simulated rig its target at the thermal crossover (docs/rig.md). Only for a
+  // thermal camera slower than the loop; for one as fast, the limit is the skew.
   std::int64_t thermal_max_age_ns = 60'000'000;
   std::int64_t phase_ns = 15'000'000;  // the first deadline after start: mid-frame, when the
                                        // cameras started together just before, so both frames

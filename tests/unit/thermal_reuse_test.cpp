@@ -148,11 +148,11 @@ TEST(ThermalReuse, AThermalFrameTooOldGivesTheThermalBandNoWeight) {
     ++too_old;
     EXPECT_TRUE(r.tracked) << "cycle " << r.cycle;
     EXPECT_FALSE(r.paired);
-    EXPECT_GT(r.thermal_age_ns, RigLoopConfig{}.thermal_max_age_ns);
+    EXPECT_GT(r.thermal_age_ns, RigLoopConfig{}.skew_ns);  // the limit for a camera this fast
     EXPECT_EQ(r.infrared_weight, 0.0) << "cycle " << r.cycle;
     EXPECT_GT(r.visible_weight, 0.0);
   }
-  EXPECT_GE(too_old, 12);  // all but the first 60 ms
+  EXPECT_GE(too_old, 13);  // all but the first 20 ms
 }
 
 // The table's angle history keeps its last 4,096 steps for certain (92° at 44.4 steps/°): a

@@ -30,6 +30,7 @@ add_library(rgbt_app STATIC
   calibrate_command.cpp
   calibration_file.cpp
   camera_commands.cpp
+  camera_profiles.cpp
   capture_thread.cpp
   console/console.cpp
   console/operator_server.cpp

@@ -1,5 +1,6 @@
-// `rgbt-rig cameras` lists V4L2 capture devices; `rgbt-rig camera-test` measures one's stream
-// (a V4L2 device, the in-memory fake, or a file-backed camera with faults).
+// `rgbt-rig cameras` lists V4L2 capture devices and the camera profiles each can run;
+// `rgbt-rig camera-test` measures one's stream (a V4L2 device, the in-memory fake, or a
+// file-backed camera with faults).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "app/camera_profiles.h"
 #include "app/commands.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/file_camera.h"
@@ -22,7 +24,32 @@ namespace {
 constexpr int histogram_bucket_ms = 2;
 constexpr int histogram_buckets = 50;
 
-void list_cameras() {
+void print_formats(const drivers::DeviceDescription& device) {
+  for (const drivers::FormatDescription& format : device.formats) {
+    std::cout << "  " << format.fourcc << "  " << format.description << "\n";
+    for (const drivers::FrameSizeRates& size : format.sizes) {
+      std::cout << "    " << size.width << "x" << size.height;
+      for (std::size_t i = 0; i < size.fps.size(); ++i) {
+        std::cout << (i == 0 ? " @ " : ", ") << size.fps[i];
+      }
+      std::cout << (size.fps.empty() ? "\n" : " fps\n");
+    }
+  }
+}
+
+void print_profiles(const drivers::DeviceDescription& device,
+                    const std::vector<CameraProfile>& profiles,
+                    const std::filesystem::path& folder) {
+  for (const CameraProfile& profile : profiles_for(device, profiles)) {
+    std::cout << "  profile: " << profile.name << " (" << profile.role << ", "
+              << (folder / (profile.name + ".yaml")).string()
+              << "): copy its cameras block into the rig's configuration\n";
+  }
+}
+
+void list_cameras(const std::filesystem::path& profile_folder) {
+  const std::vector<CameraProfile> profiles =
+      profile_folder.empty() ? std::vector<CameraProfile>{} : load_camera_profiles(profile_folder);
   drivers::LinuxV4l2Io io;
   const std::vector<std::string> paths = drivers::video_device_paths();
   const std::vector<drivers::DeviceDescription> devices = drivers::describe_devices(io, paths);
@@ -33,16 +60,8 @@ void list_cameras() {
   for (const drivers::DeviceDescription& device : devices) {
     std::cout << device.path << ": " << device.card << " (" << device.driver << ", " << device.bus
               << ")\n";
-    for (const drivers::FormatDescription& format : device.formats) {
-      std::cout << "  " << format.fourcc << "  " << format.description << "\n";
-      for (const drivers::FrameSizeRates& size : format.sizes) {
-        std::cout << "    " << size.width << "x" << size.height;
-        for (std::size_t i = 0; i < size.fps.size(); ++i) {
-          std::cout << (i == 0 ? " @ " : ", ") << size.fps[i];
-        }
-        std::cout << (size.fps.empty() ? "\n" : " fps\n");
-      }
-    }
+    print_formats(device);
+    print_profiles(device, profiles, profile_folder);
   }
 }
 
@@ -145,8 +164,15 @@ void test_camera(CameraTestOptions options) {
 }  // namespace
 
 void add_camera_commands(CLI::App& app) {
-  app.add_subcommand("cameras", "List V4L2 capture devices with formats, sizes and rates")
-      ->callback(list_cameras);
+  auto profile_folder = std::make_shared<std::filesystem::path>(default_profile_folder());
+  CLI::App* cameras = app.add_subcommand(
+      "cameras", "List V4L2 capture devices with formats, sizes, rates and matching profiles");
+  cameras
+      ->add_option("--profiles", *profile_folder,
+                   "Folder of camera profiles (default: PREFIX/share/rgbt-rig/cameras, else "
+                   "config/cameras)")
+      ->check(CLI::ExistingDirectory);
+  cameras->callback([profile_folder] { list_cameras(*profile_folder); });
   auto options = std::make_shared<CameraTestOptions>();
   CLI::App* test =
       app.add_subcommand("camera-test", "Stream from one camera and report fps, drops and jitter");

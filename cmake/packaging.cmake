@@ -1,10 +1,14 @@
 # What `cmake --install` puts under a prefix and what `cpack -G DEB` packages: the binary, the
-# default configurations, the systemd unit and the udev rules (scripts/package.sh builds the .deb).
+# default configurations, the camera profiles, the systemd unit and the udev rules
+# (scripts/package.sh builds the .deb).
 include(GNUInstallDirs)
 
 install(TARGETS rgbt-rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Configured with CMAKE_INSTALL_SYSCONFDIR=/etc for a package; under the prefix otherwise.
 install(FILES config/rig.yaml config/sim.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/rgbt-rig)
+# The camera profiles are for copying from, not configurations in use: under share/, not /etc.
+install(DIRECTORY config/cameras DESTINATION ${CMAKE_INSTALL_DATADIR}/rgbt-rig
+        FILES_MATCHING PATTERN "*.yaml")
 install(FILES config/rgbt-rig.service DESTINATION lib/systemd/system)
 install(FILES config/60-rgbt-rig.rules DESTINATION lib/udev/rules.d)
 install(FILES README.md docs/calibration.md docs/rig.md docs/sessions.md

@@ -43,6 +43,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/base_test.cpp
   unit/console_test.cpp
   unit/box_file_test.cpp
+  unit/camera_profiles_test.cpp
   unit/closed_loop_test.cpp
   unit/frame_conversion_test.cpp
   unit/frame_pairing_test.cpp

@@ -1199,8 +1199,11 @@ PY
     dpkg-deb -c "$deb" >"$work/contents.txt"
     for file in ./usr/bin/rgbt-rig ./etc/rgbt-rig/rig.yaml ./etc/rgbt-rig/sim.yaml \
       ./usr/lib/systemd/system/rgbt-rig.service ./usr/lib/udev/rules.d/60-rgbt-rig.rules \
-      ./usr/share/doc/rgbt-rig/calibration.md; do
+      ./usr/share/doc/rgbt-rig/calibration.md ./usr/share/rgbt-rig/cameras/lepton35-purethermal.yaml; do
       expect_in "$file" "$work/contents.txt"
+    done
+    for profile in "$checkout"/config/cameras/*.yaml; do
+      expect_in "./usr/share/rgbt-rig/cameras/$(basename "$profile")" "$work/contents.txt"
     done
     dpkg-deb -I "$deb" >"$work/info.txt"
     expect_in "Package: rgbt-rig" "$work/info.txt"
@@ -1214,6 +1217,9 @@ PY
     dpkg-deb -x "$deb" "$work/unpacked"
     "$work/unpacked/usr/bin/rgbt-rig" config --check "$work/unpacked/etc/rgbt-rig/rig.yaml" \
       >"$work/out.txt" || fail "the packaged binary refused the packaged rig.yaml"
+    "$work/unpacked/usr/bin/rgbt-rig" config --check \
+      "$work/unpacked/usr/share/rgbt-rig/cameras/boson640.yaml" >"$work/out.txt" ||
+      fail "the packaged binary refused the packaged Boson 640 profile"
     cmake --install "$(dirname "$rig")/.." --prefix "$work/prefix" >/dev/null || fail "cmake --install"
     for file in bin/rgbt-rig etc/rgbt-rig/rig.yaml lib/systemd/system/rgbt-rig.service \
       lib/udev/rules.d/60-rgbt-rig.rules; do

@@ -12,6 +12,7 @@ start_box: {x: 281, y: 181, w: 80, h: 120}  # where the target is when tracking 
 loop:
   period_ms: 33.333
   skew_ms: 20
+  thermal_max_age_ms: 60  # a slower thermal camera's frame is reused, moved for the turn, this long
   rt:
     fifo_priority: 80   # needs LimitRTPRIO (config/rgbt-rig.service) or CAP_SYS_NICE
     lock_memory: true   # needs LimitMEMLOCK=infinity or CAP_IPC_LOCK
@@ -90,3 +91,14 @@ calibration:            # docs/calibration.md
   drift_search_px: 8
   drift_decimation: 1   # 2 costs a quarter but reads up to ~0.5 px of scene-dependent bias
   drift_max_motion_px: 0.1  # while the table turns faster, the two exposures see different scenes
+console:                # the operator's console in a browser (docs/console.md)
+  address: 127.0.0.1    # the loopback; 0.0.0.0 opens it to the network
+  port: 0               # 0: none (--console ADDR:PORT serves it anyway); e.g. 8080
+  view_fps: 10          # each live view's pictures a second, at most
+  view_width: 640       # each live view's width, at most
+  max_viewers: 4        # streams and status feeds at once; the next is refused (503)
+  jog_rate_deg_s: 10
+  token_file: /var/lib/rgbt-rig/console.token  # kept across restarts; made 0600 when absent
+  read_only_without_token: false
+  record_root: /var/lib/rgbt-rig/sessions  # where the console's recordings go
+  cpu: 0                # the console's threads off the loop's CPU (loop.rt.cpu)

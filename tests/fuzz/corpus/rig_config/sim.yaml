@@ -7,6 +7,7 @@ tracker: sgt
 loop:
   period_ms: 33.333
   skew_ms: 20            # a CCD and a thermal frame further apart are not a pair
+  thermal_max_age_ms: 60  # an older thermal frame is not reused: the band has no weight
   phase_ms: 15           # the first deadline after the cameras start
   camera_stall_ms: 1000  # no frame this long: the turntable is disabled
   degrade_after_misses: 3   # overruns within the last second: track every other cycle
@@ -36,7 +37,11 @@ sim:
   pairs_folder: ""       # e.g. ../shared/data/roadscene: a scene from real aligned pairs
   start_angle_deg: 7
   hfov_deg: 40
-  misalign_x_px: 0       # the thermal camera's offset; not 0: calibrate first
+  thermal_width: 0       # the thermal camera's own frame (0: the CCD's), e.g. 160 x 120
+  thermal_height: 0
+  thermal_fps: 30        # need not be whole: 8.7 for a Lepton
+  thermal_hfov_deg: 0    # its lens (0: the CCD's), e.g. 50 for a Boson 640 with 14 mm
+  misalign_x_px: 0       # the thermal camera's lens offset, its pixels; not 0: calibrate first
   misalign_y_px: 0
   thermal_lag_ms: 0      # free-running cameras expose apart: e.g. 8 for a thermal camera 8 ms late
   dropout_probability: 0

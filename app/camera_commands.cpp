@@ -164,7 +164,7 @@ void test_camera(CameraTestOptions options) {
 }  // namespace
 
 void add_camera_commands(CLI::App& app) {
-  auto profile_folder = std::make_shared<std::filesystem::path>(default_profile_folder());
+  auto profile_folder = std::make_shared<std::filesystem::path>();
   CLI::App* cameras = app.add_subcommand(
       "cameras", "List V4L2 capture devices with formats, sizes, rates and matching profiles");
   cameras
@@ -172,7 +172,10 @@ void add_camera_commands(CLI::App& app) {
                    "Folder of camera profiles (default: PREFIX/share/rgbt-rig/cameras, else "
                    "config/cameras)")
       ->check(CLI::ExistingDirectory);
-  cameras->callback([profile_folder] { list_cameras(*profile_folder); });
+  // The default is looked for only when `cameras` runs, not at every command's start-up.
+  cameras->callback([profile_folder] {
+    list_cameras(profile_folder->empty() ? default_profile_folder() : *profile_folder);
+  });
   auto options = std::make_shared<CameraTestOptions>();
   CLI::App* test =
       app.add_subcommand("camera-test", "Stream from one camera and report fps, drops and jitter");

@@ -1,6 +1,6 @@
 // The scale filter: each size of the pyramid resampled to one small template per band, described
-// by cell histograms of gradient orientation and the cells' grey levels, then a correlation
-// filter along the sizes solved per DFT bin.
+// by cell histograms of gradient orientation, then a correlation filter along the sizes solved
+// per DFT bin.
 #include "tracker/sgt/scale_filter.h"
 
 #include <algorithm>
@@ -65,7 +65,6 @@ ScaleFilter::ScaleFilter(const ScaleFilterParams& params) : params_(params) {
   numerator_.assign(spectrum_.size(), Complex{});
   denominator_.assign(static_cast<std::size_t>(frequencies_), 0.0f);
   response_.assign(static_cast<std::size_t>(frequencies_), Complex{});
-  size_response_.assign(static_cast<std::size_t>(s), 0.0f);
 }
 
 // The template keeps the box's aspect and holds at most `template_area` pixels in whole cells.
@@ -116,7 +115,6 @@ double ScaleFilter::estimate(const std::array<GreyPlane, max_modalities>& bands,
                    std::conj(twiddle_[static_cast<std::size_t>(k * s + n)]))
                       .real();
     }
-    size_response_[static_cast<std::size_t>(n)] = y;
     if (y > peak) {
       peak = y;
       best = n;
@@ -138,15 +136,15 @@ void ScaleFilter::describe_sizes(const std::array<GreyPlane, max_modalities>& ba
     const double w = box.w * factors_[static_cast<std::size_t>(n)];
     const double h = box.h * factors_[static_cast<std::size_t>(n)];
     float* out = sizes_.data() + static_cast<std::ptrdiff_t>(n) * features_;
+    const float taper = window_[static_cast<std::size_t>(n)];
     for (std::size_t m = 0; m < max_modalities; ++m, out += per_band) {
-      const float weight = window_[static_cast<std::size_t>(n)];
       if (bands[m].pixels == nullptr) {
         std::fill_n(out, per_band, 0.0f);
         continue;
       }
       sample_template(bands[m], cx - w / 2.0, cy - h / 2.0, w, h);
       describe_template(out);
-      for (int d = 0; d < per_band; ++d) out[d] *= weight;
+      for (int d = 0; d < per_band; ++d) out[d] *= taper;
     }
   }
   transform();
@@ -165,9 +163,7 @@ void ScaleFilter::sample_template(const GreyPlane& band, double left, double top
 
 // Per cell: the orientation histogram of the template's gradients, normalised by its mass and a
 // floor as the region's patch histograms are. Gradients only, as the filter's paper describes
-// sizes: the cells' mean grey levels were tried as well, and on the rendered target of
-// sgt_core_test.cpp, whose 12 px stripes fall on the 4 px cells with a phase that changes with
-// the size, they pulled a target that kept its size down to 0.35× in 30 frames (docs/sgt.md).
+// sizes (the cells' mean grey levels were tried as well: docs/sgt.md).
 void ScaleFilter::describe_template(float* out) const {
   const int tw = cells_x_ * cell;
   const int th = cells_y_ * cell;

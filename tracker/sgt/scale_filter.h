@@ -56,8 +56,7 @@ class ScaleFilter {
   std::vector<std::complex<float>> spectrum_;           // features × frequencies
   std::vector<std::complex<float>> numerator_;  // the learned filter, features × frequencies
   std::vector<float> denominator_;              // per frequency
-  std::vector<float> size_response_;
-  std::vector<std::complex<float>> response_;  // per frequency
+  std::vector<std::complex<float>> response_;   // per frequency
 };
 
 }  // namespace rgbt::sgt

@@ -105,6 +105,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     tracker_.init(pair, result.box);
     thermal_.lost_target();
     started_ = true;
+    record.started = true;
   } else {
     result = tracker_.update(pair);
   }

@@ -60,6 +60,7 @@ struct CycleRecord {
   std::int64_t thermal_age_ns = 0;  // the CCD frame's exposure minus the thermal frame's
   double thermal_shift_px = 0.0;    // the thermal frame moved right this far for the table's turn
   bool tracked = false;
+  bool started = false;  // the tracker started on this cycle's frame, on the target's box
   bool idle = false;  // no target: waiting for one, or the operator drives the table
   Box box;
   double confidence = 0.0;

@@ -112,7 +112,7 @@ endforeach()
 add_test(NAME cli.console-browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/console_browser_test.py
                  $<TARGET_FILE:rgbt-rig> ${CMAKE_BINARY_DIR}/console-screenshot.png)
-set_tests_properties(cli.console-browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(cli.console-browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 # The annotation workbench the same way, on a simulated capture: cut, drag two keyframes, fill,
 # stage two, an attribute, export, and the dataset's files checked.
 add_test(NAME cli.annotate-browser

@@ -23,8 +23,18 @@ nlohmann::json percentiles_us(const std::deque<CycleRecord>& records,
   return {{"p50", at(0.5)}, {"p99", at(0.99)}};
 }
 
-nlohmann::json tracker_json(const CycleRecord& r) {
-  nlohmann::json tracker = {{"state", r.idle ? "idle" : (r.tracked ? "tracking" : "waiting")}};
+// The box the tracker started on and, on the simulated rig, how well it covered the true target
+// on that very frame: how well the operator aimed, whatever the target did since.
+nlohmann::json start_json(const CycleRecord& r) {
+  nlohmann::json start = {{"cycle", r.cycle}, {"box", {r.box.x, r.box.y, r.box.w, r.box.h}}};
+  if (r.truth_visible) start["overlap_with_truth"] = r.overlap;
+  return start;
+}
+
+nlohmann::json tracker_json(const CycleRecord& r, const CycleRecord& started) {
+  nlohmann::json tracker = {{"state", r.idle ? "idle" : (r.tracked ? "tracking" : "waiting")},
+                            {"cycle", r.cycle}};
+  if (started.started) tracker["started"] = start_json(started);
   if (r.truth_visible) tracker["truth_box"] = {r.truth.x, r.truth.y, r.truth.w, r.truth.h};
   if (!r.tracked) return tracker;
   tracker["box"] = {r.box.x, r.box.y, r.box.w, r.box.h};
@@ -40,6 +50,7 @@ void ConsoleStatus::observe(const CycleRecord& record, const LoopCounters& count
   const std::lock_guard<std::mutex> lock(mutex_);
   recent_.push_back(record);
   if (record.tracked || (record.idle && record.paired)) tracker_ = record;
+  if (record.started) started_ = record;
   while (record.deadline_ns - recent_.front().deadline_ns > window_ns) recent_.pop_front();
   counters_ = counters;
 }
@@ -58,7 +69,7 @@ nlohmann::json ConsoleStatus::json() const {
       {"misses", counters_.misses},
       {"drops", counters_.drops},
       {"unpaired", counters_.unpaired},
-      {"tracker", tracker_json(tracker_)},
+      {"tracker", tracker_json(tracker_, started_)},
       {"alignment",
        {{"known", d.known}, {"dx_px", d.dx}, {"dy_px", d.dy}, {"drifted", d.exceeded}}},
       {"hold", latest.safety},

@@ -36,6 +36,7 @@ class ConsoleStatus {
   // The last cycle that tracked, or idled on a new pair: a cycle without one says nothing of the
   // tracker or the true box.
   CycleRecord tracker_;
+  CycleRecord started_;  // the last cycle the tracker started on: where the operator's box landed
   LoopCounters counters_;
 };
 

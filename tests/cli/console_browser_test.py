@@ -64,59 +64,47 @@ try:
             fail(band + ": the stream's picture did not change in 1 s")
 
     # Take the target from the tracker, then give it back by dragging the simulator's true box
-    # on the CCD band. With the table held, the walker crosses the frame at about 50 px/s, and
-    # the box lands some 0.25 s after the truth is read (the gesture, the call, the next cycle):
-    # as an operator leads a moving target, the drag leads it by its velocity over that time.
-    # How far the box landed from the walker is measured; when the machine's load made the
-    # drag miss (overlap under 0.7), it is stopped and aimed again with the latency measured,
-    # three times at most. A console that put the box elsewhere misses every time.
-    def truth():
-        return api(url, "/api/status", token)[1]["tracker"]["truth_box"]
+    # on the CCD band. The drag waits until the walker has come to the end of its path (the
+    # scene's 21 s; the loop starts once the table has homed), so that the box it gives lands
+    # on the walker whatever the machine's load makes of the gesture's latency, and what follows
+    # is the console's doing, not the tracker's passage through the scene's thermal crossover
+    # (10 to 11.5 s), which the simulated runs of the test suite score. The console reports the
+    # box the tracker started on: it must be the dragged one, to a pixel, and cover the walker
+    # on that very frame. A console that mapped the page's pixels wrongly fails here.
+    def tracker():
+        return api(url, "/api/status", token)[1]["tracker"]
 
-    def overlap(a, b):
-        w = min(a[0] + a[2], b[0] + b[2]) - max(a[0], b[0])
-        h = min(a[1] + a[3], b[1] + b[3]) - max(a[1], b[1])
-        both = max(0.0, w) * max(0.0, h)
-        return both / (a[2] * a[3] + b[2] * b[3] - both)
+    def last_start():
+        return tracker().get("started", {"cycle": -1})
 
-    def drag_onto_walker(lead_s):
-        browser.find_element(By.ID, "track-stop").click()
-        wait_for("tracking to stop",
-                 lambda: api(url, "/api/status", token)[1]["tracker"]["state"] == "idle")
-        image = browser.find_element(By.ID, "visible")
-        first, first_time = truth(), time.monotonic()
-        time.sleep(0.2)
-        status = api(url, "/api/status", token)[1]
-        read_time = time.monotonic()
-        box = list(status["tracker"]["truth_box"])
-        for k in (0, 1):
-            box[k] += (box[k] - first[k]) / (read_time - first_time) * lead_s
-        scale = image.size["width"] / status["frame"]["width"]
-        centre = (image.size["width"] / 2, image.size["height"] / 2)
-        start = ((box[0] - 1) * scale - centre[0], (box[1] - 1) * scale - centre[1])
-        ActionChains(browser, duration=0) \
-            .move_to_element_with_offset(image, int(start[0]), int(start[1])).click_and_hold() \
-            .move_by_offset(int(box[2] * scale / 2), int(box[3] * scale / 2)) \
-            .move_by_offset(int(box[2] * scale / 2), int(box[3] * scale / 2)).release().perform()
-        wait_for("tracking on the dragged box",
-                 lambda: api(url, "/api/status", token)[1]["tracker"]["state"] == "tracking")
-        return overlap(box, truth()), time.monotonic() - read_time
-
-    lead = 0.25
-    for attempt in range(3):
-        aim, latency = drag_onto_walker(lead)
-        print("drag %d: led %.2f s, landed %.2f s after the truth was read, overlap %.2f"
-              % (attempt + 1, lead, latency, aim))
-        if aim >= 0.7:
-            break
-        lead = latency
-    else:
-        fail("three drags missed the walker")
+    wait_for("the walker to stop", lambda: api(url, "/api/status", token)[1]["cycle"] >= 21 * 30,
+             seconds=60)
+    browser.find_element(By.ID, "track-stop").click()
+    wait_for("tracking to stop", lambda: tracker()["state"] == "idle")
+    status = api(url, "/api/status", token)[1]
+    box, before = status["tracker"]["truth_box"], last_start()["cycle"]
+    image = browser.find_element(By.ID, "visible")
+    scale = image.size["width"] / status["frame"]["width"]
+    centre = (image.size["width"] / 2, image.size["height"] / 2)
+    start = ((box[0] - 1) * scale - centre[0], (box[1] - 1) * scale - centre[1])
+    ActionChains(browser, duration=0) \
+        .move_to_element_with_offset(image, int(start[0]), int(start[1])).click_and_hold() \
+        .move_by_offset(int(box[2] * scale / 2), int(box[3] * scale / 2)) \
+        .move_by_offset(int(box[2] * scale / 2), int(box[3] * scale / 2)).release().perform()
+    wait_for("tracking on the dragged box", lambda: last_start()["cycle"] > before)
+    started = last_start()
+    worst = max(abs(a - b) for a, b in zip(started["box"], box))
+    print("dragged %s; the tracker started on %s (%.1f px apart), overlap with the walker %.2f"
+          % ([round(b, 1) for b in box], started["box"], worst, started["overlap_with_truth"]))
+    if worst > 1.5 / scale + 1:
+        fail("the tracker started %.1f px from the dragged box" % worst)
+    if started["overlap_with_truth"] < 0.8:
+        fail("the dragged box covers the walker by %.2f" % started["overlap_with_truth"])
     overlaps = []
     for _ in range(40):  # 4 s
-        tracker = api(url, "/api/status", token)[1]["tracker"]
-        if "overlap_with_truth" in tracker:
-            overlaps.append(tracker["overlap_with_truth"])
+        now = tracker()
+        if "overlap_with_truth" in now:
+            overlaps.append(now["overlap_with_truth"])
         time.sleep(0.1)
     success = sum(o > 0.5 for o in overlaps) / max(len(overlaps), 1)
     print("tracking success after the drag: %.1f%% of %d samples" % (100 * success, len(overlaps)))

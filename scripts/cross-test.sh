@@ -24,4 +24,4 @@ build=build/cross-$board
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRGBT_BUILD_RIG=OFF \
   -DCMAKE_TOOLCHAIN_FILE="toolchains/$triplet.cmake" >/dev/null
 cmake --build "$build"
-ctest --test-dir "$build" --output-on-failure
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)"  # the core's tests are on virtual clocks

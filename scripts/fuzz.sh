@@ -31,21 +31,37 @@ cmake --build "$build" --target "${targets[@]/#/fuzz_}"
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-status=0
-for target in "${targets[@]}"; do
-  corpus="$build/corpus/$target"  # what this run adds; the seeds stay as they are
-  findings="$build/findings/$target"
+# One target on each core at a time: each still has its own `seconds` of a core.
+fuzz_one() {
+  local target=$1
+  local corpus="$build/corpus/$target"  # what this run adds; the seeds stay as they are
+  local findings="$build/findings/$target"
   mkdir -p "$corpus" "$findings"
-  seeds=("tests/fuzz/corpus/$target")
+  local seeds=("tests/fuzz/corpus/$target")
   [ -d "tests/fuzz/crashes/$target" ] && seeds+=("tests/fuzz/crashes/$target")
-  echo "fuzz: $target for ${seconds}s"
   if ! "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix="$findings/" -print_final_stats=1 "$corpus" "${seeds[@]}" \
     >"$build/$target.log" 2>&1; then
     echo "fuzz: $target FAILED: $(ls "$findings")" >&2
     grep -m 5 -E "ERROR|runtime error|SUMMARY" "$build/$target.log" >&2 || true
-    status=1
+    return 1
   fi
-  grep -E "^stat::number_of_executed_units|^cov:|#[0-9]+.*DONE" "$build/$target.log" | tail -2 || true
+  echo "fuzz: $target, ${seconds}s: $(grep -E "^stat::number_of_executed_units" "$build/$target.log" |
+    tail -1)"
+}
+
+status=0
+running=0
+for target in "${targets[@]}"; do
+  if [ "$running" -ge "$(nproc)" ]; then
+    wait -n || status=1
+    running=$((running - 1))
+  fi
+  fuzz_one "$target" &
+  running=$((running + 1))
+done
+while [ "$running" -gt 0 ]; do
+  wait -n || status=1
+  running=$((running - 1))
 done
 exit $status

@@ -5,4 +5,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake --preset dev -DRGBT_WARNINGS_AS_ERRORS=ON >/dev/null
 cmake --build --preset dev
-ctest --preset dev --output-on-failure "$@"
+# As many tests at once as the machine has cores; those on the real clock run alone (tests/CMakeLists.txt).
+ctest --preset dev --output-on-failure -j "$(nproc)" "$@"

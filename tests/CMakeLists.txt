@@ -65,12 +65,19 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/v4l2_camera_test.cpp
   unit/test_data.cpp
 )
-gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60)
+# ctest runs the tests on the real clock alone (RUN_SERIAL), the rest two at a time: a loaded
+# machine makes a real-time test late, never a virtual-time one wrong.
+set(real_time_unit_tests
+    "Console.*:V4l2Camera.*:Turntable.RunsOnItsOwnThreadInRealTime:FileCamera.WaitsOnTheRealClockToo")
+gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${real_time_unit_tests}")
+gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${real_time_unit_tests}"
+                     PROPERTIES RUN_SERIAL TRUE)
 
 # The annotation model and its workbench: a small program, so a change there builds two test files.
 rgbt_test_program(rgbt_annotation_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB"
                   unit/annotation_test.cpp unit/workbench_test.cpp unit/test_data.cpp)
-gtest_discover_tests(rgbt_annotation_tests DISCOVERY_TIMEOUT 60)
+# Its workbench serves HTTP and its saves are killed mid-write on the real clock: alone.
+gtest_discover_tests(rgbt_annotation_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
 add_subdirectory(fuzz)
 
@@ -79,7 +86,11 @@ add_subdirectory(fuzz)
 if(RGBT_COUNT_ALLOCATIONS)
   rgbt_test_program(rgbt_allocation_test GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB" unit/allocation_test.cpp
                     unit/test_data.cpp)
-  gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60)
+  set(real_time_allocation_tests "RigLoopAllocations.*Console*")
+  gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60
+                       TEST_FILTER "-${real_time_allocation_tests}")
+  gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60
+                       TEST_FILTER "${real_time_allocation_tests}" PROPERTIES RUN_SERIAL TRUE)
 endif()
 
 rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main "rgbt_app;PkgConfig::HTTPLIB"
@@ -186,3 +197,12 @@ add_test(NAME cli.loop-trace
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh loop-trace
                  $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
 set_tests_properties(cli.loop-trace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The command line's and the service's tests run the rig in real time, or boot a kernel under
+# qemu that does: alone. The package's Release build only takes time, and shares the machine.
+get_property(directory_tests DIRECTORY PROPERTY TESTS)
+foreach(test_name IN LISTS directory_tests)
+  if(test_name MATCHES "^(cli|service)\\." AND NOT test_name STREQUAL "cli.package-deb")
+    set_tests_properties(${test_name} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endforeach()

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/unit/test_data.h"
+
 namespace rgbt::app {
 namespace {
 
@@ -58,9 +60,7 @@ TEST(CameraProfiles, ADeviceThatOffersNoProfilesModeGetsNone) {
 }
 
 TEST(CameraProfiles, AMalformedProfileIsRefusedNamingItsFile) {
-  const std::filesystem::path folder =
-      std::filesystem::temp_directory_path() / "rgbt-camera-profiles-test";
-  std::filesystem::create_directories(folder);
+  const std::filesystem::path folder = test::scratch_folder();
   std::ofstream(folder / "broken.yaml") << "cameras:\n  infrared:\n    widht: 160\n";
   try {
     load_camera_profiles(folder);
@@ -68,7 +68,6 @@ TEST(CameraProfiles, AMalformedProfileIsRefusedNamingItsFile) {
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("broken.yaml"), std::string::npos) << error.what();
   }
-  std::filesystem::remove_all(folder);
 }
 
 }  // namespace

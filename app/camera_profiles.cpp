@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/rig_config.h"
+#include "drivers/camera/counts_camera.h"
 #include "drivers/camera/pixel_format.h"
 #include "drivers/camera/v4l2_io.h"
 
@@ -18,7 +19,8 @@ namespace {
 // many UVC cameras): a profile's whole-number rate matches the nearest.
 constexpr double rate_tolerance = 0.5;
 
-bool offers(const drivers::DeviceDescription& device, const drivers::CameraConfig& camera) {
+bool offers(const drivers::DeviceDescription& device, const drivers::CameraConfig& band) {
+  const drivers::CameraConfig camera = drivers::device_frames(band);
   const std::string fourcc = drivers::fourcc_text(drivers::fourcc_of(camera.format));
   for (const drivers::FormatDescription& format : device.formats) {
     if (format.fourcc != fourcc) continue;

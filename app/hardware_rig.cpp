@@ -40,9 +40,11 @@ HardwareRig::HardwareRig(const RigConfig& config)
                               : nullptr),
       table_(config.turntable, *gpio_) {
   ccd_.configure(config.visible);
-  thermal_.configure(config.infrared);
+  if (config.infrared.packing == drivers::FramePacking::counts_below_picture)
+    counts_.emplace(thermal_);
+  thermal().configure(config.infrared);
   for (const drivers::CameraConfig* asked : {&config.visible, &config.infrared}) {
-    const drivers::V4l2Camera& camera = asked == &config.visible ? ccd_ : thermal_;
+    const drivers::Camera& camera = asked == &config.visible ? ccd_ : thermal();
     const std::string warning =
         slow_camera_warning(*asked, camera.granted(), config.loop.period_ns);
     if (!warning.empty()) std::cerr << "warning: " << warning << "\n";

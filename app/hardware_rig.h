@@ -5,9 +5,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/rig_config.h"
+#include "drivers/camera/counts_camera.h"
 #include "drivers/camera/v4l2_camera.h"
 #include "drivers/gpio/fake_gpio.h"
 #include "drivers/gpio/libgpiod_lines.h"
@@ -32,7 +34,10 @@ class HardwareRig {
   void home();
 
   drivers::V4l2Camera& ccd() { return ccd_; }
-  drivers::V4l2Camera& thermal() { return thermal_; }
+  // The thermal device, or its counts when they come below a picture (cameras.infrared.packing).
+  drivers::Camera& thermal() {
+    return counts_ ? static_cast<drivers::Camera&>(*counts_) : thermal_;
+  }
   drivers::Turntable& table() { return table_; }
 
  private:
@@ -40,6 +45,7 @@ class HardwareRig {
   std::unique_ptr<drivers::V4l2Io> thermal_io_;
   drivers::V4l2Camera ccd_;
   drivers::V4l2Camera thermal_;
+  std::optional<drivers::CountsBelowPictureCamera> counts_;
   std::unique_ptr<drivers::GpioLines> gpio_;
   std::unique_ptr<drivers::sim::TurntablePlant> plant_;  // behind fake lines only
   drivers::Turntable table_;

@@ -1,6 +1,7 @@
 // Reading the rig's YAML configuration, key by key, with its line in every error.
 #include "app/rig_config.h"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -32,6 +33,7 @@ const Range small_rate_deg_s{0, 600, "deg/s"};
 const Range seconds{0, 60, "up to a minute"};
 const Range pixels{0, 100, "pixels", true};
 const Range misalign_px{-1000, 1000, "pixels"};
+const Range celsius{-273.15, 1000, "degrees Celsius"};
 
 std::vector<Field> camera_fields(Reader& r, drivers::CameraConfig& c) {
   return {{"device", r.value(c.device)},
@@ -221,29 +223,40 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
         }},
        {"cameras",
         [&](const YAML::Node& n) {
-          r.section(n, "cameras",
-                    {{"visible",
-                      [&](const YAML::Node& v) {
-                        r.section(v, "cameras.visible", camera_fields(r, c.visible));
-                      }},
-                     {"infrared",
-                      [&](const YAML::Node& v) {
-                        r.section(v, "cameras.infrared", camera_fields(r, c.infrared));
-                      }},
-                     {"hfov_deg", r.value(c.hfov_deg, field_of_view_deg)},
-                     {"thermal_mapping", [&](const YAML::Node& v) {
-                        r.section(v, "cameras.thermal_mapping",
-                                  {{"mode",
-                                    choice<drivers::ThermalMapping::Mode>(
-                                        r, m.mode,
-                                        {{"fixed", drivers::ThermalMapping::Mode::fixed},
-                                         {"automatic", drivers::ThermalMapping::Mode::automatic}})},
-                                   {"low", r.value(m.low, counts16)},
-                                   {"high", r.value(m.high, counts16)},
-                                   {"low_percentile", r.value(m.low_percentile, fraction)},
-                                   {"high_percentile", r.value(m.high_percentile, fraction)},
-                                   {"smoothing", r.value(m.smoothing, smoothing)}});
-                      }}});
+          r.section(
+              n, "cameras",
+              {{"visible",
+                [&](const YAML::Node& v) {
+                  r.section(v, "cameras.visible", camera_fields(r, c.visible));
+                }},
+               {"infrared",
+                [&](const YAML::Node& v) {
+                  std::vector<Field> fields = camera_fields(r, c.infrared);
+                  fields.push_back(
+                      {"packing", choice(r, c.infrared.packing,
+                                         {{"plain", drivers::FramePacking::plain},
+                                          {"counts_below_picture",
+                                           drivers::FramePacking::counts_below_picture}})});
+                  r.section(v, "cameras.infrared", fields);
+                }},
+               {"hfov_deg", r.value(c.hfov_deg, field_of_view_deg)},
+               {"thermal_mapping", [&](const YAML::Node& v) {
+                  r.section(
+                      v, "cameras.thermal_mapping",
+                      {{"mode", choice<drivers::ThermalMapping::Mode>(
+                                    r, m.mode,
+                                    {{"fixed", drivers::ThermalMapping::Mode::fixed},
+                                     {"automatic", drivers::ThermalMapping::Mode::automatic}})},
+                       {"low", r.value(m.low, counts16)},
+                       {"high", r.value(m.high, counts16)},
+                       {"low_percentile", r.value(m.low_percentile, fraction)},
+                       {"high_percentile", r.value(m.high_percentile, fraction)},
+                       {"smoothing", r.value(m.smoothing, smoothing)},
+                       {"counts", choice(r, c.counts_per_kelvin,
+                                         {{"raw", 0}, {"kelvin_x100", 100}, {"kelvin_x10", 10}})},
+                       {"low_c", r.value(c.mapping_low_c, celsius)},
+                       {"high_c", r.value(c.mapping_high_c, celsius)}});
+                }}});
         }},
        {"gpio", [&](const YAML::Node& n) { r.section(n, "gpio", gpio); }},
        {"turntable",
@@ -316,6 +329,32 @@ std::string number(double v) {
   return text.str();
 }
 
+// A fixed mapping given in degrees Celsius, as the radiometric counts that stand for them.
+void map_degrees_to_counts(const Reader& r, const YAML::Node& root, RigConfig& c) {
+  const bool low = !std::isnan(c.mapping_low_c);
+  const bool high = !std::isnan(c.mapping_high_c);
+  if (!low && !high) return;
+  const std::string key = low ? "cameras.thermal_mapping.low_c" : "cameras.thermal_mapping.high_c";
+  const auto refuse = [&](const std::string& why) {
+    r.fail_at(key, root, "cameras.thermal_mapping: " + why);
+  };
+  if (c.counts_per_kelvin == 0)
+    refuse("low_c and high_c need radiometric counts (counts: kelvin_x100 or kelvin_x10)");
+  if (!low || !high) refuse("low_c and high_c come together");
+  if (r.gave("cameras.thermal_mapping.low") || r.gave("cameras.thermal_mapping.high"))
+    refuse("low and high in counts, or low_c and high_c in degrees: not both");
+  if (c.thermal_mapping.mode != drivers::ThermalMapping::Mode::fixed)
+    refuse("low_c and high_c set a fixed mapping (mode: fixed)");
+  const auto counts = [&](double degrees) {
+    const double value = std::round((degrees + 273.15) * c.counts_per_kelvin);
+    if (!counts16.holds(value))
+      refuse(number(degrees) + " C is " + number(value) + " counts, outside a 16-bit count");
+    return static_cast<int>(value);
+  };
+  c.thermal_mapping.low = counts(c.mapping_low_c);
+  c.thermal_mapping.high = counts(c.mapping_high_c);
+}
+
 // What no single key shows: pairs in order, the start box inside the frame, the calibration's
 // sweep within the table's soft limits.
 void check_across(const Reader& r, const YAML::Node& root, const RigConfig& c) {
@@ -328,6 +367,12 @@ void check_across(const Reader& r, const YAML::Node& root, const RigConfig& c) {
     r.fail_at("cameras.thermal_mapping.high_percentile", root,
               "cameras.thermal_mapping: low_percentile (" + number(m.low_percentile) +
                   ") must be below high_percentile (" + number(m.high_percentile) + ")");
+  if (c.infrared.packing == drivers::FramePacking::counts_below_picture &&
+      c.infrared.format != drivers::PixelFormat::y16)
+    r.fail_at("cameras.infrared.format", root,
+              "cameras.infrared: packing counts_below_picture carries 16-bit counts: format Y16, "
+              "not " +
+                  drivers::to_string(c.infrared.format));
   const Box& b = c.start_box;
   const int width = c.simulated ? c.sim.width : c.visible.width;
   const int height = c.simulated ? c.sim.height : c.visible.height;
@@ -368,6 +413,7 @@ RigConfig load_rig_config(const std::filesystem::path& file) {
   if (root.IsNull()) return config;  // an empty file: every default
   Reader reader(file.string());
   read_root(reader, root, config);
+  map_degrees_to_counts(reader, root, config);
   check_across(reader, root, config);
   return config;
 }

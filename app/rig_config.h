@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "app/console/console_settings.h"
@@ -68,6 +69,12 @@ struct RigConfig {
   drivers::CameraConfig visible;
   drivers::CameraConfig infrared;
   drivers::ThermalMapping thermal_mapping;
+  // A radiometric camera's counts per kelvin (TLinear: 100, or 10 at low resolution; 0: raw
+  // counts), which lets a fixed mapping be given in degrees Celsius: low_c and high_c become
+  // thermal_mapping's low and high as the file is read (NaN: not given).
+  int counts_per_kelvin = 0;
+  double mapping_low_c = std::numeric_limits<double>::quiet_NaN();
+  double mapping_high_c = std::numeric_limits<double>::quiet_NaN();
   double hfov_deg = 40.0;
   drivers::GpioConfig gpio;
   bool gpio_fake = false;  // `gpio.backend: fake`: fake lines and the simulated stepper

@@ -61,7 +61,7 @@ struct CycleRecord {
   double thermal_shift_px = 0.0;    // the thermal frame moved right this far for the table's turn
   bool tracked = false;
   bool started = false;  // the tracker started on this cycle's frame, on the target's box
-  bool idle = false;  // no target: waiting for one, or the operator drives the table
+  bool idle = false;     // no target: waiting for one, or the operator drives the table
   Box box;
   double confidence = 0.0;
   double visible_weight = 0.0;

@@ -39,6 +39,9 @@ class Reader {
     fail_on_line(line->second, what);
   }
 
+  // Whether the file set `key` ("cameras.thermal_mapping.low").
+  bool gave(const std::string& key) const { return lines_.count(key) > 0; }
+
   // Reads every key of a map against its fields; a key with no field, or one given twice (which
   // yaml-cpp would let the last win silently), is an error.
   void section(const YAML::Node& node, const std::string& path, const std::vector<Field>& fields);

@@ -35,6 +35,7 @@ cameras:
     height: 480
     format: Y16         # raw 16-bit counts, mapped to 8 bits below
     fps: 30
+    packing: plain      # or counts_below_picture: counts under a picture in one YUYV frame (docs/rig.md)
   thermal_mapping:
     mode: automatic     # or fixed, with low and high in counts
     low_percentile: 0.01

@@ -14,6 +14,7 @@ add_library(rgbt_drivers
   camera/raw_container.cpp
   camera/recorded_frames.cpp
   camera/recording_conversion.cpp
+  camera/counts_camera.cpp
   camera/file_camera.cpp
   camera/v4l2_camera.cpp
   camera/v4l2_devices.cpp

@@ -22,7 +22,10 @@ build=build/fuzz
 sanitizers="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # The tree's warning set is GCC's (some of its flags clang does not know): warnings are the
 # ordinary build's job, so here they are not errors.
+# -O1, as libFuzzer's documentation builds, and line tables only: stack traces still name file
+# and line, and CI waits less for the build than with -O2 -g.
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ -DRGBT_FUZZ=ON -DRGBT_WARNINGS_AS_ERRORS=OFF \
   -DRGBT_COUNT_ALLOCATIONS=OFF \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link $sanitizers -Wno-unknown-warning-option" \

@@ -199,10 +199,21 @@ add_test(NAME cli.loop-trace
 set_tests_properties(cli.loop-trace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The command line's and the service's tests run the rig in real time, or boot a kernel under
-# qemu that does: alone. The package's Release build only takes time, and shares the machine.
+# qemu that does: alone, all but these, which run on the virtual clock or read and write files
+# only, and the package's Release build, which only takes time. A new case runs alone until it
+# is put here.
+set(cli_cases_off_the_clock
+    eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset track-sequence
+    track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume track-reset-protocol
+    convert-round-trip convert-bad-input convert-streams run-sim-virtual run-sim-thermal-boson640
+    run-sim-thermal-lepton-8hz run-thermal-size-refused run-sim-occlusion annotate-export
+    capture-session capture-disk-full capture-append-refused capture-segments config-check
+    config-check-profiles config-check-ranges run-number-ranges eval-ambiguous-input
+    drift-while-turning calibrate-sim align-pair package-deb)
+list(TRANSFORM cli_cases_off_the_clock PREPEND "cli.")
 get_property(directory_tests DIRECTORY PROPERTY TESTS)
 foreach(test_name IN LISTS directory_tests)
-  if(test_name MATCHES "^(cli|service)\\." AND NOT test_name STREQUAL "cli.package-deb")
+  if(test_name MATCHES "^(cli|service)\\." AND NOT test_name IN_LIST cli_cases_off_the_clock)
     set_tests_properties(${test_name} PROPERTIES RUN_SERIAL TRUE)
   endif()
 endforeach()

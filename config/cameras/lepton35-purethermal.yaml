@@ -3,8 +3,8 @@
 # Lepton 3.5: 160 x 120 microbolometer, 57 deg horizontal field of view, frames at about 8.7 Hz
 # (under 9 Hz, the export limit); the PureThermal's UVC descriptor offers Y16 at 9 fps.
 # Radiometric TLinear mode: Y16 counts are kelvin x 100 (resolution 0.01 K, the datasheet's
-# telemetry row C word 49), so a fixed mapping can be set in degrees: 0 C .. 40 C is
-# 27315 .. 31315 counts.
+# telemetry row C word 49), so the fixed mapping is set in degrees Celsius: 0 C .. 40 C are read
+# as 27315 .. 31315 counts.
 rig: hardware
 cameras:
   infrared:
@@ -15,5 +15,6 @@ cameras:
     fps: 9
   thermal_mapping:
     mode: fixed
-    low: 27315    # 0 C in TLinear counts
-    high: 31315   # 40 C
+    counts: kelvin_x100  # TLinear
+    low_c: 0
+    high_c: 40

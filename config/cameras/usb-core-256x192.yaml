@@ -1,7 +1,7 @@
 # Camera profile: a generic 256 x 192 USB thermal core that offers Y16 over UVC at 25 Hz.
-# Many such cores (12 um pitch, a 3.2 mm lens: 2 atan(256 x 12 um / 2 / 3.2 mm) = 51 deg) send
-# instead one YUYV frame of 256 x 384 with the image above and the counts below; that layout is
-# not read here, only a Y16 mode. Copy the `cameras.infrared` block into config/rig.yaml.
+# 12 um pitch behind a 3.2 mm lens: 2 atan(256 x 12 um / 2 / 3.2 mm) = 51 deg. A core that sends
+# one YUYV frame of 256 x 384 instead, picture above and counts below, is
+# usb-core-256x192-counts.yaml. Copy the `cameras.infrared` block into config/rig.yaml.
 rig: hardware
 cameras:
   infrared:

@@ -17,13 +17,19 @@ inline constexpr std::uint32_t max_frame_side = base::max_image_side;
 // uptime), which keeps every span, lap and offset a replay computes from them inside 64 bits.
 inline constexpr std::int64_t max_timestamp_ns = std::int64_t{1} << 60;
 
+// How a device carries its band: in frames of the band's own size and format (`plain`), or as
+// YUYV frames twice the band's height with a picture above and the band's 16-bit counts below
+// (`counts_below_picture`, as many 256 × 192 USB thermal cores send them; counts_camera.h).
+enum class FramePacking { plain, counts_below_picture };
+
 struct CameraConfig {
   std::string device;  // /dev/videoN, or a fake's source
-  int width = 640;
+  int width = 640;     // the band's, whatever the packing
   int height = 480;
   PixelFormat format = PixelFormat::yuyv;
   int fps = 30;
   int buffers = 4;  // asked for; the driver may grant another count
+  FramePacking packing = FramePacking::plain;
 };
 
 // The focal length in pixels of a pinhole camera `width_px` wide with this horizontal field of

@@ -885,6 +885,26 @@ PY
     expect_in "rig, sgt, 640x480, real time" "$work/out.txt"
     expect_in "cycles 90 in 3.0 s, tracked" "$work/out.txt"
     expect_in '"cycles":90' "$work/st.json"
+    # A 256x192 core that sends its counts below a picture in one 256x384 YUYV frame: the
+    # session's thermal frames are the counts, 16-bit, registered onto the CCD's 640x480 grid.
+    cat >"$work/counts.yaml" <<'YAML'
+rig: hardware
+start_box: {x: 281, y: 181, w: 80, h: 120}
+cameras:
+  visible: {device: fake, format: YUYV}
+  infrared: {device: fake, width: 256, height: 192, format: Y16, fps: 25, packing: counts_below_picture}
+gpio: {backend: fake}
+YAML
+    "$rig" capture --config "$work/counts.yaml" --seconds 2 --force --out "$work/counts" \
+      >"$work/out.txt" 2>"$work/err.txt" || { cat "$work/err.txt" >&2; fail "capture exited $?"; }
+    grep -q "^recorded [1-9][0-9]* pairs" "$work/out.txt" || fail "$(cat "$work/out.txt")"
+    expect_in "infrared_frames: 640x480 16-bit grey" "$work/counts/session.yaml"
+    expect_in "fake: the driver grants 15 fps at 256x192" "$work/err.txt"
+    sed 's/Y16, fps: 25/YUYV, fps: 25/' "$work/counts.yaml" >"$work/counts-yuyv.yaml"
+    "$rig" config --check "$work/counts-yuyv.yaml" >/dev/null 2>"$work/err.txt" &&
+      fail "counts below a picture taken in YUYV"
+    expect_in "packing counts_below_picture carries 16-bit counts: format Y16, not YUYV" \
+      "$work/err.txt"
     ;;
   run-kernel-devices)
     # The hardware path on real kernel drivers: Debian 12's kernel under qemu with vivid cameras
@@ -967,6 +987,33 @@ PY
     wait
     grep -q "^recorded [1-9][0-9]* pairs to $work/s" "$work/out.txt" || fail "$(cat "$work/out.txt")"
     [ -f "$work/s/visible/00001v.png" ] && [ -f "$work/s/infrared/00001i.png" ] || fail "images"
+    # A second rig: the thermal camera of a size and rate of its own, as a thermal core beside a
+    # CCD (vivid's second device at 320x180 Y16 and 10 fps, the first at 640x480, 25 fps
+    # granted). The session holds both bands on the CCD's grid: the thermal frames registered
+    # from 320x180 onto 640x480, and one thermal frame serving the cycles within its age.
+    sed -e '/^  infrared:/,/^  thermal_mapping:/{s/width: 640/width: 320/;s/height: 480/height: 180/;s/fps: 30/fps: 10/}' \
+      "$checkout/config/rig.yaml" >"$work/slow.yaml"
+    expect_in "    height: 180" "$work/slow.yaml"
+    home_switch &
+    "$rig" capture --config "$work/slow.yaml" --seconds 3 --force --out "$work/slow" \
+      --stats "$work/slow.json" >"$work/out.txt" 2>"$work/err.txt"
+    status=$?
+    [ "$status" -eq 0 ] || { cat "$work/err.txt" >&2; fail "capture (a slower thermal camera) exited $status"; }
+    wait
+    cat "$work/out.txt"
+    expect_in "rig, sgt, 640x480, real time" "$work/out.txt"
+    expect_in "infrared_frames: 640x480 16-bit grey" "$work/slow/session.yaml"
+    python3 - "$work/slow.json" "$work/slow/infrared/00001i.png" <<'PY' || fail "the thermal band"
+import json, struct, sys
+s = json.load(open(sys.argv[1]))
+with open(sys.argv[2], "rb") as png:
+    width, height = struct.unpack(">II", png.read(24)[16:24])
+print("10 fps 320x180 thermal beside the 640x480 CCD: tracked", s["tracked"], "of", s["cycles"],
+      "cycles, thermal reused", s["thermal_reused"], "unpaired", s["unpaired"],
+      "; the session's thermal frames", width, "x", height)
+assert (width, height) == (640, 480), (width, height)
+assert s["tracked"] > 0, s
+PY
     # rig.yaml as shipped, with the e-stop pressed: vivid grants 25 of the 30 fps asked at
     # 640x480, which is told, and the table does not home, which is told too.
     pull 26 down

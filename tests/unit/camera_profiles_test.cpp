@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/rig_config.h"
 #include "tests/unit/test_data.h"
 
 namespace rgbt::app {
@@ -43,6 +44,26 @@ TEST(CameraProfiles, ABoson640IsNotTakenForABoson320) {
   drivers::DeviceDescription boson{"/dev/video0", "Boson", "uvcvideo", "usb-1", {}};
   boson.formats = {{"Y16 ", "16-bit Greyscale", {{640, 512, {30.0, 60.0}}}}};
   EXPECT_EQ(suggested(boson), Names{"boson640:infrared"});
+}
+
+// A core that sends picture and counts in one 256 × 384 YUYV frame offers no Y16 mode: it gets
+// the profile that reads its counts below the picture, and a core in its Y16 mode the other.
+TEST(CameraProfiles, ACoreSendingCountsBelowItsPictureGetsTheProfileThatReadsThem) {
+  drivers::DeviceDescription packed{"/dev/video2", "USB Camera", "uvcvideo", "usb-4", {}};
+  packed.formats = {{"YUYV", "YUYV 4:2:2", {{256, 384, {25.0}}, {256, 192, {25.0}}}}};
+  EXPECT_EQ(suggested(packed), Names{"usb-core-256x192-counts:infrared"});
+  drivers::DeviceDescription plain{"/dev/video2", "USB Camera", "uvcvideo", "usb-4", {}};
+  plain.formats = {{"Y16 ", "16-bit Greyscale", {{256, 192, {25.0}}}}};
+  EXPECT_EQ(suggested(plain), Names{"usb-core-256x192:infrared"});
+}
+
+// Its fixed mapping is written in degrees: 0 and 40 °C are TLinear's 27315 and 31315 counts.
+TEST(CameraProfiles, TheLeptonsMappingInDegreesIsReadAsItsTLinearCounts) {
+  const RigConfig lepton = load_rig_config(std::filesystem::path(RGBT_SOURCE_DIR) / "config" /
+                                           "cameras" / "lepton35-purethermal.yaml");
+  EXPECT_EQ(lepton.thermal_mapping.mode, drivers::ThermalMapping::Mode::fixed);
+  EXPECT_EQ(lepton.thermal_mapping.low, 27315);
+  EXPECT_EQ(lepton.thermal_mapping.high, 31315);
 }
 
 TEST(CameraProfiles, AUvcCameraGetsEveryCcdProfileItCanRun) {

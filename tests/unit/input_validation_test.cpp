@@ -79,6 +79,10 @@ TEST(RigConfigValidation, RefusesEachValueOutOfRangeNamingLineKeyAndRange) {
       {"console: {read_only_without_token: maybe}\n",
        "1: console.read_only_without_token: \"maybe\" is not true or false"},
       {"console: {prt: 8080}\n", "1: unknown key \"console.prt\""},
+      {"cameras:\n  infrared: {packing: counts_above}\n",
+       "2: cameras.infrared.packing: \"counts_above\" is not plain or counts_below_picture"},
+      {"cameras:\n  visible: {packing: counts_below_picture}\n",
+       "2: unknown key \"cameras.visible.packing\""},
   };
   for (const BadConfig& c : cases) {
     SCOPED_TRACE(c.yaml);
@@ -97,6 +101,22 @@ TEST(RigConfigValidation, RefusesWhatTwoKeysTogetherMakeWrong) {
        "4: cameras.thermal_mapping: low_percentile (0.9) must be below high_percentile (0.1)"},
       {"cameras:\n  thermal_mapping: {mode: fixed, low: 9000, high: 100}\n",
        "2: cameras.thermal_mapping: low (9000) must be below high (100)"},
+      {"cameras:\n  thermal_mapping: {mode: fixed, low_c: 0, high_c: 40}\n",
+       "2: cameras.thermal_mapping: low_c and high_c need radiometric counts (counts: kelvin_x100 "
+       "or kelvin_x10)"},
+      {"cameras:\n  thermal_mapping: {counts: kelvin_x100, low_c: 0, high_c: 40}\n",
+       "2: cameras.thermal_mapping: low_c and high_c set a fixed mapping (mode: fixed)"},
+      {"cameras:\n  thermal_mapping:\n    mode: fixed\n    counts: kelvin_x100\n    high_c: 40\n",
+       "5: cameras.thermal_mapping: low_c and high_c come together"},
+      {"cameras:\n  thermal_mapping:\n    mode: fixed\n    counts: kelvin_x100\n    low: 100\n"
+       "    low_c: 0\n    high_c: 40\n",
+       "6: cameras.thermal_mapping: low and high in counts, or low_c and high_c in degrees: not "
+       "both"},
+      {"cameras:\n  thermal_mapping: {mode: fixed, counts: kelvin_x100, low_c: 0, high_c: 400}\n",
+       "2: cameras.thermal_mapping: 400 C is 67315 counts, outside a 16-bit count"},
+      {"cameras:\n  infrared:\n    packing: counts_below_picture\n    format: GREY\n",
+       "4: cameras.infrared: packing counts_below_picture carries 16-bit counts: format Y16, not "
+       "GREY"},
       {"turntable:\n  soft_max_deg: 90\n  home_angle_deg: 120\n",
        "3: turntable: home_angle_deg must lie within soft_min_deg and soft_max_deg"},
       {"turntable: {soft_max_deg: 20}\ncalibration:\n  sweep_deg: [-8, 0, 30]\n",

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/hardware_rig.h"
+#include "drivers/camera/counts_camera.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/v4l2_devices.h"
 #include "rt/monotonic_clock.h"
@@ -328,6 +329,57 @@ TEST(V4l2Camera, ReopensWithBackOffAfterTheDeviceIsUnplugged) {
   EXPECT_GT(lost, 0);
   EXPECT_EQ(camera.counters().reopened, 1u);
   EXPECT_GE(camera.counters().errored, 1u);
+}
+
+// A 256 × 192 core that sends a picture above its counts in one YUYV frame of 256 × 384: the
+// device is asked for that frame, and the camera hands on its lower half as Y16 frames of the
+// band's size, giving each frame back to the device whole (else the stream would run dry).
+TEST(CountsBelowPicture, AsksForTwiceTheHeightInYuyvAndDeliversTheLowerHalfAsY16) {
+  FakeV4l2Io io(device);
+  V4l2Camera whole(io);
+  CountsBelowPictureCamera camera(whole);
+  CameraConfig band = config(256, 192, PixelFormat::y16);
+  band.packing = FramePacking::counts_below_picture;
+  camera.configure(band);
+  EXPECT_EQ(whole.granted().format, PixelFormat::yuyv);
+  EXPECT_EQ(whole.granted().height, 384);
+  EXPECT_EQ(camera.granted().format, PixelFormat::y16);
+  EXPECT_EQ(camera.granted().width, 256);
+  EXPECT_EQ(camera.granted().height, 192);
+  camera.start();
+  CameraFrame frame;
+  for (std::uint32_t k = 1; k <= 12; ++k) {  // three times the device's buffers
+    ASSERT_EQ(camera.next(in_ms(100), frame), NextStatus::frame) << "frame " << k;
+    EXPECT_EQ(frame.format, PixelFormat::y16);
+    EXPECT_EQ(frame.height, 192);
+    EXPECT_EQ(frame.stride, 512u);
+    EXPECT_EQ(frame.bytes, 512u * 192u);
+    // The fake numbers each frame in its first bytes and fills the rest with the number's low
+    // byte: the counts below read (k & 0xff) · 257, the picture above starts with k.
+    std::uint16_t count = 0;
+    std::memcpy(&count, frame.data, sizeof count);
+    EXPECT_EQ(count, (k & 0xffu) * 257u) << "frame " << k;
+    CameraFrame picture = frame;
+    picture.data -= 512u * 192u;
+    EXPECT_EQ(number_of(picture), k);
+    camera.release(frame);
+  }
+  camera.stop();
+}
+
+TEST(CountsBelowPicture, RefusesABandThatIsNotY16NamingTheDevice) {
+  FakeV4l2Io io(device);
+  V4l2Camera whole(io);
+  CountsBelowPictureCamera camera(whole);
+  CameraConfig band = config(256, 192, PixelFormat::grey);
+  band.packing = FramePacking::counts_below_picture;
+  try {
+    camera.configure(band);
+    ADD_FAILURE() << "an 8-bit band was taken for counts";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(device), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Y16"), std::string::npos) << e.what();
+  }
 }
 
 TEST(V4l2Camera, CapturesFromARealDeviceWhenThereIsOne) {

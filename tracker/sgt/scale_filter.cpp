@@ -82,11 +82,15 @@ void ScaleFilter::start(const std::array<GreyPlane, max_modalities>& bands, cons
   share_between_cells(cells_x_, column_share_);
   share_between_cells(cells_y_, row_share_);
   describe_sizes(bands, box);
+  described_valid_ = false;
   update_model(1.0);
 }
 
 void ScaleFilter::learn(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box) {
-  describe_sizes(bands, box);
+  const bool described = described_valid_ && box.x == described_.x && box.y == described_.y &&
+                         box.w == described_.w && box.h == described_.h;
+  if (!described) describe_sizes(bands, box);
+  described_valid_ = false;
   update_model(params_.learning_rate);
 }
 
@@ -95,6 +99,8 @@ void ScaleFilter::learn(const std::array<GreyPlane, max_modalities>& bands, cons
 double ScaleFilter::estimate(const std::array<GreyPlane, max_modalities>& bands,
                              const RegionBox& box) {
   describe_sizes(bands, box);
+  described_ = box;
+  described_valid_ = true;
   for (int k = 0; k < frequencies_; ++k) {
     Complex sum{};
     for (int d = 0; d < features_; ++d) {
@@ -209,15 +215,17 @@ void ScaleFilter::share_between_cells(int cells, std::vector<std::array<CellShar
   }
 }
 
-// Each feature's DFT along the sizes, bins 0 … (S − 1) / 2.
+// Each feature's DFT along the sizes, bins 0 … (S − 1) / 2: the sizes read in the order they are
+// stored, each size's terms added to every feature's bins in turn (the same sums, term by term).
 void ScaleFilter::transform() {
   const int s = params_.scales;
-  for (int d = 0; d < features_; ++d) {
-    for (int k = 0; k < frequencies_; ++k) {
-      Complex sum{};
-      const Complex* w = twiddle_.data() + static_cast<std::ptrdiff_t>(k) * s;
-      for (int n = 0; n < s; ++n) sum += sizes_[static_cast<std::size_t>(n * features_ + d)] * w[n];
-      spectrum_[static_cast<std::size_t>(d * frequencies_ + k)] = sum;
+  std::fill_n(spectrum_.begin(), features_ * frequencies_, Complex{});
+  for (int n = 0; n < s; ++n) {
+    const float* size = sizes_.data() + static_cast<std::ptrdiff_t>(n) * features_;
+    for (int d = 0; d < features_; ++d) {
+      Complex* bins_of_d = spectrum_.data() + static_cast<std::ptrdiff_t>(d) * frequencies_;
+      for (int k = 0; k < frequencies_; ++k)
+        bins_of_d[k] += size[d] * twiddle_[static_cast<std::size_t>(k * s + n)];
     }
   }
 }

@@ -23,7 +23,8 @@ class ScaleFilter {
 
   // Sizes the template for `box` (region pixels) and learns its sizes from scratch.
   void start(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box);
-  // Learns the sizes around `box` at the learning rate.
+  // Learns the sizes around `box` at the learning rate, on the frame of the last estimate(): at
+  // the box that estimate() described, its features are taken again rather than described anew.
   void learn(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box);
   // The factor by which `box`'s size should change: the pyramid's best-responding size.
   double estimate(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box);
@@ -41,6 +42,10 @@ class ScaleFilter {
   void update_model(double rate);
 
   ScaleFilterParams params_;
+  // The box estimate() last described the sizes around, until learn() takes them: a frame whose
+  // size holds learns where it searched, from the same features.
+  RegionBox described_;
+  bool described_valid_ = false;
   int frequencies_ = 0;  // the DFT's bins 0 … (scales − 1) / 2; the rest are their conjugates
   int cells_x_ = 1;
   int cells_y_ = 1;

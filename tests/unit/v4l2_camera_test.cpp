@@ -334,13 +334,18 @@ TEST(V4l2Camera, ReopensWithBackOffAfterTheDeviceIsUnplugged) {
 // A 256 × 192 core that sends a picture above its counts in one YUYV frame of 256 × 384: the
 // device is asked for that frame, and the camera hands on its lower half as Y16 frames of the
 // band's size, giving each frame back to the device whole (else the stream would run dry).
+// A 256 × 192 band of this format, its counts below a picture.
+CameraConfig counts_below(PixelFormat format) {
+  CameraConfig band = config(256, 192, format);
+  band.packing = FramePacking::counts_below_picture;
+  return band;
+}
+
 TEST(CountsBelowPicture, AsksForTwiceTheHeightInYuyvAndDeliversTheLowerHalfAsY16) {
   FakeV4l2Io io(device);
   V4l2Camera whole(io);
   CountsBelowPictureCamera camera(whole);
-  CameraConfig band = config(256, 192, PixelFormat::y16);
-  band.packing = FramePacking::counts_below_picture;
-  camera.configure(band);
+  camera.configure(counts_below(PixelFormat::y16));
   EXPECT_EQ(whole.granted().format, PixelFormat::yuyv);
   EXPECT_EQ(whole.granted().height, 384);
   EXPECT_EQ(camera.granted().format, PixelFormat::y16);
@@ -371,10 +376,8 @@ TEST(CountsBelowPicture, RefusesABandThatIsNotY16NamingTheDevice) {
   FakeV4l2Io io(device);
   V4l2Camera whole(io);
   CountsBelowPictureCamera camera(whole);
-  CameraConfig band = config(256, 192, PixelFormat::grey);
-  band.packing = FramePacking::counts_below_picture;
   try {
-    camera.configure(band);
+    camera.configure(counts_below(PixelFormat::grey));
     ADD_FAILURE() << "an 8-bit band was taken for counts";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(device), std::string::npos) << e.what();

@@ -25,6 +25,7 @@ struct RegionBox {
   double y = 0.0;
   double w = 0.0;
   double h = 0.0;
+  bool operator==(const RegionBox&) const = default;
 };
 
 // A region's grey levels (0..255), row by row: what the scale filter samples its sizes from.

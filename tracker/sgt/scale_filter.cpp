@@ -82,15 +82,13 @@ void ScaleFilter::start(const std::array<GreyPlane, max_modalities>& bands, cons
   share_between_cells(cells_x_, column_share_);
   share_between_cells(cells_y_, row_share_);
   describe_sizes(bands, box);
-  described_valid_ = false;
+  described_.reset();
   update_model(1.0);
 }
 
 void ScaleFilter::learn(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box) {
-  const bool described = described_valid_ && box.x == described_.x && box.y == described_.y &&
-                         box.w == described_.w && box.h == described_.h;
-  if (!described) describe_sizes(bands, box);
-  described_valid_ = false;
+  if (described_ != box) describe_sizes(bands, box);
+  described_.reset();
   update_model(params_.learning_rate);
 }
 
@@ -100,7 +98,6 @@ double ScaleFilter::estimate(const std::array<GreyPlane, max_modalities>& bands,
                              const RegionBox& box) {
   describe_sizes(bands, box);
   described_ = box;
-  described_valid_ = true;
   for (int k = 0; k < frequencies_; ++k) {
     Complex sum{};
     for (int d = 0; d < features_; ++d) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <complex>
+#include <optional>
 #include <vector>
 
 #include "tracker/sgt/region_features.h"
@@ -44,8 +45,7 @@ class ScaleFilter {
   ScaleFilterParams params_;
   // The box estimate() last described the sizes around, until learn() takes them: a frame whose
   // size holds learns where it searched, from the same features.
-  RegionBox described_;
-  bool described_valid_ = false;
+  std::optional<RegionBox> described_;
   int frequencies_ = 0;  // the DFT's bins 0 … (scales − 1) / 2; the rest are their conjugates
   int cells_x_ = 1;
   int cells_y_ = 1;

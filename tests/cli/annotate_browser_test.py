@@ -7,7 +7,6 @@ Usage: annotate_browser_test.py RGBT_RIG SCREENSHOT.png"""
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -17,7 +16,8 @@ import urllib.request
 # browser_support beside this file, without leaving its bytecode in the source tree.
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from browser_support import fail, headless_chromium, served_line, wait_for  # noqa: E402
+from browser_support import (fail, headless_chromium, served_line, tear_down,  # noqa: E402
+                             wait_for)
 from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.common.keys import Keys  # noqa: E402
@@ -189,8 +189,4 @@ try:
     print("workbench: cut, two dragged keyframes, fill, stage two, CM, export checked in %.1f s"
           % (time.monotonic() - started))
 finally:
-    if browser is not None:
-        browser.quit()
-    bench.terminate()
-    bench.wait(timeout=20)
-    shutil.rmtree(work, ignore_errors=True)
+    tear_down(browser, bench, work)

@@ -1,6 +1,6 @@
 """What the real-browser tests share: skipping (exit 77) without Chromium, its driver or
 Selenium, failing with a reason, waiting for a condition instead of sleeping, reading the line a
-served command prints, and a headless Chromium."""
+served command prints, a headless Chromium, and the tear-down after it."""
 import shutil
 import sys
 import time
@@ -51,3 +51,13 @@ def headless_chromium(window):
                      "--window-size=" + window, "--disable-dev-shm-usage"):
         options.add_argument(argument)
     return webdriver.Chrome(options=options)
+
+
+def tear_down(browser, served, work):
+    """Quits the browser (None when it never started), stops the served command and removes the
+    test's work folder."""
+    if browser is not None:
+        browser.quit()
+    served.terminate()
+    served.wait(timeout=20)
+    shutil.rmtree(work, ignore_errors=True)

@@ -5,7 +5,6 @@ Selenium is absent. Usage: console_browser_test.py RGBT_RIG SCREENSHOT.png"""
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -16,7 +15,8 @@ import urllib.request
 # browser_support beside this file, without leaving its bytecode in the source tree.
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from browser_support import fail, headless_chromium, served_line, wait_for  # noqa: E402
+from browser_support import (fail, headless_chromium, served_line, tear_down,  # noqa: E402
+                             wait_for)
 from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 
@@ -151,8 +151,4 @@ try:
     browser.save_screenshot(screenshot)
     print("console screenshot: " + screenshot)
 finally:
-    if browser is not None:
-        browser.quit()
-    run.terminate()
-    run.wait(timeout=20)
-    shutil.rmtree(work, ignore_errors=True)
+    tear_down(browser, run, work)

@@ -16,23 +16,6 @@ namespace {
 
 using Complex = std::complex<float>;
 
-// The grey level at region point (x, y), bilinear, the border repeated outside the region.
-float grey_at(const GreyPlane& band, double x, double y) {
-  const double fx = std::clamp(x - 0.5, 0.0, band.width - 1.0);
-  const double fy = std::clamp(y - 0.5, 0.0, band.height - 1.0);
-  const int x0 = std::min(static_cast<int>(fx), std::max(band.width - 2, 0));
-  const int y0 = std::min(static_cast<int>(fy), std::max(band.height - 2, 0));
-  const int x1 = std::min(x0 + 1, band.width - 1);
-  const int y1 = std::min(y0 + 1, band.height - 1);
-  const auto wx = static_cast<float>(fx - x0);
-  const auto wy = static_cast<float>(fy - y0);
-  const float* row0 = band.pixels + static_cast<std::ptrdiff_t>(y0) * band.width;
-  const float* row1 = band.pixels + static_cast<std::ptrdiff_t>(y1) * band.width;
-  const float top = row0[x0] + wx * (row0[x1] - row0[x0]);
-  const float bottom = row1[x0] + wx * (row1[x1] - row1[x0]);
-  return top + wy * (bottom - top);
-}
-
 }  // namespace
 
 ScaleFilter::ScaleFilter(const ScaleFilterParams& params) : params_(params) {
@@ -47,19 +30,24 @@ ScaleFilter::ScaleFilter(const ScaleFilterParams& params) : params_(params) {
     window_.push_back(
         static_cast<float>(0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (n + 1) / (s + 1))));
   }
+  twiddle_.resize(static_cast<std::size_t>(s * frequencies_));
   for (int k = 0; k < frequencies_; ++k) {
     Complex label{};
     for (int n = 0; n < s; ++n) {
       const double phase = -2.0 * std::numbers::pi * k * n / s;
-      twiddle_.emplace_back(static_cast<float>(std::cos(phase)),
-                            static_cast<float>(std::sin(phase)));
+      Complex& twiddle = twiddle_[static_cast<std::size_t>(n * frequencies_ + k)];
+      twiddle = {static_cast<float>(std::cos(phase)), static_cast<float>(std::sin(phase))};
       const double g = std::exp(-0.5 * (n - centre) * (n - centre) / (sigma * sigma));
-      label += static_cast<float>(g) * twiddle_.back();
+      label += static_cast<float>(g) * twiddle;
     }
     label_.push_back(label);
   }
   const int most_features = max_modalities * max_cells * features_per_cell;
   template_.assign(static_cast<std::size_t>(max_cells * cell * cell), 0.0f);
+  // A template's longest side: all its cells in one row.
+  template_column_.resize(static_cast<std::size_t>(max_cells * cell));
+  row_bin_.resize(template_column_.size());
+  row_magnitude_.resize(template_column_.size());
   sizes_.assign(static_cast<std::size_t>(most_features * s), 0.0f);
   spectrum_.assign(static_cast<std::size_t>(most_features * frequencies_), Complex{});
   numerator_.assign(spectrum_.size(), Complex{});
@@ -115,7 +103,7 @@ double ScaleFilter::estimate(const std::array<GreyPlane, max_modalities>& bands,
     for (int k = 1; k < frequencies_; ++k) {
       // e^(+2πi k n / S) is the conjugate of the forward twiddle.
       y += 2.0f * (response_[static_cast<std::size_t>(k)] *
-                   std::conj(twiddle_[static_cast<std::size_t>(k * s + n)]))
+                   std::conj(twiddle_[static_cast<std::size_t>(n * frequencies_ + k)]))
                       .real();
     }
     if (y > peak) {
@@ -153,21 +141,42 @@ void ScaleFilter::describe_sizes(const std::array<GreyPlane, max_modalities>& ba
   transform();
 }
 
+// Where a bilinear sample at region coordinate `at` (pixel centres at k + 0.5) falls along a side
+// of `length` pixels: the two pixels it blends and the second one's weight, the border repeated.
+ScaleFilter::BilinearStep ScaleFilter::bilinear_step(double at, int length) {
+  const double f = std::clamp(at - 0.5, 0.0, length - 1.0);
+  const int first = std::min(static_cast<int>(f), std::max(length - 2, 0));
+  return {first, std::min(first + 1, length - 1), static_cast<float>(f - first)};
+}
+
 void ScaleFilter::sample_template(const GreyPlane& band, double left, double top, double w,
                                   double h) {
   const int tw = cells_x_ * cell;
   const int th = cells_y_ * cell;
+  // Every row blends the same columns: they are found once per size, not once per pixel.
+  for (int u = 0; u < tw; ++u)
+    template_column_[static_cast<std::size_t>(u)] =
+        bilinear_step(left + (u + 0.5) * w / tw, band.width);
   for (int v = 0; v < th; ++v) {
-    const double y = top + (v + 0.5) * h / th;
-    for (int u = 0; u < tw; ++u)
-      template_[static_cast<std::size_t>(v * tw + u)] = grey_at(band, left + (u + 0.5) * w / tw, y);
+    const BilinearStep row = bilinear_step(top + (v + 0.5) * h / th, band.height);
+    const float* row0 = band.pixels + static_cast<std::ptrdiff_t>(row.first) * band.width;
+    const float* row1 = band.pixels + static_cast<std::ptrdiff_t>(row.second) * band.width;
+    float* out = template_.data() + static_cast<std::ptrdiff_t>(v) * tw;
+    for (int u = 0; u < tw; ++u) {
+      const BilinearStep& column = template_column_[static_cast<std::size_t>(u)];
+      const float above =
+          row0[column.first] + column.weight * (row0[column.second] - row0[column.first]);
+      const float below =
+          row1[column.first] + column.weight * (row1[column.second] - row1[column.first]);
+      out[u] = above + row.weight * (below - above);
+    }
   }
 }
 
 // Per cell: the orientation histogram of the template's gradients, normalised by its mass and a
 // floor as the region's patch histograms are. Gradients only, as the filter's paper describes
 // sizes (the cells' mean grey levels were tried as well: docs/sgt.md).
-void ScaleFilter::describe_template(float* out) const {
+void ScaleFilter::describe_template(float* out) {
   const int tw = cells_x_ * cell;
   const int th = cells_y_ * cell;
   std::fill_n(out, cells_x_ * cells_y_ * features_per_cell, 0.0f);
@@ -176,15 +185,20 @@ void ScaleFilter::describe_template(float* out) const {
     const float* up = template_.data() + static_cast<std::ptrdiff_t>(std::max(v - 1, 0)) * tw;
     const float* down =
         template_.data() + static_cast<std::ptrdiff_t>(std::min(v + 1, th - 1)) * tw;
+    // The row's gradients in one pass the compiler can vectorise, then their votes.
     for (int u = 0; u < tw; ++u) {
       const float gx = row[std::min(u + 1, tw - 1)] - row[std::max(u - 1, 0)];
       const float gy = down[u] - up[u];
-      const int bin = orientation_bin(gx, gy);
-      const float magnitude = std::sqrt(gx * gx + gy * gy);
+      row_bin_[static_cast<std::size_t>(u)] = orientation_bin(gx, gy);
+      row_magnitude_[static_cast<std::size_t>(u)] = std::sqrt(gx * gx + gy * gy);
+    }
+    for (int u = 0; u < tw; ++u) {
+      const int bin = row_bin_[static_cast<std::size_t>(u)];
       for (const CellShare& across : column_share_[static_cast<std::size_t>(u)]) {
+        const float share = row_magnitude_[static_cast<std::size_t>(u)] * across.weight;
         for (const CellShare& down_share : row_share_[static_cast<std::size_t>(v)]) {
           out[(down_share.cell * cells_x_ + across.cell) * features_per_cell + bin] +=
-              magnitude * across.weight * down_share.weight;
+              share * down_share.weight;
         }
       }
     }
@@ -219,10 +233,10 @@ void ScaleFilter::transform() {
   std::fill_n(spectrum_.begin(), features_ * frequencies_, Complex{});
   for (int n = 0; n < s; ++n) {
     const float* size = sizes_.data() + static_cast<std::ptrdiff_t>(n) * features_;
+    const Complex* twiddles = twiddle_.data() + static_cast<std::ptrdiff_t>(n) * frequencies_;
     for (int d = 0; d < features_; ++d) {
       Complex* bins_of_d = spectrum_.data() + static_cast<std::ptrdiff_t>(d) * frequencies_;
-      for (int k = 0; k < frequencies_; ++k)
-        bins_of_d[k] += size[d] * twiddle_[static_cast<std::size_t>(k * s + n)];
+      for (int k = 0; k < frequencies_; ++k) bins_of_d[k] += size[d] * twiddles[k];
     }
   }
 }

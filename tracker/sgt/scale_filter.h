@@ -32,8 +32,14 @@ class ScaleFilter {
 
  private:
   void describe_sizes(const std::array<GreyPlane, max_modalities>& bands, const RegionBox& box);
-  void describe_template(float* out) const;
+  void describe_template(float* out);
   void sample_template(const GreyPlane& band, double left, double top, double w, double h);
+  struct BilinearStep {
+    int first = 0;
+    int second = 0;
+    float weight = 0.0f;  // of the second
+  };
+  static BilinearStep bilinear_step(double at, int length);
   struct CellShare {
     int cell = 0;
     float weight = 0.0f;
@@ -49,12 +55,15 @@ class ScaleFilter {
   int frequencies_ = 0;  // the DFT's bins 0 … (scales − 1) / 2; the rest are their conjugates
   int cells_x_ = 1;
   int cells_y_ = 1;
-  int features_ = 0;                                    // per size, both bands
-  std::vector<double> factors_;                         // a^n per size, smallest first
-  std::vector<float> window_;                           // Hann taper over the sizes
-  std::vector<std::complex<float>> twiddle_;            // e^(−2πi k n / S), frequency-major
-  std::vector<std::complex<float>> label_;              // the desired response's DFT
-  std::vector<float> template_;                         // one size, one band, resampled
+  int features_ = 0;                           // per size, both bands
+  std::vector<double> factors_;                // a^n per size, smallest first
+  std::vector<float> window_;                  // Hann taper over the sizes
+  std::vector<std::complex<float>> twiddle_;   // e^(−2πi k n / S), size-major
+  std::vector<std::complex<float>> label_;     // the desired response's DFT
+  std::vector<float> template_;                // one size, one band, resampled
+  std::vector<BilinearStep> template_column_;  // per template column: where it samples
+  std::vector<int> row_bin_;                   // per template column: one row's gradients
+  std::vector<float> row_magnitude_;
   std::vector<std::array<CellShare, 2>> column_share_;  // per template column: its two cells
   std::vector<std::array<CellShare, 2>> row_share_;     // per template row
   std::vector<float> sizes_;                            // features × sizes, size-major

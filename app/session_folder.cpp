@@ -47,10 +47,30 @@ bool parses_as(std::string_view line) {
   return error == std::errc{} && stop == line.data() + line.size();
 }
 
+// Three numbers apart by commas, as tracker.txt's lines are.
+bool holds_tracker_line(std::string_view line) {
+  for (int field = 0; field < 3; ++field) {
+    const std::size_t comma = line.find(',');
+    if ((comma == std::string_view::npos) != (field == 2)) return false;
+    if (!parses_as<double>(line.substr(0, comma))) return false;
+    line.remove_prefix(comma == std::string_view::npos ? line.size() : comma + 1);
+  }
+  return true;
+}
+
 // Whether a whole line of text file `index` (session_text_files) is what a capture writes there:
-// nanoseconds, degrees; the boxes are judged by the ground-truth reader.
+// nanoseconds, degrees, the tracker's three numbers; the boxes are judged by the ground-truth
+// reader.
 bool holds_value(std::size_t index, std::string_view line) {
-  return index <= 1 ? parses_as<std::int64_t>(line) : index == 2 ? parses_as<double>(line) : true;
+  if (index <= 1) return parses_as<std::int64_t>(line);
+  if (index == 2) return parses_as<double>(line);
+  return index == tracker_record ? holds_tracker_line(line) : true;
+}
+
+const char* what_is_written(std::size_t index) {
+  return index <= 1   ? "(nanoseconds)"
+         : index == 2 ? "(degrees)"
+                      : "(confidence,r_visible,r_infrared)";
 }
 
 // A capture writes LF-terminated, non-empty lines; only the last may lack its newline (a write
@@ -71,8 +91,7 @@ LineCount count_lines(const fs::path& folder, std::size_t index) {
     if (!holds_value(index, text_line))
       throw base::InputError(file, line,
                              "\"" + std::string(text_line) + "\" is not what a capture writes " +
-                                 (index <= 1 ? "(nanoseconds)" : "(degrees)") +
-                                 "; nothing was changed");
+                                 what_is_written(index) + "; nothing was changed");
     ++count.whole;
   }
   count.torn = start < text.size();
@@ -124,13 +143,14 @@ bool is_session(const fs::path& folder) {
 bool SessionContents::interrupted() const {
   if (!past_images.empty()) return true;
   for (std::size_t i = 0; i < whole_lines.size(); ++i)
-    if (whole_lines[i] > complete || torn[i]) return true;
+    if (holds(i) && (whole_lines[i] > complete || torn[i])) return true;
   return false;
 }
 
 std::string SessionContents::left_out() const {
   std::vector<std::string> parts;
   for (std::size_t i = 0; i < whole_lines.size(); ++i) {
+    if (!holds(i)) continue;
     const std::size_t past = whole_lines[i] - complete;
     if (past > 0)
       parts.push_back(std::to_string(past) + (past == 1 ? " line of " : " lines of ") +
@@ -150,7 +170,9 @@ std::string SessionContents::left_out() const {
 SessionContents read_session(const fs::path& folder) {
   SessionContents contents;
   contents.complete = SIZE_MAX;
+  contents.has_tracker_record = fs::exists(folder / session_text_files[tracker_record]);
   for (std::size_t i = 0; i < session_text_files.size(); ++i) {
+    if (i == tracker_record && !contents.has_tracker_record) continue;
     const LineCount count = count_lines(folder, i);
     contents.whole_lines[i] = count.whole;
     contents.torn[i] = count.torn;
@@ -219,7 +241,8 @@ std::string repair_session(const fs::path& folder) {
   if (!contents.interrupted()) return folder.string() + ": " + kept + ", nothing to repair";
   // Lines first, each file replaced whole: a repair cut short leaves a session it can finish.
   for (std::size_t i = 0; i < session_text_files.size(); ++i) {
-    if (contents.whole_lines[i] == contents.complete && !contents.torn[i]) continue;
+    if (!contents.holds(i) || (contents.whole_lines[i] == contents.complete && !contents.torn[i]))
+      continue;
     const fs::path file = folder / session_text_files[i];
     const std::string text = file_text(file);
     std::size_t end = 0;

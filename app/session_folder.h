@@ -10,11 +10,15 @@
 #include <vector>
 namespace rgbt::app {
 
-// The five text files that hold one line per frame; a frame is complete when its line is in
-// all of them and both its images are in place.
-inline constexpr std::array<const char*, 5> session_text_files = {
-    "visible/timestamps.txt", "infrared/timestamps.txt", "turntable.txt", "visible.txt",
-    "infrared.txt"};
+// The text files that hold one line per frame; a frame is complete when its line is in all of
+// them and both its images are in place.
+inline constexpr std::array<const char*, 6> session_text_files = {
+    "visible/timestamps.txt", "infrared/timestamps.txt",
+    "turntable.txt",          "visible.txt",
+    "infrared.txt",           "tracker.txt"};
+// tracker.txt (the tracker's confidence and modality weights, `c,r_visible,r_infrared`) came
+// after the first sessions: a session recorded without it reads as the other five say.
+inline constexpr std::size_t tracker_record = 5;
 
 // The first line of every session.yaml this software writes: what marks a folder as a session.
 inline constexpr const char* session_yaml_header =
@@ -25,10 +29,13 @@ bool is_session(const std::filesystem::path& folder);
 
 struct SessionContents {
   std::size_t complete = 0;
-  std::array<std::size_t, 5> whole_lines{};        // per session_text_files
-  std::array<bool, 5> torn{};                      // a last line without its newline
-  std::vector<std::filesystem::path> past_images;  // images and temporaries past `complete`
+  std::array<std::size_t, session_text_files.size()> whole_lines{};
+  std::array<bool, session_text_files.size()> torn{};  // a last line without its newline
+  bool has_tracker_record = true;                      // tracker.txt is there
+  std::vector<std::filesystem::path> past_images;      // images and temporaries past `complete`
 
+  // Whether text file `index` is part of this session (tracker.txt may predate it).
+  bool holds(std::size_t index) const { return index != tracker_record || has_tracker_record; }
   bool interrupted() const;
   // What lies past the complete frames, in words: "1 line of turntable.txt, 00147v.png".
   std::string left_out() const;

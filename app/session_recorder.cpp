@@ -106,7 +106,8 @@ SessionRecorder::SessionRecorder(const SessionOptions& options, const CaptureThr
   fs::create_directories(folder / "visible");
   fs::create_directories(folder / "infrared");
   for (std::size_t i = 0; i < files_.size(); ++i)
-    files_[i] = open_for_append(folder / session_text_files[i]);
+    if (i != tracker_record || tracker_record_)
+      files_[i] = open_for_append(folder / session_text_files[i]);
   write_metadata();
   thread_ = std::thread([this] { run(); });
 }
@@ -130,6 +131,8 @@ void SessionRecorder::continue_session() {
     check_same_frames(folder / "infrared" / drivers::rgbt234_image_name(1, "i"),
                       slots_[0].infrared);
   }
+  // A session recorded before tracker.txt goes on without it: its lines would not be its frames'.
+  tracker_record_ = contents.has_tracker_record;
   next_number_ = contents.complete + 1;
   std::ifstream stamps(folder / session_text_files[0]);
   int number = 0;
@@ -164,6 +167,9 @@ void SessionRecorder::offer(const CapturedFrame& visible, const CapturedFrame& i
   s.infrared_ns = infrared.timestamp_ns;
   s.box = record.box;
   s.table_deg = record.table_at_exposure_deg;
+  s.confidence = record.confidence;
+  s.visible_weight = record.visible_weight;
+  s.infrared_weight = record.infrared_weight;
   ready_.push(k);
 }
 
@@ -204,8 +210,15 @@ void SessionRecorder::write(const Slot& slot) {
   append_line(files_[2], angle);
   append_line(files_[3], box);
   append_line(files_[4], box);
+  if (tracker_record_) {
+    char tracker[96];
+    std::snprintf(tracker, sizeof tracker, "%.4f,%.4f,%.4f\n", slot.confidence, slot.visible_weight,
+                  slot.infrared_weight);
+    append_line(files_[tracker_record], tracker);
+  }
   if (options_.fsync_every > 0 && n % static_cast<std::uint64_t>(options_.fsync_every) == 0) {
-    for (std::FILE* f : files_) ::fsync(::fileno(f));
+    for (std::FILE* f : files_)
+      if (f != nullptr) ::fsync(::fileno(f));
   }
   ++next_number_;
   written_.fetch_add(1, std::memory_order_acq_rel);
@@ -263,6 +276,7 @@ void SessionRecorder::finish() {
   running_.store(false, std::memory_order_release);
   thread_.join();
   for (std::FILE* f : files_) {
+    if (f == nullptr) continue;
     ::fsync(::fileno(f));
     std::fclose(f);
   }

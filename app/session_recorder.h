@@ -8,6 +8,7 @@
 //   SESSION/turntable.txt           the table's angle (degrees) at each CCD frame's exposure
 //   SESSION/visible.txt             the tracker's boxes, x,y,w,h: first-stage annotations
 //   SESSION/infrared.txt            the same boxes (the pair is registered)
+//   SESSION/tracker.txt             the tracker's confidence and modality weights, c,r_v,r_i
 //   SESSION/session.yaml            software version, start time, configuration, counts
 //
 // Crash safety: each image is written to a temporary name and renamed, then one line is
@@ -77,6 +78,9 @@ class SessionRecorder final : public PairTap {
     std::int64_t infrared_ns = 0;
     Box box;
     double table_deg = 0.0;
+    double confidence = 0.0;
+    double visible_weight = 0.0;
+    double infrared_weight = 0.0;
   };
   void continue_session();
   void write(const Slot& slot);
@@ -89,6 +93,7 @@ class SessionRecorder final : public PairTap {
   rt::SpscRing<int, 32> ready_;
   rt::SpscRing<int, 32> free_;
   std::array<std::FILE*, session_text_files.size()> files_{};  // in session_text_files' order
+  bool tracker_record_ = true;  // tracker.txt is written (not when appending to an older session)
   std::uint64_t next_number_ = 1;
   std::int64_t last_stamp_ns_ = 0;  // the session's last timestamp, when appending
   std::int64_t stamp_shift_ns_ = 0;

@@ -91,6 +91,24 @@ std::vector<double> read_table_record(const fs::path& file, std::size_t frames) 
   return degrees;
 }
 
+// tracker.txt's first `frames` lines (confidence, visible weight, infrared weight), into
+// `source`; read_session has checked every line is three numbers.
+void read_tracker_record(const fs::path& file, std::size_t frames, AnnotationSource& source) {
+  std::ifstream in(file);
+  std::string line;
+  while (source.confidence.size() < frames && std::getline(in, line)) {
+    std::array<double, 3> numbers{};
+    std::size_t at = 0;
+    for (double& number : numbers) {
+      std::size_t used = 0;
+      number = std::stod(line.substr(at), &used);
+      at += used + 1;
+    }
+    source.confidence.push_back(numbers[0]);
+    source.modality_weights.push_back({numbers[1], numbers[2]});
+  }
+}
+
 std::string suggestions_yaml(const std::map<std::string, std::size_t>& suggested) {
   std::string yaml = "{";
   for (const auto& [attribute, frame] : suggested)
@@ -183,7 +201,11 @@ AnnotationSource read_annotation_source(const fs::path& folder) {
                              std::to_string(images->size()) + " images for " +
                                  std::to_string(source.frames()) + " boxes");
   }
-  if (source.session) source.table_deg = read_table_record(folder / "turntable.txt", frames);
+  if (source.session) {
+    source.table_deg = read_table_record(folder / "turntable.txt", frames);
+    const fs::path tracker = folder / session_text_files[tracker_record];
+    if (fs::exists(tracker)) read_tracker_record(tracker, frames, source);
+  }
   source.visible_images = files.visible;
   source.infrared_images = files.infrared;
   return source;

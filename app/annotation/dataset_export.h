@@ -33,6 +33,9 @@ struct AnnotationSource {
   std::vector<Box> visible;
   std::vector<Box> infrared;
   std::vector<double> table_deg;  // the turntable's angle per frame; empty without a record
+  // The tracker's own record per frame (a session's tracker.txt); empty without one.
+  std::vector<double> confidence;
+  std::vector<std::array<double, 2>> modality_weights;  // (visible, infrared)
 
   std::size_t frames() const { return visible.size(); }
 };

@@ -17,6 +17,7 @@ namespace {
 // 48 MB, what a laptop running the workbench spares without notice.
 constexpr std::size_t undo_steps = 100;
 constexpr double disagreeing_iou = 0.5;
+constexpr double confidence_jump = 0.5;
 constexpr const char* save_format = "rgbt-rig sequence annotation 1";
 
 const char* band_name(Band band) { return band == Band::visible ? "visible" : "infrared"; }
@@ -62,17 +63,20 @@ Band suggest_reliable_band(const std::vector<std::array<double, 2>>& weights) {
   return infrared > visible ? Band::infrared : Band::visible;
 }
 
-std::vector<std::size_t> review_frames(const std::vector<FrameAnnotation>& frames) {
+std::vector<std::size_t> review_frames(const std::vector<FrameAnnotation>& frames,
+                                       const std::vector<double>& confidence) {
   std::vector<std::size_t> review;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const FrameAnnotation& f = frames[k];
-    if (f.absent) continue;
+    const bool doubted = k > 0 && k < confidence.size() &&
+                         std::abs(confidence[k] - confidence[k - 1]) > confidence_jump;
+    if (f.absent && !doubted) continue;
     const bool moved =
-        k > 0 && !frames[k - 1].absent &&
+        k > 0 && !f.absent && !frames[k - 1].absent &&
         (jumps(frames[k - 1].visible, f.visible) || jumps(frames[k - 1].infrared, f.infrared));
-    const bool apart = is_valid(f.visible) && is_valid(f.infrared) &&
+    const bool apart = !f.absent && is_valid(f.visible) && is_valid(f.infrared) &&
                        overlap(f.visible, f.infrared) < disagreeing_iou;
-    if (moved || apart) review.push_back(k + 1);
+    if (moved || apart || doubted) review.push_back(k + 1);
   }
   return review;
 }

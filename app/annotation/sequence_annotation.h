@@ -34,9 +34,13 @@ struct FrameAnnotation {
 Band suggest_reliable_band(const std::vector<std::array<double, 2>>& weights);
 
 // Frames (1-based) to look at before export: where a band's box moves more than the paper's
-// fast-motion step (20 px between centres) from the frame before, and where the two bands'
-// boxes overlap less than half (IoU < 0.5, the benchmarks' usual success threshold).
-std::vector<std::size_t> review_frames(const std::vector<FrameAnnotation>& frames);
+// fast-motion step (20 px between centres) from the frame before, where the two bands' boxes
+// overlap less than half (IoU < 0.5, the benchmarks' usual success threshold), and, given the
+// tracker's recorded confidence per frame, where it moves by more than 0.5 from the frame
+// before: half the way between SGT's score of the learned target (about 1) and of unrelated
+// content (about 0; docs/sgt.md, "Learning gate").
+std::vector<std::size_t> review_frames(const std::vector<FrameAnnotation>& frames,
+                                       const std::vector<double>& confidence = {});
 
 class SequenceAnnotation {
  public:

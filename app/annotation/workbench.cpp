@@ -93,10 +93,18 @@ void Workbench::save(const Cut& cut) const {
   cut.annotation.save(settings_.save_folder / (cut.made.name + ".json"));
 }
 
-std::vector<double> Workbench::table_of(const Cut& cut) const {
-  if (source_.table_deg.empty()) return {};
-  const auto from = source_.table_deg.begin() + static_cast<std::ptrdiff_t>(cut.made.first - 1);
+template <typename Value>
+std::vector<Value> Workbench::cut_of_record(const Cut& cut,
+                                            const std::vector<Value>& record) const {
+  if (record.empty()) return {};
+  const auto from = record.begin() + static_cast<std::ptrdiff_t>(cut.made.first - 1);
   return {from, from + static_cast<std::ptrdiff_t>(cut.made.last - cut.made.first + 1)};
+}
+
+Band Workbench::suggested_band(std::size_t first, std::size_t last) const {
+  if (source_.modality_weights.empty()) return Band::visible;
+  const auto from = source_.modality_weights.begin() + static_cast<std::ptrdiff_t>(first - 1);
+  return suggest_reliable_band({from, from + static_cast<std::ptrdiff_t>(last - first + 1)});
 }
 
 std::vector<double> Workbench::luma_of(const Cut& cut, const std::vector<Box>& boxes) const {
@@ -119,7 +127,8 @@ std::vector<double> Workbench::luma_of(const Cut& cut, const std::vector<Box>& b
 
 AnnotatedSequence Workbench::for_export(const Cut& cut) const {
   AnnotatedSequence s = cut.annotation.as_sequence();
-  s.suggested = suggest_attributes(s.visible, table_of(cut), luma_of(cut, s.visible));
+  s.suggested =
+      suggest_attributes(s.visible, cut_of_record(cut, source_.table_deg), luma_of(cut, s.visible));
   return s;
 }
 
@@ -135,7 +144,8 @@ nlohmann::json Workbench::cut_json(const Cut& cut) const {
   for (std::size_t k = 1; k <= cut.annotation.frames(); ++k)
     frames.push_back(cut.annotation.frame(k));
   nlohmann::json review = nlohmann::json::array();
-  for (const std::size_t k : review_frames(frames)) review.push_back(cut.made.first + k - 1);
+  for (const std::size_t k : review_frames(frames, cut_of_record(cut, source_.confidence)))
+    review.push_back(cut.made.first + k - 1);
   state["review"] = review;
   return state;
 }
@@ -156,6 +166,8 @@ nlohmann::json Workbench::source_json() const {
           {"width", width_},
           {"height", height_},
           {"table_deg", source_.table_deg},
+          {"confidence", source_.confidence},
+          {"modality_weights", source_.modality_weights},
           {"boxes", boxes},
           {"attributes", sequence_attributes},
           {"cuts", cuts_json()}};
@@ -274,8 +286,8 @@ void Workbench::cut_routes() {
                              std::to_string(first)};
     if (last > source_.frames())
       throw Refusal{400, "last: frame " + std::to_string(last) + " is outside" + range};
-    const Band reliable = body.contains("reliable") &&
-                                  choice_of(body, "reliable", {"visible", "infrared"}) == "infrared"
+    const Band reliable = !body.contains("reliable") ? suggested_band(first, last)
+                          : choice_of(body, "reliable", {"visible", "infrared"}) == "infrared"
                               ? Band::infrared
                               : Band::visible;
     const std::lock_guard<std::mutex> lock(mutex_);

@@ -60,10 +60,15 @@ class Workbench {
   // `change` on the cut body.sequence names, then its save; answers with the cut's state.
   nlohmann::json edit(const nlohmann::json& body, const std::function<void(Cut&)>& change);
   void add_cut(std::size_t first, std::size_t last, Band reliable);
+  // Stage one's band for frames first..last: the one the tracker weighed more there, by the
+  // session's record, else the CCD.
+  Band suggested_band(std::size_t first, std::size_t last) const;
   void save(const Cut& cut) const;
   // The cut as the export takes it, its suggestions measured on the annotated boxes.
   AnnotatedSequence for_export(const Cut& cut) const;
-  std::vector<double> table_of(const Cut& cut) const;
+  // The cut's share of a per-frame record of the source (empty stays empty).
+  template <typename Value>
+  std::vector<Value> cut_of_record(const Cut& cut, const std::vector<Value>& record) const;
   std::vector<double> luma_of(const Cut& cut, const std::vector<Box>& boxes) const;
 
   AnnotationSource source_;

@@ -21,6 +21,7 @@ from browser_support import (fail, headless_chromium, served_line, tear_down,  #
 from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.common.keys import Keys  # noqa: E402
+from selenium.webdriver.support.ui import Select  # noqa: E402
 
 rig, screenshot = sys.argv[1], sys.argv[2]
 started = time.monotonic()
@@ -78,12 +79,17 @@ try:
     frame_is(11)
     keys("shift+" + Keys.ARROW_RIGHT, "shift+" + Keys.ARROW_RIGHT, Keys.ARROW_LEFT, "]")
     frame_is(30)
+    # Stage one in the CCD, chosen rather than suggested from the session's tracker record.
+    Select(browser.find_element(By.ID, "reliable")).select_by_value("visible")
     browser.find_element(By.ID, "cut").click()
     wait_for("the cut", lambda: the_cut() is not None)
     cut = the_cut()
-    if (cut["name"], cut["first_frame"], cut["last_frame"]) != ("s-11-30", 11, 30):
-        fail("the cut is %s %d-%d, not s-11-30" % (cut["name"], cut["first_frame"],
-                                                   cut["last_frame"]))
+    if (cut["name"], cut["first_frame"], cut["last_frame"], cut["reliable"]) != (
+            "s-11-30", 11, 30, "visible"):
+        fail("the cut is %s %d-%d in %s, not s-11-30 in visible" % (
+            cut["name"], cut["first_frame"], cut["last_frame"], cut["reliable"]))
+    if len(source()["confidence"]) != source()["frames"]:
+        fail("the session's tracker record is not served, a confidence per frame")
     frame_is(11)
 
     def drag(band, start, moves):

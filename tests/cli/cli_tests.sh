@@ -28,7 +28,7 @@ frames_sum() {
   for k in $(seq 1 "$2"); do
     cat "$1/visible/$(printf %05dv.png "$k")" "$1/infrared/$(printf %05di.png "$k")"
   done | sha256sum
-  for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+  for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt tracker.txt; do
     head -n "$2" "$1/$f" | sha256sum
   done
 }
@@ -413,9 +413,12 @@ PY
     "$rig" capture --out "$work/s" --virtual-clock --seconds 3 --width 320 --height 240 \
       >"$work/out.txt" 2>/dev/null || fail "capture exited $?"
     expect_in "recorded 90 pairs to $work/s; dropped 0" "$work/out.txt"
-    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/s/$f")" -eq 90 ] || fail "$f does not have 90 lines"
     done
+    # SGT's confidence and its two modality weights, each in [0, 1], on every frame it learned.
+    awk -F, 'NF != 3 || $2 < 0 || $2 > 1 || $3 < 0 || $3 > 1 { exit 1 } $2 + $3 > 0 { w++ }
+      END { exit w < 80 }' "$work/s/tracker.txt" || fail "tracker.txt is not c,r_visible,r_infrared"
     [ -f "$work/s/visible/00090v.png" ] && [ -f "$work/s/infrared/00090i.png" ] || fail "images"
     expect_in "annotations: tracker output" "$work/s/session.yaml"
     expect_in "software_version:" "$work/s/session.yaml"
@@ -436,7 +439,7 @@ PY
     wait "$pid" 2>/dev/null
     n=$(wc -l <"$work/s/visible/timestamps.txt")
     [ "$n" -gt 10 ] || fail "only $n frames before the kill"
-    for f in infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+    for f in infrared/timestamps.txt turntable.txt visible.txt infrared.txt tracker.txt; do
       m=$(wc -l <"$work/s/$f")
       [ "$m" -ge $((n - 1)) ] && [ "$m" -le $((n + 1)) ] || fail "$f has $m lines for $n frames"
       [ -z "$(tail -c 1 "$work/s/$f")" ] || fail "$f ends in a torn line"
@@ -445,7 +448,7 @@ PY
     "$rig" convert "$work/s/visible" "$work/v.rgbtraw" >/dev/null 2>"$work/err.txt" ||
       grep -q "timestamps for" "$work/err.txt" || fail "a torn image: $(cat "$work/err.txt")"
     complete=$(wc -l <"$work/s/visible.txt")
-    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/s/$f")" -lt "$complete" ] && complete=$(wc -l <"$work/s/$f")
     done
     before=$(frames_sum "$work/s" "$complete")
@@ -455,7 +458,7 @@ PY
       fail "append after the repair exited $?"
     m=$(wc -l <"$work/s/visible.txt")
     [ "$m" -eq $((complete + 30)) ] || fail "$m lines after appending 30 to $complete"
-    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/s/$f")" -eq "$m" ] || fail "$f disagrees after the repair"
     done
     [ "$(frames_sum "$work/s" "$complete")" = "$before" ] || fail "the repair changed kept frames"
@@ -483,7 +486,7 @@ PY
     expect_in "cycles 60 in 2.0 s" "$work/out.txt"  # the loop ran to the end
     expect_in "recording stopped:" "$work/out.txt"
     n=$(wc -l <"$work/disk/s/visible.txt")
-    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/disk/s/$f")" -eq "$n" ] || fail "$f disagrees with visible.txt"
     done
     [ -f "$work/disk/s/infrared/$(printf %05d "$n")i.png" ] || fail "frame $n"
@@ -522,7 +525,7 @@ PY
     wait "$pid" || fail "the first capture exited $?"
     n=$(wc -l <"$work/s/visible.txt")
     [ "$(ls "$work/s/visible" | grep -c 'v.png$')" -eq "$n" ] || fail "images and lines disagree"
-    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/s/$f")" -eq "$n" ] || fail "$f disagrees: two writers interleaved"
     done
     ;;
@@ -554,7 +557,10 @@ PY
     printf '%s\n' "# rgbt-rig capture session (RGBT234 layout; docs/sessions.md)" \
       "software_version: 0.0.9" "started: 2026-01-02T03:04:05Z" "frames: 5" \
       "configuration: |" "  # the old run" >"$work/old/session.yaml"
+    rm "$work/old/tracker.txt"  # sessions of 0.0.9 had no tracker record: the append adds none
     capture_sim --out "$work/old" --append --cycles 3 >/dev/null 2>&1 || fail "append exited $?"
+    [ ! -e "$work/old/tracker.txt" ] && [ "$(wc -l <"$work/old/turntable.txt")" -eq 8 ] ||
+      fail "the append to a session without tracker.txt did not go on as the session was"
     python3 - "$work/old/session.yaml" <<'PY' || fail "the old session.yaml is not the first segment"
 import sys, yaml
 first, second = yaml.safe_load(open(sys.argv[1]))["segments"]
@@ -567,7 +573,7 @@ PY
     # A power loss took the last 3 lines of four files, the frame in flight left an image and a
     # temporary, a write was cut short: 57 frames are complete.
     capture_sim --out "$work/d/s" --seconds 2 >/dev/null 2>&1 || fail "capture exited $?"
-    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt; do
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt tracker.txt; do
       head -n 57 "$work/d/s/$f" >"$work/cut" && cat "$work/cut" >"$work/d/s/$f"
     done
     printf '12.3' >>"$work/d/s/turntable.txt"
@@ -595,7 +601,7 @@ PY
     [ "$(tree_sum "$work/d/s")" = "$before" ] || fail "a reader or the refused append wrote"
     "$rig" session repair "$work/d/s" >"$work/out.txt" || fail "repair exited $?"
     expect_in "kept 57 complete frames; removed a torn line of turntable.txt, 3 lines of visible.txt, a torn line of infrared.txt" "$work/out.txt"
-    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt; do
+    for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/d/s/$f")" -eq 57 ] && [ -z "$(tail -c 1 "$work/d/s/$f")" ] ||
         fail "$f is not 57 whole lines"
     done

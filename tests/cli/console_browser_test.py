@@ -123,7 +123,8 @@ try:
              lambda: not api(url, "/api/status", token)[1]["recording"]["active"])
     session = os.path.join(work, "sessions", "walk-01")
     frames = len(open(os.path.join(session, "visible.txt")).read().splitlines())
-    for text in ("infrared.txt", "turntable.txt", "visible/timestamps.txt", "infrared/timestamps.txt"):
+    for text in ("infrared.txt", "turntable.txt", "tracker.txt", "visible/timestamps.txt",
+                 "infrared/timestamps.txt"):
         if len(open(os.path.join(session, text)).read().splitlines()) != frames:
             fail("%s: not one line per frame of visible.txt's %d" % (text, frames))
     for k in range(1, frames + 1):

@@ -314,6 +314,16 @@ TEST(SequenceAnnotation, ReviewListsJumpsAndDisagreeingBands) {
   frames[2].infrared = frames[2].visible;
   frames[5].infrared = Box{25, 10, 20, 20};  // IoU 5·20 / (800 − 100) = 0.14 with the CCD's
   EXPECT_EQ(review_frames(frames), (std::vector<std::size_t>{3, 4, 6}));
+  // The tracker's confidence moving by more than 0.5 from one frame to the next, an absent
+  // frame included (the tracker's doubt is what marks it): frames 4 and 6, not 2 (exactly 0.5).
+  const std::vector<FrameAnnotation> still(
+      6, FrameAnnotation{Box{10, 10, 20, 20}, Box{10, 10, 20, 20}});
+  std::vector<FrameAnnotation> hidden = still;
+  hidden[5].absent = true;
+  const std::vector<double> confidence = {1.0, 0.5, 0.6, -0.2, 0.1, 0.9};
+  EXPECT_EQ(review_frames(still, confidence), (std::vector<std::size_t>{4, 6}));
+  EXPECT_EQ(review_frames(hidden, confidence), (std::vector<std::size_t>{4, 6}));
+  EXPECT_TRUE(review_frames(still).empty());
   EXPECT_EQ(suggest_reliable_band({{0.4, 0.6}, {0.45, 0.55}}), Band::infrared);
   EXPECT_EQ(suggest_reliable_band({{0.7, 0.3}}), Band::visible);
 }

@@ -33,6 +33,9 @@ fs::path session(int frames) {
     lines += std::to_string(k * 1000) + "\n";
   }
   for (const char* file : session_text_files) write_text(folder / file, lines);
+  std::string tracker;
+  for (int k = 1; k <= frames; ++k) tracker += "0.9000,0.6000,0.4000\n";
+  write_text(folder / session_text_files[tracker_record], tracker);
   write_text(folder / "session.yaml", std::string(session_yaml_header) + "\nframes: 3\n");
   return folder;
 }
@@ -53,6 +56,36 @@ TEST(SessionFolder, ANameNoCaptureWritesIsRefused) {
     const fs::path folder = session(3);
     fs::copy_file(folder / "visible/00001v.png", folder / "visible" / name);
     EXPECT_THROW(read_session(folder), std::runtime_error) << name;
+  }
+}
+
+TEST(SessionFolder, TheTrackerRecordCountsLikeTheOtherLinesAndMayPredateTheSession) {
+  const fs::path folder = session(3);
+  write_text(folder / "tracker.txt", "0.9,0.6,0.4\n0.8,0.5,0.5\n");
+  SessionContents contents = read_session(folder);
+  EXPECT_EQ(contents.complete, 2u);
+  EXPECT_EQ(contents.left_out(),
+            "1 line of visible/timestamps.txt, 1 line of infrared/timestamps.txt, 1 line of "
+            "turntable.txt, 1 line of visible.txt, 1 line of infrared.txt, visible/00003v.png, "
+            "infrared/00003i.png");
+  // A session recorded before tracker.txt existed reads as its five other files say.
+  fs::remove(folder / "tracker.txt");
+  contents = read_session(folder);
+  EXPECT_FALSE(contents.has_tracker_record);
+  EXPECT_EQ(contents.complete, 3u);
+  EXPECT_FALSE(contents.interrupted());
+  for (const char* line : {"0.9,0.6", "0.9;0.6;0.4", "0.9,0.6,0.4,1", "0.9,,0.4", "high,0.6,0.4"}) {
+    write_text(folder / "tracker.txt", std::string("0.9,0.6,0.4\n") + line + "\n0.9,0.6,0.4\n");
+    try {
+      read_session(folder);
+      ADD_FAILURE() << line << " was read";
+    } catch (const std::runtime_error& refused) {
+      EXPECT_NE(std::string(refused.what()).find("tracker.txt:2"), std::string::npos)
+          << refused.what();
+      EXPECT_NE(std::string(refused.what()).find("(confidence,r_visible,r_infrared)"),
+                std::string::npos)
+          << refused.what();
+    }
   }
 }
 

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/session_folder.h"
 #include "base/atomic_file.h"
 #include "base/json.h"
 #include "eval/box_file.h"
@@ -32,10 +33,34 @@ fs::path source_sequence() {
   return folder;
 }
 
+// The generated sequence as a capture session would hold it, with the tracker's record: the CCD
+// weighed more on frames 1-20 and the thermal band on 21-40, and the confidence falling from 0.9
+// to -0.2 on frame 25 alone.
+fs::path recorded_session() {
+  const fs::path folder = test::scratch_folder() / "workbench-session";
+  if (fs::exists(folder)) return folder;
+  fs::copy(source_sequence(), folder, fs::copy_options::recursive);
+  fs::remove(folder / "init.txt");
+  std::ofstream(folder / "session.yaml") << session_yaml_header << "\nframes: 40\n";
+  std::ofstream stamps_v(folder / "visible" / "timestamps.txt");
+  std::ofstream stamps_i(folder / "infrared" / "timestamps.txt");
+  std::ofstream table(folder / "turntable.txt");
+  std::ofstream tracker(folder / "tracker.txt");
+  for (int k = 1; k <= 40; ++k) {
+    stamps_v << k * 33'333'333 << "\n";
+    stamps_i << k * 33'333'333 << "\n";
+    table << "0.0000\n";
+    tracker << (k == 25 ? "-0.2000" : "0.9000") << (k <= 20 ? ",0.8000,0.3000" : ",0.2000,0.7000")
+            << "\n";
+  }
+  return folder;
+}
+
 struct WorkbenchBench {
-  explicit WorkbenchBench(const std::string& sitting = "sitting")
+  explicit WorkbenchBench(const std::string& sitting = "sitting",
+                          const fs::path& source = source_sequence())
       : root(test::scratch_folder() / sitting),
-        workbench(source_sequence(), settings(root)),
+        workbench(source, settings(root)),
         client("127.0.0.1", workbench.server().port()) {
     client.set_read_timeout(20, 0);  // an SGT fill of a few frames, on a loaded machine
   }
@@ -130,6 +155,25 @@ TEST(Workbench, ACutIsRefusedByField) {
   EXPECT_EQ(b.post("/api/cut/remove", {{"sequence", "workbench-source-5-14"}}).first, 200);
   EXPECT_TRUE(b.source()["cuts"].empty());
   EXPECT_FALSE(fs::exists(b.root / "saves" / "workbench-source-5-14.json"));
+}
+
+TEST(Workbench, ASessionsTrackerRecordSuggestsTheBandAndMarksConfidenceJumps) {
+  WorkbenchBench b("tracker-record", recorded_session());
+  const nlohmann::json source = b.source();
+  ASSERT_EQ(source["confidence"].size(), 40u);
+  EXPECT_EQ(source["confidence"][24], -0.2);
+  EXPECT_EQ(source["modality_weights"][0], nlohmann::json({0.8, 0.3}));
+  EXPECT_EQ(b.cut({{"first", 1}, {"last", 20}})["reliable"], "visible");
+  const nlohmann::json thermal = b.cut({{"first", 21}, {"last", 40}});
+  EXPECT_EQ(thermal["reliable"], "infrared");
+  // The boxes are the generated truth, which moves smoothly: only the confidence's fall and
+  // rise are to review.
+  EXPECT_EQ(thermal["review"], nlohmann::json({25, 26}));
+  EXPECT_EQ(b.cut({{"first", 22}, {"last", 40}, {"reliable", "visible"}})["reliable"], "visible");
+  // A sequence folder has no record: the CCD, and the boxes alone decide the review.
+  WorkbenchBench plain("no-tracker-record");
+  EXPECT_TRUE(plain.source()["confidence"].empty());
+  EXPECT_EQ(plain.cut({{"first", 21}, {"last", 40}})["reliable"], "visible");
 }
 
 TEST(Workbench, AnEditIsRefusedByFieldAndChangesNothing) {

@@ -104,7 +104,8 @@ function showReview(cut) {
   }
 }
 
-// Table angle and box size along the source, with keyframes, review frames and the cuts.
+// Table angle, box size and centre and the tracker's confidence along the source, with
+// keyframes, review frames and the cuts.
 function drawTimeline() {
   const canvas = $("timeline");
   const g = canvas.getContext("2d");
@@ -122,6 +123,7 @@ function drawTimeline() {
     g.stroke();
   };
   plot(source.table_deg, "#59f");
+  plot(source.confidence, "#c8f");
   const along = measure => Array.from({ length: n }, (_, k) => { const b = boxesAt(k + 1).visible; return b ? measure(b) : NaN; });
   plot(along(b => Math.sqrt(b[2] * b[3])), "#6d6");
   plot(along(b => b[0] + b[2] / 2), "#e93");
@@ -211,7 +213,8 @@ async function edit(path, body) {
 
 async function makeCut() {
   const first = cutStart ?? 1, last = cutEnd ?? source.frames;
-  const state = await call("/api/cut", { first, last });
+  const reliable = $("reliable").value;  // empty: the band the tracker weighed more there
+  const state = await call("/api/cut", reliable ? { first, last, reliable } : { first, last });
   if (!state) return;
   replaceCut(state);
   listSequences(state.name);
@@ -287,6 +290,8 @@ async function start() {
   for (const [id, act] of Object.entries(actions)) $(id).addEventListener("click", act);
   $("scrub").addEventListener("input", () => goTo(Number($("scrub").value)));
   $("sequence").addEventListener("change", show);
+  // Chosen, the band gives the keys back to the frames.
+  $("reliable").addEventListener("change", e => e.target.blur());
   $("blend").addEventListener("change", show);
   $("timeline").addEventListener("click", e => {
     const r = $("timeline").getBoundingClientRect();
@@ -295,6 +300,7 @@ async function start() {
   document.querySelectorAll(".view").forEach(draggable);
   for (const band of ["visible", "infrared"]) $(band).addEventListener("load", () => drawBox(band, shown[band]));
   window.addEventListener("keydown", e => {
+    if (e.target.tagName === "SELECT") return;  // its own arrows choose among its options
     if (e.target.tagName === "INPUT" && e.target.type !== "checkbox" && e.target.type !== "range") return;
     const act = (e.ctrlKey && e.key === "z") ? actions.undo : keys[e.key];
     if (act) { e.preventDefault(); act(e); }

@@ -18,10 +18,10 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::array<const char*, 5> folders = {"", "visible", "infrared", "v", "i"};
-constexpr std::array<const char*, 13> names = {
-    "00001v.png",  "00002v.png",   "00001i.png",       "00002i.png",    "timestamps.txt",
-    "visible.txt", "infrared.txt", "init.txt",         "turntable.txt", "session.yaml",
-    ".00003v.png", "00003v.JPG",   "groundTruth_i.txt"};
+constexpr std::array<const char*, 14> names = {
+    "00001v.png",  "00002v.png",   "00001i.png",        "00002i.png",    "timestamps.txt",
+    "visible.txt", "infrared.txt", "init.txt",          "turntable.txt", "session.yaml",
+    ".00003v.png", "00003v.JPG",   "groundTruth_i.txt", "tracker.txt"};
 
 // A 4×3 image in one of the types a session or sequence holds, PNG-encoded.
 std::string image_bytes(std::uint8_t kind) {

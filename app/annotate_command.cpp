@@ -31,10 +31,11 @@ struct AnnotateOptions {
 std::vector<AnnotatedSequence> sequences_of(const AnnotateOptions& options,
                                             const AnnotationSource& source) {
   std::vector<AnnotatedSequence> sequences;
-  if (options.cuts.empty()) sequences.push_back(cut_sequence(source, 1, source.frames()));
+  if (options.cuts.empty())
+    sequences.push_back(cut_sequence(source, 1, source.frames(), /*measure_light=*/true));
   for (const std::string& text : options.cuts) {
     const auto [first, last] = parse_cut(text);
-    sequences.push_back(named_cut(source, first, last));
+    sequences.push_back(named_cut(source, first, last, /*measure_light=*/true));
   }
   for (AnnotatedSequence& s : sequences)
     s.attributes.insert(options.attributes.begin(), options.attributes.end());

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "app/annotation/attribute_suggestions.h"
@@ -109,6 +111,22 @@ void read_tracker_record(const fs::path& file, std::size_t frames, AnnotationSou
   }
 }
 
+// box_luma of each box on its CCD picture (frames from `first` of the source), up to and with
+// the first dark one: LI is suggested at the first, so the pictures after it are not read.
+std::vector<double> lumas_until_dark(const AnnotationSource& source, std::size_t first,
+                                     const std::vector<Box>& boxes) {
+  std::vector<double> luma;
+  if (source.visible_images.empty()) return luma;
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const fs::path& picture = source.visible_images[first - 1 + k];
+    luma.push_back(is_valid(boxes[k])
+                       ? box_luma(cv::imread(picture.string(), cv::IMREAD_COLOR), boxes[k])
+                       : std::numeric_limits<double>::quiet_NaN());
+    if (luma.back() < low_illumination_luma) break;
+  }
+  return luma;
+}
+
 std::string suggestions_yaml(const std::map<std::string, std::size_t>& suggested) {
   std::string yaml = "{";
   for (const auto& [attribute, frame] : suggested)
@@ -133,6 +151,16 @@ void write_lines(const fs::path& file, const std::vector<std::string>& lines) {
   std::string text;
   for (const std::string& line : lines) text += line + "\n";
   base::write_file_atomically(file, text);
+}
+
+// frame_attributes/<ATTR>.txt, one 0/1 a line per frame, for each attribute a person flagged on
+// some frame of the sequence.
+void write_frame_attributes(const fs::path& folder, const AnnotatedSequence& s) {
+  for (const auto& [attribute, on] : s.frame_attributes) {
+    std::vector<std::string> flags;
+    for (const bool flagged : on) flags.push_back(flagged ? "1" : "0");
+    write_lines(folder / "frame_attributes" / (attribute + ".txt"), flags);
+  }
 }
 
 // attributes/<ATTR>.txt, one 0/1 a line in the order of attributes/SequencesName.txt.
@@ -175,9 +203,10 @@ void check_names(const fs::path& out, const std::vector<AnnotatedSequence>& sequ
 
 }  // namespace
 
-void check_attribute(const std::string& name) {
+std::size_t check_attribute(const std::string& name) {
   const auto known = std::find(sequence_attributes.begin(), sequence_attributes.end(), name);
-  if (known != sequence_attributes.end()) return;
+  if (known != sequence_attributes.end())
+    return static_cast<std::size_t>(known - sequence_attributes.begin());
   std::string list;
   for (const char* a : sequence_attributes) list += std::string(list.empty() ? "" : " ") + a;
   throw std::invalid_argument("attribute \"" + name + "\" is none of the paper's: " + list);
@@ -227,8 +256,8 @@ std::pair<std::size_t, std::size_t> parse_cut(const std::string& text) {
   }
 }
 
-AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first,
-                               std::size_t last) {
+AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first, std::size_t last,
+                               bool measure_light) {
   const std::string range =
       " (" + source.folder.string() + " has frames " + frame_range(source.frames()) + ")";
   if (first < 1 || first > source.frames())
@@ -249,7 +278,9 @@ AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first
   std::vector<double> table;
   if (!source.table_deg.empty())
     table.assign(source.table_deg.begin() + from, source.table_deg.begin() + to);
-  s.suggested = suggest_attributes(s.visible, table);
+  s.suggested = suggest_attributes(
+      s.visible, table,
+      measure_light ? lumas_until_dark(source, first, s.visible) : std::vector<double>{});
   s.stage = source.session ? "first, by the tracker during capture, not reviewed"
                            : "as found in the source folder";
   return s;
@@ -260,8 +291,9 @@ ExportRecord export_record_now() {
   return {user != nullptr && *user != '\0' ? user : "unknown", base::utc_now()};
 }
 
-AnnotatedSequence named_cut(const AnnotationSource& source, std::size_t first, std::size_t last) {
-  AnnotatedSequence s = cut_sequence(source, first, last);
+AnnotatedSequence named_cut(const AnnotationSource& source, std::size_t first, std::size_t last,
+                            bool measure_light) {
+  AnnotatedSequence s = cut_sequence(source, first, last, measure_light);
   s.name += "-" + std::to_string(first) + "-" + std::to_string(last);
   return s;
 }
@@ -283,6 +315,7 @@ void export_dataset(const fs::path& out, eval::Protocol layout, const Annotation
     place_images(source.visible_images, s.first, s.last, folder / visible_folder);
     place_images(source.infrared_images, s.first, s.last, folder / infrared_folder);
     write_box_files(folder, layout, s);
+    write_frame_attributes(folder, s);
     base::write_file_atomically(folder / "annotation.yaml", side_file(source, s, record));
     names.push_back(s.name);
   }

@@ -20,8 +20,9 @@ namespace rgbt::app {
 inline constexpr std::array<const char*, 12> sequence_attributes = {
     "NO", "PO", "HO", "LI", "LR", "TC", "DEF", "FM", "SV", "MB", "CM", "BC"};
 
-// Throws std::invalid_argument naming `name` and the twelve when it is none of them.
-void check_attribute(const std::string& name);
+// Throws std::invalid_argument naming `name` and the twelve when it is none of them; else its
+// place among them.
+std::size_t check_attribute(const std::string& name);
 
 // A source's frames, as an annotation starts from them: the complete frames of a session, or
 // every frame of a sequence folder, with the boxes its visible.txt and infrared.txt hold.
@@ -52,17 +53,22 @@ struct AnnotatedSequence {
   std::vector<Box> visible;  // one box per frame of the cut
   std::vector<Box> infrared;
   std::set<std::string> attributes;
+  // Attribute → one flag per frame of the cut, for those a person flagged on some frame.
+  std::map<std::string, std::vector<bool>> frame_attributes;
   std::map<std::string, std::size_t> suggested;  // attribute → first frame (of the cut) showing it
   std::string stage;                             // which stage made these boxes, for the side file
 };
 
 // The cut first..last of `source`, boxes as they stand, its attributes suggested from the
-// visible band's boxes and the turntable record; or a std::invalid_argument naming the
-// field (`first`, `last`) and the source's frame range.
-AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first, std::size_t last);
+// visible band's boxes and the turntable record, and with `measure_light` LI from the CCD's
+// pictures too (each read in turn up to the first dark box: a bright cut's are all read); or a
+// std::invalid_argument naming the field (`first`, `last`) and the source's frame range.
+AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first, std::size_t last,
+                               bool measure_light = false);
 
 // The same, named SOURCE-FIRST-LAST, which keeps the names of one source's cuts apart.
-AnnotatedSequence named_cut(const AnnotationSource& source, std::size_t first, std::size_t last);
+AnnotatedSequence named_cut(const AnnotationSource& source, std::size_t first, std::size_t last,
+                            bool measure_light = false);
 
 // "FIRST-LAST" → a cut, or std::invalid_argument naming the text.
 std::pair<std::size_t, std::size_t> parse_cut(const std::string& text);

@@ -51,6 +51,22 @@ Box box_from(const nlohmann::json& value, const std::filesystem::path& file,
              value[3].get<double>()};
 }
 
+// A saved list of the paper's attributes, refused by field when it is not one.
+std::set<std::string> attributes_from(const nlohmann::json& list, const std::filesystem::path& file,
+                                      const std::string& field) {
+  if (!list.is_array()) throw base::InputError(file, 0, field + ": not a list of attributes");
+  std::set<std::string> attributes;
+  for (const nlohmann::json& a : list) {
+    try {
+      check_attribute(a.is_string() ? a.get<std::string>() : a.dump());
+    } catch (const std::exception& error) {
+      throw base::InputError(file, 0, field + ": " + error.what());
+    }
+    attributes.insert(a.get<std::string>());
+  }
+  return attributes;
+}
+
 }  // namespace
 
 Band suggest_reliable_band(const std::vector<std::array<double, 2>>& weights) {
@@ -184,6 +200,14 @@ void SequenceAnnotation::tick(const std::string& attribute, bool on) {
     cut_.attributes.erase(attribute);
 }
 
+void SequenceAnnotation::flag(std::size_t frame, const std::string& attribute, bool on) {
+  check_frame(frame, "frame");
+  const auto bit = static_cast<std::uint16_t>(1u << check_attribute(attribute));
+  remember();
+  std::uint16_t& flags = frames_[frame - 1].flags;
+  flags = static_cast<std::uint16_t>(on ? flags | bit : flags & ~bit);
+}
+
 bool SequenceAnnotation::undo() {
   if (undo_.empty()) return false;
   frames_ = std::move(undo_.back().frames);
@@ -200,17 +224,30 @@ AnnotatedSequence SequenceAnnotation::as_sequence() const {
   }
   s.stage = std::string("two stages: first in the ") + band_name(reliable_) +
             " band, then adjusted in the other";
+  // A frame that shows an attribute makes the sequence show it.
+  for (std::size_t a = 0; a < sequence_attributes.size(); ++a) {
+    std::vector<bool> on;
+    for (const FrameAnnotation& f : frames_) on.push_back(((f.flags >> a) & 1u) != 0);
+    if (std::find(on.begin(), on.end(), true) == on.end()) continue;
+    s.frame_attributes[sequence_attributes[a]] = std::move(on);
+    s.attributes.insert(sequence_attributes[a]);
+  }
   return s;
 }
 
 nlohmann::json SequenceAnnotation::to_json() const {
   nlohmann::json frames = nlohmann::json::array();
-  for (const FrameAnnotation& f : frames_)
+  for (const FrameAnnotation& f : frames_) {
+    nlohmann::json flags = nlohmann::json::array();
+    for (std::size_t a = 0; a < sequence_attributes.size(); ++a)
+      if (((f.flags >> a) & 1u) != 0) flags.push_back(sequence_attributes[a]);
     frames.push_back({{"visible", box_json(f.visible)},
                       {"infrared", box_json(f.infrared)},
                       {"keyframe", f.keyframe},
                       {"absent", f.absent},
-                      {"adjusted", f.adjusted}});
+                      {"adjusted", f.adjusted},
+                      {"attributes", flags}});
+  }
   return {{"format", save_format},         {"first_frame", cut_.first},
           {"last_frame", cut_.last},       {"reliable", band_name(reliable_)},
           {"attributes", cut_.attributes}, {"frames", frames}};
@@ -236,17 +273,15 @@ void SequenceAnnotation::load(const std::filesystem::path& file) {
     loaded.push_back({box_from(f.value("visible", nlohmann::json()), file, field + ".visible"),
                       box_from(f.value("infrared", nlohmann::json()), file, field + ".infrared"),
                       f.value("keyframe", false), f.value("absent", false),
-                      f.value("adjusted", false)});
+                      f.value("adjusted", false), 0});
+    // Saves from before per-frame attributes have none.
+    for (const std::string& a : attributes_from(f.value("attributes", nlohmann::json::array()),
+                                                file, field + ".attributes"))
+      loaded.back().flags =
+          static_cast<std::uint16_t>(loaded.back().flags | 1u << check_attribute(a));
   }
-  std::set<std::string> attributes;
-  for (const nlohmann::json& a : saved.value("attributes", nlohmann::json::array())) {
-    try {
-      check_attribute(a.get<std::string>());
-    } catch (const std::exception& error) {
-      throw base::InputError(file, 0, std::string("attributes: ") + error.what());
-    }
-    attributes.insert(a.get<std::string>());
-  }
+  const std::set<std::string> attributes =
+      attributes_from(saved.value("attributes", nlohmann::json::array()), file, "attributes");
   remember();
   frames_ = std::move(loaded);
   cut_.attributes = std::move(attributes);

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -24,6 +25,8 @@ struct FrameAnnotation {
   bool keyframe = false;
   bool absent = false;    // the target is out of view or fully occluded: no box is scored
   bool adjusted = false;  // stage two moved this frame's box in the less reliable band
+  // The attributes a person flagged on this frame: bit k is sequence_attributes[k].
+  std::uint16_t flags = 0;
 
   bool operator==(const FrameAnnotation&) const = default;
 };
@@ -64,6 +67,8 @@ class SequenceAnnotation {
   // Stage two: the box in the other band, flagged adjusted.
   void adjust(std::size_t frame, const Box& box);
   void tick(const std::string& attribute, bool on);
+  // An attribute on one frame (the paper's table is per sequence; a frame's flag says where).
+  void flag(std::size_t frame, const std::string& attribute, bool on);
   // Takes back the last change; false when there is none.
   bool undo();
 

@@ -50,6 +50,14 @@ nlohmann::json query_of(const httplib::Request& req) {
   return query;
 }
 
+// body.attribute as text, else a 400 naming it; the model refuses a text that is none of the
+// twelve.
+std::string attribute_of(const nlohmann::json& body) {
+  if (!body.contains("attribute") || !body["attribute"].is_string())
+    throw Refusal{400, "attribute: missing or not text (NO PO HO LI LR TC DEF FM SV MB CM BC)"};
+  return body["attribute"].get<std::string>();
+}
+
 }  // namespace
 
 Workbench::Workbench(const fs::path& source, const WorkbenchSettings& settings)
@@ -338,11 +346,14 @@ void Workbench::stage_routes() {
     });
   });
   server_.post("/api/attribute", [this](const nlohmann::json& body) {
-    if (!body.contains("attribute") || !body["attribute"].is_string())
-      throw Refusal{400, "attribute: missing or not text (NO PO HO LI LR TC DEF FM SV MB CM BC)"};
+    const std::string attribute = attribute_of(body);
     const bool on = flag_of(body, "on");
-    return edit(body,
-                [&](Cut& cut) { cut.annotation.tick(body["attribute"].get<std::string>(), on); });
+    return edit(body, [&](Cut& cut) { cut.annotation.tick(attribute, on); });
+  });
+  server_.post("/api/frame-attribute", [this](const nlohmann::json& body) {
+    const std::string attribute = attribute_of(body);
+    const bool on = flag_of(body, "on");
+    return edit(body, [&](Cut& cut) { cut.annotation.flag(frame_in(cut, body), attribute, on); });
   });
   server_.post("/api/undo", [this](const nlohmann::json& body) {
     return edit(body, [](Cut& cut) {
@@ -374,7 +385,8 @@ void Workbench::output_routes() {
     // A source with no cuts is one sequence, its boxes as they stand.
     std::vector<AnnotatedSequence> sequences;
     for (const Cut& cut : cuts_) sequences.push_back(for_export(cut));
-    if (sequences.empty()) sequences.push_back(cut_sequence(source_, 1, source_.frames()));
+    if (sequences.empty())
+      sequences.push_back(cut_sequence(source_, 1, source_.frames(), /*measure_light=*/true));
     export_dataset(out, eval::protocol_from_string(layout), source_, sequences,
                    export_record_now());
     return nlohmann::json{{"folder", fs::absolute(out).string()},

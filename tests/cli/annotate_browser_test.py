@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The annotation workbench end to end in a real browser: headless Chromium through WebDriver
 against `rgbt-rig annotate SESSION --listen` on a simulated capture. It cuts one sequence, sets
-two keyframes by dragging, fills between them, adjusts one frame in stage two, ticks an attribute,
-exports, and checks the dataset's files. Exit 77 when Chromium, its driver or Selenium is absent.
+two keyframes by dragging, fills between them, adjusts one frame in stage two, flags an attribute
+on one frame, ticks another for the sequence, exports, and checks the dataset's files. Exit 77 when Chromium, its driver or Selenium is absent.
 Usage: annotate_browser_test.py RGBT_RIG SCREENSHOT.png"""
 import json
 import os
@@ -145,6 +145,10 @@ try:
         fail("stage two's box at frame 20 is %s, not %s grown by 10 px" % (adjusted["infrared"],
                                                                            before))
 
+    # Flag partial occlusion on frame 20 alone, under "this frame".
+    browser.find_element(By.ID, "frame-attribute-PO").click()
+    wait_for("PO on frame 20", lambda: the_cut()["frames"][9]["attributes"] == ["PO"])
+
     # Tick camera motion, then export in the RGBT234 layout.
     browser.find_element(By.ID, "attribute-CM").click()
     wait_for("CM ticked", lambda: "CM" in the_cut()["attributes"])
@@ -182,8 +186,10 @@ try:
     if lines("attributes/SequencesName.txt") != ["s-11-30"]:
         fail("attributes/SequencesName.txt is %s" % lines("attributes/SequencesName.txt"))
     for attribute in ("NO", "PO", "HO", "LI", "LR", "TC", "DEF", "FM", "SV", "MB", "CM", "BC"):
-        if lines("attributes/%s.txt" % attribute) != ["1" if attribute == "CM" else "0"]:
+        if lines("attributes/%s.txt" % attribute) != ["1" if attribute in ("CM", "PO") else "0"]:
             fail("attributes/%s.txt is %s" % (attribute, lines("attributes/%s.txt" % attribute)))
+    if lines("gt/s-11-30/frame_attributes/PO.txt") != ["1" if k == 9 else "0" for k in range(20)]:
+        fail("frame_attributes/PO.txt does not flag frame 20 alone")
     side = open(os.path.join(dataset, "gt/s-11-30/annotation.yaml")).read()
     for wanted in ("first_frame: 11", "last_frame: 30", "stage: two stages"):
         if wanted not in side:
@@ -192,7 +198,8 @@ try:
         for image in ("visible/%05dv.png" % k, "infrared/%05di.png" % k):
             if not os.path.isfile(os.path.join(dataset, "gt/s-11-30", image)):
                 fail("the export lacks " + image)
-    print("workbench: cut, two dragged keyframes, fill, stage two, CM, export checked in %.1f s"
+    print("workbench: cut, two dragged keyframes, fill, stage two, PO on a frame, CM, export "
+          "checked in %.1f s"
           % (time.monotonic() - started))
 finally:
     tear_down(browser, bench, work)

@@ -278,15 +278,54 @@ TEST(SequenceAnnotation, SavesAndLoadsAndRefusesABadSaveByField) {
   a.adjust(4, Box{12, 21, 30, 40});
   a.mark_absent(9, true);
   a.tick("FM", true);
+  a.flag(7, "PO", true);
   a.save(file);
   SequenceAnnotation b(still_cut(), 320, 240, Band::visible);
   b.load(file);
   EXPECT_EQ(b.to_json(), a.to_json());
+  EXPECT_EQ(b.frame(7).flags, a.frame(7).flags);
   nlohmann::json broken = a.to_json();
   broken["frames"][3]["infrared"] = {1, 2, 3};
   base::write_file_atomically(file, broken.dump());
   EXPECT_EQ(refusal([&] { b.load(file); }),
             file.string() + ": frames[3].infrared: [1,2,3] is not [x, y, w, h]");
+  broken = a.to_json();
+  broken["frames"][6]["attributes"] = {"PO", "XX"};
+  base::write_file_atomically(file, broken.dump());
+  const std::string bad_flag =
+      file.string() + ": frames[6].attributes: attribute \"XX\" is none of";
+  EXPECT_EQ(refusal([&] { b.load(file); }).substr(0, bad_flag.size()), bad_flag);
+  // A save from before per-frame attributes loads with none.
+  broken = a.to_json();
+  for (nlohmann::json& f : broken["frames"]) f.erase("attributes");
+  base::write_file_atomically(file, broken.dump());
+  b.load(file);
+  EXPECT_EQ(b.frame(7).flags, 0);
+}
+
+TEST(SequenceAnnotation, AnAttributeFlaggedOnFramesIsExportedPerFrameAndForTheSequence) {
+  SequenceAnnotation a(still_cut(), 320, 240, Band::visible);
+  a.flag(3, "PO", true);
+  a.flag(4, "PO", true);
+  a.flag(4, "FM", true);
+  a.flag(4, "FM", false);
+  const AnnotatedSequence s = a.as_sequence();
+  std::vector<bool> po(21, false);
+  po[2] = po[3] = true;
+  EXPECT_EQ(s.frame_attributes, (std::map<std::string, std::vector<bool>>{{"PO", po}}));
+  EXPECT_EQ(s.attributes, std::set<std::string>{"PO"}) << "a frame showing it, the sequence does";
+  EXPECT_TRUE(a.attributes().empty()) << "not ticked for the sequence by hand";
+  EXPECT_EQ(a.to_json()["frames"][3]["attributes"], nlohmann::json({"PO"}));
+  EXPECT_EQ(refusal([&] { a.flag(22, "PO", true); }),
+            "frame: 22 is outside the sequence's frames 1..21");
+  EXPECT_EQ(refusal([&] { a.flag(3, "SC", true); }).substr(0, 36),
+            "attribute \"SC\" is none of the paper'");
+  EXPECT_TRUE(a.undo());  // FM off
+  EXPECT_TRUE(a.undo());  // FM on
+  EXPECT_TRUE(a.undo());  // frame 4's PO
+  std::vector<bool> third_only(21, false);
+  third_only[2] = true;
+  EXPECT_EQ(a.as_sequence().frame_attributes.at("PO"), third_only);
 }
 
 // A kill while saving over and over leaves a file that loads as one of the saved states.

@@ -329,7 +329,7 @@ TEST(Workbench, ServesBothBandsTheBlendAndAContactSheet) {
             "/picture: frame: \"x\" is not a frame number (from 1)");
 }
 
-TEST(Workbench, SuggestsLowIlluminationWhereTheBoxOnTheCcdTurnsDark) {
+TEST(Workbench, SuggestsLowIlluminationWhereTheBoxOnTheCcdTurnsDarkAsTheExportDoes) {
   // The generated sequence darkens over its middle third; the first frame whose true box has a
   // mean luma under 50, read here straight from the files, is the one LI names.
   WorkbenchBench b("low-light");
@@ -351,6 +351,11 @@ TEST(Workbench, SuggestsLowIlluminationWhereTheBoxOnTheCcdTurnsDark) {
   EXPECT_EQ(cut["suggested"].value("LI", 0), dark);
   // Before the darkening, none.
   EXPECT_EQ(b.cut({{"first", 1}, {"last", 10}})["suggested"].count("LI"), 0u);
+  // `annotate --export` reads the pictures for it as well, numbering the cut's frames from 1.
+  const AnnotationSource source = read_annotation_source(source_sequence());
+  EXPECT_EQ(cut_sequence(source, 5, 40, /*measure_light=*/true).suggested.at("LI"), dark - 4);
+  EXPECT_EQ(cut_sequence(source, 5, 40).suggested.count("LI"), 0u) << "without the pictures";
+  EXPECT_EQ(cut_sequence(source, 1, 10, /*measure_light=*/true).suggested.count("LI"), 0u);
 }
 
 TEST(Workbench, ExportsTheAnnotatedCutsAndRefusesBadInputByField) {
@@ -362,6 +367,24 @@ TEST(Workbench, ExportsTheAnnotatedCutsAndRefusesBadInputByField) {
   b.post("/api/fill", {{"sequence", seq}, {"method", "interpolation"}});
   b.post("/api/adjust", {{"sequence", seq}, {"frame", 4}, {"box", {15, 13, 21, 21}}});
   b.post("/api/attribute", {{"sequence", seq}, {"attribute", "PO"}, {"on", true}});
+  // Frames 3 and 4 (the cut's second and third) show fast motion.
+  for (const int frame : {3, 4}) {
+    const auto [status, state] =
+        b.post("/api/frame-attribute",
+               {{"sequence", seq}, {"frame", frame}, {"attribute", "FM"}, {"on", true}});
+    ASSERT_EQ(status, 200) << state.dump();
+    EXPECT_EQ(frame_of(state, frame)["attributes"], nlohmann::json({"FM"}));
+  }
+  EXPECT_EQ(b.refused("/api/frame-attribute",
+                      {{"sequence", seq}, {"frame", 7}, {"attribute", "FM"}, {"on", true}}),
+            "/api/frame-attribute: frame: 7 is outside " + seq + "'s frames 2..6");
+  EXPECT_EQ(b.refused("/api/frame-attribute",
+                      {{"sequence", seq}, {"frame", 3}, {"attribute", "SC"}, {"on", true}})
+                .substr(0, 59),
+            "/api/frame-attribute: attribute \"SC\" is none of the paper's");
+  EXPECT_EQ(b.refused("/api/frame-attribute", {{"sequence", seq}, {"frame", 3}, {"on", true}}),
+            "/api/frame-attribute: attribute: missing or not text (NO PO HO LI LR TC DEF FM SV MB "
+            "CM BC)");
   EXPECT_EQ(b.refused("/api/export", {{"name", "../up"}, {"layout", "rgbt234"}}),
             "/api/export: name: \"../up\" is not a dataset name (1 to 64 letters, digits, '.', "
             "'_' or '-', not starting with '.')");
@@ -379,6 +402,9 @@ TEST(Workbench, ExportsTheAnnotatedCutsAndRefusesBadInputByField) {
   EXPECT_EQ(infrared[2], (Box{15, 13, 21, 21}));
   EXPECT_EQ(infrared[1], visible[1]);
   EXPECT_EQ(text_of(b.root / "d" / "attributes" / "PO.txt"), "1\n");
+  EXPECT_EQ(text_of(b.root / "d" / "attributes" / "FM.txt"), "1\n") << "flagged on its frames";
+  EXPECT_EQ(text_of(gt / "frame_attributes" / "FM.txt"), "0\n1\n1\n0\n0\n");
+  EXPECT_FALSE(fs::exists(gt / "frame_attributes" / "PO.txt")) << "ticked for the sequence only";
   EXPECT_EQ(text_of(b.root / "d" / "attributes" / "SequencesName.txt"), seq + "\n");
   EXPECT_EQ(
       b.refused("/api/export", {{"name", "d"}, {"layout", "rgbt234"}}, 409),

@@ -52,6 +52,7 @@ function show() {
   $("stage").textContent = stage === 1 ? "stage two" : "stage one";
   $("cut-range").textContent = `${cutStart ?? "–"} … ${cutEnd ?? "–"}`;
   showFrameState(cut);
+  showFrameAttributes(cut);
   showAttributes(cut);
   showReview(cut);
   drawTimeline();
@@ -67,6 +68,16 @@ function showFrameState(cut) {
   $("frame-state").textContent = flags.length ? flags.join(", ") : "filled or as captured";
 }
 
+// This frame's own attributes: a flag on a frame marks where the sequence shows one.
+function showFrameAttributes(cut) {
+  const f = inCut(cut, current) ? entry(cut, current) : null;
+  for (const name of source.attributes) {
+    const tick = $("frame-attribute-" + name);
+    tick.disabled = !f;
+    tick.checked = !!f && f.attributes.includes(name);
+  }
+}
+
 // The twelve checkboxes are made once and only updated, so a click never lands on one replaced.
 function showAttributes(cut) {
   for (const name of source.attributes) {
@@ -79,15 +90,20 @@ function showAttributes(cut) {
   }
 }
 
+// The sequence's twelve and the shown frame's twelve.
 function makeAttributes() {
   for (const name of source.attributes) {
-    const label = document.createElement("label");
-    const tick = document.createElement("input");
-    tick.type = "checkbox";
-    tick.id = "attribute-" + name;
-    tick.addEventListener("change", () => edit("/api/attribute", { attribute: name, on: tick.checked }));
-    label.append(tick, " " + name);
-    $("attributes").append(label);
+    for (const [where, id, path, body] of [
+      ["attributes", "attribute-", "/api/attribute", () => ({})],
+      ["frame-attributes", "frame-attribute-", "/api/frame-attribute", () => ({ frame: current })]]) {
+      const label = document.createElement("label");
+      const tick = document.createElement("input");
+      tick.type = "checkbox";
+      tick.id = id + name;
+      tick.addEventListener("change", () => edit(path, { ...body(), attribute: name, on: tick.checked }));
+      label.append(tick, " " + name);
+      $(where).append(label);
+    }
   }
 }
 
@@ -133,6 +149,8 @@ function drawTimeline() {
     cut.frames.forEach((f, k) => { if (f.keyframe) g.fillRect(x(cut.first_frame + k) - 1, 0, 3, 10); });
     g.fillStyle = "#f55";
     for (const frame of cut.review) g.fillRect(x(frame), H - 6, 2, 6);
+    g.fillStyle = "#fc6";
+    cut.frames.forEach((f, k) => { if (f.attributes.length) g.fillRect(x(cut.first_frame + k), 12, 2, 5); });
   }
   g.fillStyle = "#fc6";
   for (const mark of [cutStart, cutEnd]) if (mark) g.fillRect(x(mark), 0, 1, H);

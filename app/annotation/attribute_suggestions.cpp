@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
@@ -37,6 +38,11 @@ double box_luma(const cv::Mat& visible, const Box& box) {
   cv::Mat grey;
   cv::cvtColor(visible(inside), grey, cv::COLOR_BGR2GRAY);
   return cv::mean(grey)[0];
+}
+
+double picture_box_luma(const std::filesystem::path& file, const Box& box) {
+  if (!is_valid(box)) return std::numeric_limits<double>::quiet_NaN();
+  return box_luma(cv::imread(file.string(), cv::IMREAD_COLOR), box);
 }
 
 std::map<std::string, std::size_t> suggest_attributes(const std::vector<Box>& boxes,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <map>
 #include <opencv2/core.hpp>
 #include <string>
@@ -34,6 +35,9 @@ inline constexpr double low_illumination_luma = 50.0;
 // The mean luma (0..255) of the CCD's 8-bit BGR picture inside `box` (1-based), the part of it
 // in the frame; NaN for a frame without a box.
 double box_luma(const cv::Mat& visible, const Box& box);
+
+// box_luma of `box` on the CCD picture in `file`, read only when there is a box (NaN without).
+double picture_box_luma(const std::filesystem::path& file, const Box& box);
 
 // Attribute → the first frame (1-based) that shows it, for FM, SV, LR from `boxes` (frames
 // without a valid box are skipped), CM from `table_deg`, the turntable's angle per frame (empty

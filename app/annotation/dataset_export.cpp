@@ -6,9 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
-#include <limits>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "app/annotation/attribute_suggestions.h"
@@ -118,10 +116,7 @@ std::vector<double> lumas_until_dark(const AnnotationSource& source, std::size_t
   std::vector<double> luma;
   if (source.visible_images.empty()) return luma;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
-    const fs::path& picture = source.visible_images[first - 1 + k];
-    luma.push_back(is_valid(boxes[k])
-                       ? box_luma(cv::imread(picture.string(), cv::IMREAD_COLOR), boxes[k])
-                       : std::numeric_limits<double>::quiet_NaN());
+    luma.push_back(picture_box_luma(source.visible_images[first - 1 + k], boxes[k]));
     if (luma.back() < low_illumination_luma) break;
   }
   return luma;
@@ -275,11 +270,8 @@ AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first
   const auto to = static_cast<std::ptrdiff_t>(last);
   s.visible.assign(source.visible.begin() + from, source.visible.begin() + to);
   s.infrared.assign(source.infrared.begin() + from, source.infrared.begin() + to);
-  std::vector<double> table;
-  if (!source.table_deg.empty())
-    table.assign(source.table_deg.begin() + from, source.table_deg.begin() + to);
   s.suggested = suggest_attributes(
-      s.visible, table,
+      s.visible, frames_of(source.table_deg, first, last),
       measure_light ? lumas_until_dark(source, first, s.visible) : std::vector<double>{});
   s.stage = source.session ? "first, by the tracker during capture, not reviewed"
                            : "as found in the source folder";

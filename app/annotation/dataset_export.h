@@ -41,6 +41,16 @@ struct AnnotationSource {
   std::size_t frames() const { return visible.size(); }
 };
 
+// Frames first..last (1-based, inclusive) of a per-frame record of a source; a record the source
+// does not have (empty) stays empty.
+template <typename Value>
+std::vector<Value> frames_of(const std::vector<Value>& record, std::size_t first,
+                             std::size_t last) {
+  if (record.empty()) return {};
+  return {record.begin() + static_cast<std::ptrdiff_t>(first - 1),
+          record.begin() + static_cast<std::ptrdiff_t>(last)};
+}
+
 // Reads a source without writing to it; refuses, naming the file, a folder whose images are
 // fewer than its boxes.
 AnnotationSource read_annotation_source(const std::filesystem::path& folder);

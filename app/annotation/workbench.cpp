@@ -3,7 +3,6 @@
 #include "app/annotation/workbench.h"
 
 #include <cstdlib>
-#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -101,18 +100,10 @@ void Workbench::save(const Cut& cut) const {
   cut.annotation.save(settings_.save_folder / (cut.made.name + ".json"));
 }
 
-template <typename Value>
-std::vector<Value> Workbench::cut_of_record(const Cut& cut,
-                                            const std::vector<Value>& record) const {
-  if (record.empty()) return {};
-  const auto from = record.begin() + static_cast<std::ptrdiff_t>(cut.made.first - 1);
-  return {from, from + static_cast<std::ptrdiff_t>(cut.made.last - cut.made.first + 1)};
-}
-
 Band Workbench::suggested_band(std::size_t first, std::size_t last) const {
-  if (source_.modality_weights.empty()) return Band::visible;
-  const auto from = source_.modality_weights.begin() + static_cast<std::ptrdiff_t>(first - 1);
-  return suggest_reliable_band({from, from + static_cast<std::ptrdiff_t>(last - first + 1)});
+  return source_.modality_weights.empty()
+             ? Band::visible
+             : suggest_reliable_band(frames_of(source_.modality_weights, first, last));
 }
 
 std::vector<double> Workbench::luma_of(const Cut& cut, const std::vector<Box>& boxes) const {
@@ -121,12 +112,9 @@ std::vector<double> Workbench::luma_of(const Cut& cut, const std::vector<Box>& b
   std::vector<double> luma;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     auto& [measured_in, value] = cut.luma[k];
-    if (!is_valid(boxes[k])) {
-      value = std::numeric_limits<double>::quiet_NaN();
-    } else if (!(measured_in == boxes[k])) {
-      const fs::path& picture = files_.visible[cut.made.first - 1 + k];
-      value = box_luma(cv::imread(picture.string(), cv::IMREAD_COLOR), boxes[k]);
-    }
+    // A box without a size (NaN) never equals its last one, and reads no picture.
+    if (!(measured_in == boxes[k]))
+      value = picture_box_luma(files_.visible[cut.made.first - 1 + k], boxes[k]);
     measured_in = boxes[k];
     luma.push_back(value);
   }
@@ -136,7 +124,8 @@ std::vector<double> Workbench::luma_of(const Cut& cut, const std::vector<Box>& b
 AnnotatedSequence Workbench::for_export(const Cut& cut) const {
   AnnotatedSequence s = cut.annotation.as_sequence();
   s.suggested =
-      suggest_attributes(s.visible, cut_of_record(cut, source_.table_deg), luma_of(cut, s.visible));
+      suggest_attributes(s.visible, frames_of(source_.table_deg, cut.made.first, cut.made.last),
+                         luma_of(cut, s.visible));
   return s;
 }
 
@@ -144,15 +133,21 @@ nlohmann::json Workbench::cut_json(const Cut& cut) const {
   nlohmann::json state = cut.annotation.to_json();
   state["name"] = cut.made.name;
   // The suggestions and the review are numbered as the timeline is: the source's frames.
+  const AnnotatedSequence exported = for_export(cut);
   nlohmann::json suggested = nlohmann::json::object();
-  for (const auto& [attribute, frame] : for_export(cut).suggested)
+  for (const auto& [attribute, frame] : exported.suggested)
     suggested[attribute] = cut.made.first + frame - 1;
   state["suggested"] = suggested;
+  // The attributes some frame shows: the export gives them to the sequence whatever its ticks.
+  nlohmann::json on_frames = nlohmann::json::array();
+  for (const auto& [attribute, flags] : exported.frame_attributes) on_frames.push_back(attribute);
+  state["frame_attributes"] = on_frames;
   std::vector<FrameAnnotation> frames;
   for (std::size_t k = 1; k <= cut.annotation.frames(); ++k)
     frames.push_back(cut.annotation.frame(k));
   nlohmann::json review = nlohmann::json::array();
-  for (const std::size_t k : review_frames(frames, cut_of_record(cut, source_.confidence)))
+  for (const std::size_t k :
+       review_frames(frames, frames_of(source_.confidence, cut.made.first, cut.made.last)))
     review.push_back(cut.made.first + k - 1);
   state["review"] = review;
   return state;

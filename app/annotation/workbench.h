@@ -66,9 +66,6 @@ class Workbench {
   void save(const Cut& cut) const;
   // The cut as the export takes it, its suggestions measured on the annotated boxes.
   AnnotatedSequence for_export(const Cut& cut) const;
-  // The cut's share of a per-frame record of the source (empty stays empty).
-  template <typename Value>
-  std::vector<Value> cut_of_record(const Cut& cut, const std::vector<Value>& record) const;
   std::vector<double> luma_of(const Cut& cut, const std::vector<Box>& boxes) const;
 
   AnnotationSource source_;

@@ -393,6 +393,13 @@ PY
       fail "cut boxes"
     cmp "$work/s/visible/00011v.png" "$work/cut/gt/s-11-30/visible/00001v.png" || fail "cut images"
     expect_in "first_frame: 11" "$work/cut/gt/s-11-30/annotation.yaml"
+    # LI from the CCD's pictures: a generated sequence darkens over its middle third.
+    "$rig" make-sequence --out "$work/dark" --frames 60 >/dev/null || fail "make-sequence"
+    "$rig" annotate "$work/dark" --export "$work/lit" --cut 1-15 --cut 1-60 >/dev/null ||
+      fail "annotate --export of a generated sequence exited $?"
+    li=$(sed -n 's/^suggested_attributes: {.*LI: \([0-9]*\).*/\1/p' "$work/lit/gt/dark-1-60/annotation.yaml")
+    [ -n "$li" ] && [ "$li" -gt 20 ] && [ "$li" -le 40 ] || fail "LI suggested at \"$li\", not in the dark third"
+    ! grep -q "LI:" "$work/lit/gt/dark-1-15/annotation.yaml" || fail "LI suggested before the dark"
     # Bad input is refused, naming the field, and nothing is written.
     for bad in "--cut 40-10|cut last frame 10 is before its first frame 40" \
                "--cut 1-61|cut last frame 61 is outside ($work/s has frames 1..60)" \
@@ -416,9 +423,12 @@ PY
     for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/s/$f")" -eq 90 ] || fail "$f does not have 90 lines"
     done
-    # SGT's confidence and its two modality weights, each in [0, 1], on every frame it learned.
-    awk -F, 'NF != 3 || $2 < 0 || $2 > 1 || $3 < 0 || $3 > 1 { exit 1 } $2 + $3 > 0 { w++ }
-      END { exit w < 80 }' "$work/s/tracker.txt" || fail "tracker.txt is not c,r_visible,r_infrared"
+    # SGT's confidence (a number) and its two modality weights (each in [0, 1], not both 0 on
+    # 80 or more of the 90 frames). END runs after `exit` too, so a bad line is carried there.
+    awk -F, 'NF != 3 || $1 !~ /^-?[0-9]+\.[0-9]+$/ || $2 < 0 || $2 > 1 || $3 < 0 || $3 > 1 {
+        bad = 1; exit } $2 + $3 > 0 { w++ }
+      END { exit bad || w < 80 }' "$work/s/tracker.txt" ||
+      fail "tracker.txt is not c,r_visible,r_infrared"
     [ -f "$work/s/visible/00090v.png" ] && [ -f "$work/s/infrared/00090i.png" ] || fail "images"
     expect_in "annotations: tracker output" "$work/s/session.yaml"
     expect_in "software_version:" "$work/s/session.yaml"
@@ -570,7 +580,7 @@ assert second["first_frame"] == 6, second
 PY
     ;;
   session-interrupted)
-    # A power loss took the last 3 lines of four files, the frame in flight left an image and a
+    # A power loss took the last 3 lines of five files, the frame in flight left an image and a
     # temporary, a write was cut short: 57 frames are complete.
     capture_sim --out "$work/d/s" --seconds 2 >/dev/null 2>&1 || fail "capture exited $?"
     for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt infrared.txt tracker.txt; do

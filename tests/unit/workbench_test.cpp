@@ -163,6 +163,8 @@ TEST(Workbench, ASessionsTrackerRecordSuggestsTheBandAndMarksConfidenceJumps) {
   ASSERT_EQ(source["confidence"].size(), 40u);
   EXPECT_EQ(source["confidence"][24], -0.2);
   EXPECT_EQ(source["modality_weights"][0], nlohmann::json({0.8, 0.3}));
+  // The CCD is also what a source without a record gets: the thermal cut below is what shows
+  // the suggestion following the weights.
   EXPECT_EQ(b.cut({{"first", 1}, {"last", 20}})["reliable"], "visible");
   const nlohmann::json thermal = b.cut({{"first", 21}, {"last", 40}});
   EXPECT_EQ(thermal["reliable"], "infrared");
@@ -221,7 +223,8 @@ TEST(Workbench, TheTwoStagesFillsAttributesAndUndoAreSavedAfterEveryChange) {
     EXPECT_EQ(base::read_json(b.root / "saves" / (seq + ".json")).dump(),
               [&] {
                 nlohmann::json saved = state;
-                for (const char* shown : {"name", "suggested", "review"}) saved.erase(shown);
+                for (const char* shown : {"name", "suggested", "review", "frame_attributes"})
+                  saved.erase(shown);
                 return saved.dump();
               }())
         << path << ": the save is not the state answered";

@@ -83,9 +83,11 @@ function showAttributes(cut) {
   for (const name of source.attributes) {
     const tick = $("attribute-" + name);
     tick.disabled = !cut;
-    tick.checked = !!cut && cut.attributes.includes(name);
+    const onFrames = !!cut && cut.frame_attributes.includes(name);  // exported whatever the tick
+    tick.checked = !!cut && (cut.attributes.includes(name) || onFrames);
     const suggestion = cut && cut.suggested[name];
-    tick.nextSibling.textContent = " " + name + (suggestion ? ` (suggested: ${suggestion})` : "");
+    tick.nextSibling.textContent = " " + name + (suggestion ? ` (suggested: ${suggestion})` : "") +
+      (onFrames ? " (flagged on frames)" : "");
     tick.parentElement.className = suggestion ? "suggested" : "";
   }
 }
@@ -318,7 +320,6 @@ async function start() {
   document.querySelectorAll(".view").forEach(draggable);
   for (const band of ["visible", "infrared"]) $(band).addEventListener("load", () => drawBox(band, shown[band]));
   window.addEventListener("keydown", e => {
-    if (e.target.tagName === "SELECT") return;  // its own arrows choose among its options
     if (e.target.tagName === "INPUT" && e.target.type !== "checkbox" && e.target.type !== "range") return;
     const act = (e.ctrlKey && e.key === "z") ? actions.undo : keys[e.key];
     if (act) { e.preventDefault(); act(e); }

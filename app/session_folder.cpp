@@ -172,7 +172,7 @@ SessionContents read_session(const fs::path& folder) {
   contents.complete = SIZE_MAX;
   contents.has_tracker_record = fs::exists(folder / session_text_files[tracker_record]);
   for (std::size_t i = 0; i < session_text_files.size(); ++i) {
-    if (i == tracker_record && !contents.has_tracker_record) continue;
+    if (!contents.holds(i)) continue;
     const LineCount count = count_lines(folder, i);
     contents.whole_lines[i] = count.whole;
     contents.torn[i] = count.torn;

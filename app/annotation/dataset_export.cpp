@@ -266,10 +266,8 @@ AnnotatedSequence cut_sequence(const AnnotationSource& source, std::size_t first
   s.name = source.folder.filename().string();
   s.first = first;
   s.last = last;
-  const auto from = static_cast<std::ptrdiff_t>(first - 1);
-  const auto to = static_cast<std::ptrdiff_t>(last);
-  s.visible.assign(source.visible.begin() + from, source.visible.begin() + to);
-  s.infrared.assign(source.infrared.begin() + from, source.infrared.begin() + to);
+  s.visible = frames_of(source.visible, first, last);
+  s.infrared = frames_of(source.infrared, first, last);
   s.suggested = suggest_attributes(
       s.visible, frames_of(source.table_deg, first, last),
       measure_light ? lumas_until_dark(source, first, s.visible) : std::vector<double>{});

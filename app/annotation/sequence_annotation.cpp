@@ -51,6 +51,14 @@ Box box_from(const nlohmann::json& value, const std::filesystem::path& file,
              value[3].get<double>()};
 }
 
+// Bit k of FrameAnnotation::flags stands for sequence_attributes[k].
+bool flagged(const FrameAnnotation& f, std::size_t attribute) {
+  return ((f.flags >> attribute) & 1u) != 0;
+}
+std::uint16_t flag_bit(const std::string& attribute) {
+  return static_cast<std::uint16_t>(1u << check_attribute(attribute));
+}
+
 // A saved list of the paper's attributes, refused by field when it is not one.
 std::set<std::string> attributes_from(const nlohmann::json& list, const std::filesystem::path& file,
                                       const std::string& field) {
@@ -202,7 +210,7 @@ void SequenceAnnotation::tick(const std::string& attribute, bool on) {
 
 void SequenceAnnotation::flag(std::size_t frame, const std::string& attribute, bool on) {
   check_frame(frame, "frame");
-  const auto bit = static_cast<std::uint16_t>(1u << check_attribute(attribute));
+  const std::uint16_t bit = flag_bit(attribute);
   remember();
   std::uint16_t& flags = frames_[frame - 1].flags;
   flags = static_cast<std::uint16_t>(on ? flags | bit : flags & ~bit);
@@ -227,7 +235,7 @@ AnnotatedSequence SequenceAnnotation::as_sequence() const {
   // A frame that shows an attribute makes the sequence show it.
   for (std::size_t a = 0; a < sequence_attributes.size(); ++a) {
     std::vector<bool> on;
-    for (const FrameAnnotation& f : frames_) on.push_back(((f.flags >> a) & 1u) != 0);
+    for (const FrameAnnotation& f : frames_) on.push_back(flagged(f, a));
     if (std::find(on.begin(), on.end(), true) == on.end()) continue;
     s.frame_attributes[sequence_attributes[a]] = std::move(on);
     s.attributes.insert(sequence_attributes[a]);
@@ -240,7 +248,7 @@ nlohmann::json SequenceAnnotation::to_json() const {
   for (const FrameAnnotation& f : frames_) {
     nlohmann::json flags = nlohmann::json::array();
     for (std::size_t a = 0; a < sequence_attributes.size(); ++a)
-      if (((f.flags >> a) & 1u) != 0) flags.push_back(sequence_attributes[a]);
+      if (flagged(f, a)) flags.push_back(sequence_attributes[a]);
     frames.push_back({{"visible", box_json(f.visible)},
                       {"infrared", box_json(f.infrared)},
                       {"keyframe", f.keyframe},
@@ -277,8 +285,7 @@ void SequenceAnnotation::load(const std::filesystem::path& file) {
     // Saves from before per-frame attributes have none.
     for (const std::string& a : attributes_from(f.value("attributes", nlohmann::json::array()),
                                                 file, field + ".attributes"))
-      loaded.back().flags =
-          static_cast<std::uint16_t>(loaded.back().flags | 1u << check_attribute(a));
+      loaded.back().flags = static_cast<std::uint16_t>(loaded.back().flags | flag_bit(a));
   }
   const std::set<std::string> attributes =
       attributes_from(saved.value("attributes", nlohmann::json::array()), file, "attributes");

@@ -101,9 +101,8 @@ void Workbench::save(const Cut& cut) const {
 }
 
 Band Workbench::suggested_band(std::size_t first, std::size_t last) const {
-  return source_.modality_weights.empty()
-             ? Band::visible
-             : suggest_reliable_band(frames_of(source_.modality_weights, first, last));
+  // No record weighs neither band: the CCD.
+  return suggest_reliable_band(frames_of(source_.modality_weights, first, last));
 }
 
 std::vector<double> Workbench::luma_of(const Cut& cut, const std::vector<Box>& boxes) const {

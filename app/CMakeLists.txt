@@ -67,7 +67,7 @@ add_library(rgbt_app STATIC
 )
 target_include_directories(rgbt_app PUBLIC ${PROJECT_SOURCE_DIR} ${CLI11_INCLUDE_DIR})
 target_link_libraries(rgbt_app PUBLIC rgbt_eval rgbt_tracker rgbt_base rgbt_rt rgbt_drivers rgbt_calibration
-  PRIVATE yaml-cpp PkgConfig::HTTPLIB)
+  PRIVATE yaml-cpp PkgConfig::HTTPLIB Eigen3::Eigen)
 target_compile_definitions(rgbt_app PRIVATE
   RGBT_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data" RGBT_VERSION="${PROJECT_VERSION}")
 rgbt_target_defaults(rgbt_app)

@@ -1,5 +1,5 @@
 // Stage one's boxes between keyframes: SGT run forward and backward from the neighbouring
-// keyframes and blended, or plain interpolation (docs/annotation.md).
+// keyframes and smoothed into one track, or plain interpolation (docs/annotation.md).
 #pragma once
 
 #include <cstddef>
@@ -19,8 +19,9 @@ using FrameSource = std::function<FrameSet(std::size_t)>;
 void interpolate_between(std::vector<Box>& boxes, std::size_t first, std::size_t last);
 
 // Boxes strictly between keyframes `first` and `last` from `tracker` started on each keyframe and
-// run towards the other, blended by distance: a frame near a keyframe takes mostly the run that
-// started there, whose drift has had the fewest frames to grow.
+// run towards the other: the smoothest track near both runs' boxes, each run weighed most near the
+// keyframe it started from (its drift has had the fewest frames to grow) and a box far off the
+// track weighed down, so where one run lost the target the other carries the fill.
 void track_between(std::vector<Box>& boxes, std::size_t first, std::size_t last,
                    const FrameSource& frames, const std::string& tracker);
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <thread>
 
 #include "app/annotation/attribute_suggestions.h"
@@ -87,7 +88,7 @@ std::size_t sgt_fill_within_2px(std::size_t& total) {
 }
 
 // The tracker earns its cost: it lands near the truth on more frames than the straight line.
-// Measured: SGT 49 of 61 frames, interpolation 37.
+// Measured: SGT 61 of 61 frames, interpolation 37.
 TEST(KeyframeFill, SgtBetweenKeyframesLandsNearTheTruthMoreOftenThanInterpolation) {
   std::size_t total = 0;
   const std::size_t line = frames_within_2px(
@@ -98,13 +99,71 @@ TEST(KeyframeFill, SgtBetweenKeyframesLandsNearTheTruthMoreOftenThanInterpolatio
   EXPECT_GT(sgt, line);
 }
 
-// Issue 21's target, not met yet: >= 95% of frames within 2 px. SGT drifts while the generated
-// sequence's occluder crosses the target (frames 42-50) and both runs carry the drift; 49 of 61
-// (80%) measured. Run with --gtest_also_run_disabled_tests.
-TEST(KeyframeFill, DISABLED_SgtBetweenKeyframesEvery10FramesLandsWithin2PxOn95PercentOfFrames) {
+// The occluder crossing the target (frames 40-46) throws the forward run 10-19 px off and the
+// backward run started on an occluded keyframe 5-17 px: the fill must outvote the lost run.
+// Measured: 61 of 61; the runs blended by distance alone gave 52.
+TEST(KeyframeFill, SgtBetweenKeyframesEvery10FramesLandsWithin2PxOn95PercentOfFrames) {
   std::size_t total = 0;
   const std::size_t sgt = sgt_fill_within_2px(total);
   EXPECT_GE(static_cast<double>(sgt) / static_cast<double>(total), 0.95);
+}
+
+// The sequences' own truth every 10th frame as keyframes, the frames between filled both ways.
+// Returns the mean centre miss, in pixels, over the filled frames that have a true box.
+double mean_fill_miss(const fs::path& folder,
+                      const std::function<void(std::vector<Box>&, std::size_t)>& fill) {
+  const fs::path truth_file =
+      fs::exists(folder / "visible.txt") ? folder / "visible.txt" : folder / "infrared.txt";
+  const std::vector<Box> truth = eval::read_boxes(truth_file);
+  std::vector<Box> boxes(truth.size(), absent_target());
+  for (std::size_t k = 0; k < truth.size(); k += 10) boxes[k] = truth[k];
+  double miss = 0;
+  std::size_t filled = 0;
+  for (std::size_t k = 0; k + 10 < truth.size(); k += 10) {
+    if (!is_valid(truth[k]) || !is_valid(truth[k + 10])) continue;
+    fill(boxes, k);
+    for (std::size_t j = k + 1; j < k + 10; ++j) {
+      if (!is_valid(truth[j])) continue;
+      miss += std::hypot(centre_x(boxes[j]) - centre_x(truth[j]),
+                         centre_y(boxes[j]) - centre_y(truth[j]));
+      ++filled;
+    }
+  }
+  return miss / static_cast<double>(filled);
+}
+
+// On real motion, a hand-held or flying camera's as much as the target's, the fill must not
+// smooth the tracker away: it misses less than the straight line on average over the nine
+// sequences. Measured: 5.1 px against 12.1; the runs blended by distance alone gave 7.0. The fill's
+// two constants were chosen on these sequences among others (docs/annotation.md): in-sample.
+TEST(KeyframeFill, OnTheSharedRealSequencesSgtMissesLessThanInterpolation) {
+  RGBT_REQUIRE_SHARED_DATA(data, "sequences");
+  double sgt_sum = 0;
+  double line_sum = 0;
+  int sequences = 0;
+  for (const char* name :
+       {"sequences/vot15_car1", "tno/tno_duine", "tno/tno_tree", "sequences/tir_crowd",
+        "sequences/dtb70_surfing06", "sequences/uav_wakeboard3", "sequences/otb_human3",
+        "sequences/otb_bird2", "sequences/uav_building5"}) {
+    const std::optional<fs::path> folder = test::shared_data(name);
+    if (!folder) continue;
+    const eval::SequenceFiles files = eval::find_sequence_files(*folder);
+    const FrameSource frames = [&files](std::size_t k) { return eval::decode_frame(files, k); };
+    const double sgt = mean_fill_miss(*folder, [&frames](std::vector<Box>& boxes, std::size_t k) {
+      track_between(boxes, k, k + 10, frames, "sgt");
+    });
+    const double line = mean_fill_miss(*folder, [](std::vector<Box>& boxes, std::size_t k) {
+      interpolate_between(boxes, k, k + 10);
+    });
+    std::cout << name << ": mean miss SGT fill " << sgt << " px, interpolation " << line << " px\n";
+    sgt_sum += sgt;
+    line_sum += line;
+    ++sequences;
+  }
+  std::cout << "over " << sequences << " sequences: SGT fill " << sgt_sum / sequences
+            << " px, interpolation " << line_sum / sequences << " px\n";
+  EXPECT_LT(sgt_sum, line_sum);
+  EXPECT_LT(sgt_sum / sequences, 6.0) << "the runs blended by distance alone miss 7.0 px";
 }
 
 TEST(AttributeSuggestions, AgreeWithTheDefinitionsComputedByHand) {

@@ -30,25 +30,34 @@ PanCompensation::PanCompensation(int width, double focal_px)
 void PanCompensation::turn(double from_deg, double to_deg) {
   const double centre = (width_ - 1) / 2.0;  // pixel x's centre lies at x + ½
   const double turned = (to_deg - from_deg) * radians;
+  unmoved_ = true;
   for (int x = 0; x < width_; ++x) {
     const double bearing = std::atan((x - centre) / focal_px_) + turned;
-    const double s = centre + focal_px_ * std::tan(bearing);
+    // Within half a weight step of the frame's edge is on it: the weights are rounded that fine.
+    constexpr double edge = 0.5 / one;
+    const double seen = centre + focal_px_ * std::tan(bearing);
+    const double s = std::clamp(seen, 0.0, width_ - 1.0);
     const auto k = static_cast<std::size_t>(x);
-    if (!(std::abs(bearing) < std::numbers::pi / 2.0 && s >= 0.0 && s <= width_ - 1.0)) {
+    if (!(std::abs(bearing) < std::numbers::pi / 2.0 && std::abs(seen - s) <= edge)) {
       weight_[k] = -1;
+      unmoved_ = false;
       continue;
     }
     // On the last column, the same sample taken from the neighbour before it.
     const int x0 = std::min(static_cast<int>(std::floor(s)), width_ - 2);
     column_[k] = x0;
     weight_[k] = static_cast<std::int32_t>(std::lround((s - x0) * one));
+    // Column x sampled whole from column x: the last column's, from the one before, weighs 1.
+    unmoved_ = unmoved_ && (x0 + weight_[k] / one == x) && weight_[k] % one == 0;
   }
 }
 
 void PanCompensation::move(const cv::Mat& src, cv::Mat& dst) const {
   if (src.size() != dst.size() || src.type() != dst.type() || src.cols != width_)
     throw std::invalid_argument("pan compensation: frames of another size or type");
-  if (src.type() == CV_8UC1) {
+  if (unmoved_) {
+    src.copyTo(dst);
+  } else if (src.type() == CV_8UC1) {
     move_rows<std::uint8_t>(src, dst);
   } else if (src.type() == CV_16UC1) {
     move_rows<std::uint16_t>(src, dst);

@@ -1,11 +1,13 @@
 // Cost of one drift estimate on a 640×480 CCD and Y16 thermal pair, at full resolution (the rig
-// loop's default) and at half; and of registering one thermal frame onto the CCD.
+// loop's default) and at half; of registering one thermal frame onto the CCD; of moving one for
+// the table's turn.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "calibration/alignment_estimator.h"
 #include "calibration/thermal_registration.h"
+#include "calibration/turn_compensation.h"
 #include "rt/seeded_random.h"
 
 namespace rgbt::calibration {
@@ -83,6 +85,22 @@ void BM_ThermalRegistration(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ThermalRegistration)->Unit(benchmark::kMicrosecond);
+
+// The thermal frame moved for the table's turn since its exposure, as the rig loop does every
+// cycle: by 0.5° (a frame 16 ms older at 30°/s), and by none (exposed with the CCD frame).
+void BM_PanCompensation(benchmark::State& state) {
+  const Pair pair = make_pair();
+  cv::Mat grey;
+  pair.infrared.convertTo(grey, CV_8UC1, 1.0 / 32.0);
+  cv::Mat moved(grey.size(), CV_8UC1);
+  PanCompensation pan(width, 600.0);
+  pan.turn(10.0, 10.0 + static_cast<double>(state.range(0)) / 10.0);
+  for (auto _ : state) {
+    pan.move(grey, moved);
+    benchmark::DoNotOptimize(moved.data);
+  }
+}
+BENCHMARK(BM_PanCompensation)->Arg(5)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace rgbt::calibration

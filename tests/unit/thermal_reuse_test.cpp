@@ -11,6 +11,7 @@
 
 #include "app/rig_loop.h"
 #include "app/simulated_rig.h"
+#include "calibration/turn_compensation.h"
 #include "tests/unit/rig_bench.h"
 #include "tracker/sgt/sgt_tracker.h"
 
@@ -56,6 +57,34 @@ double box_offset_px(const cv::Mat& frame, const cv::Mat& reference,
     fraction = 0.5 * (l - r) / (l - 2.0f * c + r);
   }
   return best.x + fraction - search;
+}
+
+// Exposures taken together need no move: the frame comes out the same bytes, 8-bit and 16-bit,
+// also when the table turned by far less than the weights' 1/256 px. A turn after one such moves
+// the frame again, as a compensation that never saw the unmoved one does.
+TEST(PanCompensation, AFrameExposedWithTheCcdsComesOutAsItIsAndATurnAfterItMovesAgain) {
+  cv::Mat grey(48, 64, CV_8UC1);
+  cv::randu(grey, 0, 256);
+  cv::Mat counts;
+  grey.convertTo(counts, CV_16UC1, 200.0);
+  calibration::PanCompensation pan(64, 80.0);
+  cv::Mat moved(grey.size(), CV_8UC1);
+  cv::Mat moved16(grey.size(), CV_16UC1);
+  for (const double to_deg : {12.0, 12.0 + 1e-6}) {
+    pan.turn(12.0, to_deg);
+    pan.move(grey, moved);
+    pan.move(counts, moved16);
+    EXPECT_EQ(cv::norm(moved, grey, cv::NORM_INF), 0) << "to " << to_deg << "°";
+    EXPECT_EQ(cv::norm(moved16, counts, cv::NORM_INF), 0) << "to " << to_deg << "°";
+  }
+  pan.turn(12.0, 14.0);
+  pan.move(grey, moved);
+  calibration::PanCompensation fresh(64, 80.0);
+  fresh.turn(12.0, 14.0);
+  cv::Mat expected(grey.size(), CV_8UC1);
+  fresh.move(grey, expected);
+  EXPECT_GT(cv::norm(expected, grey, cv::NORM_INF), 0) << "a 2° turn moves the frame";
+  EXPECT_EQ(cv::norm(moved, expected, cv::NORM_INF), 0);
 }
 
 // The case: the table turning at 30°/s, the thermal frame 60 ms older than the CCD frame,

@@ -294,7 +294,11 @@ void export_dataset(const fs::path& out, eval::Protocol layout, const Annotation
   if (fs::exists(out))
     throw std::invalid_argument(out.string() + ": exists; an export writes a new folder");
   const fs::path parent = fs::absolute(out).parent_path();
-  if (!fs::is_directory(parent)) throw base::InputError(parent, 0, "no such folder to export into");
+  // As `capture --out` does, the folders leading to the export are made.
+  std::error_code error;
+  fs::create_directories(parent, error);
+  if (!fs::is_directory(parent))
+    throw base::InputError(parent, 0, "cannot make the folder to export into");
   const fs::path building =
       parent / ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()));
   fs::remove_all(building);

@@ -17,6 +17,7 @@
 #include "app/annotation/keyframe_fill.h"
 #include "app/annotation/sequence_annotation.h"
 #include "base/atomic_file.h"
+#include "base/input_error.h"
 #include "eval/box_file.h"
 #include "eval/sequence_images.h"
 #include "eval/synthetic_sequence.h"
@@ -225,6 +226,17 @@ TEST(DatasetExport, RefusesBadInputByField) {
                               {"test", "now"}),
                std::invalid_argument);
   EXPECT_FALSE(fs::exists(folder.parent_path() / "out"));
+  // The folders leading to an export are made, unless a file stands in the way.
+  base::write_file_atomically(folder.parent_path() / "a-file", "");
+  const fs::path blocked = folder.parent_path() / "a-file" / "datasets" / "out";
+  try {
+    export_dataset(blocked, eval::Protocol::rgbt234, source, {cut_sequence(source, 2, 5)},
+                   {"test", "now"});
+    ADD_FAILURE() << "exported under a file";
+  } catch (const base::InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              blocked.parent_path().string() + ": cannot make the folder to export into");
+  }
 }
 
 // A kill at any moment of an export leaves either no dataset at its folder or the whole one.
@@ -258,10 +270,11 @@ TEST(DatasetExport, AKillMidExportLeavesNoPartialDataset) {
       EXPECT_EQ(eval::read_boxes(out / "gt" / s.name / "visible.txt"), s.visible) << out;
   }
   std::cout << whole << " of 6 killed exports had finished; the others left nothing\n";
-  // And one left to finish is whole.
-  export_dataset(root / "whole", eval::Protocol::rgbt234, source, sequences, {"test", "now"});
+  // And one left to finish is whole, in folders it made on its way.
+  const fs::path finished = root / "datasets" / "whole";
+  export_dataset(finished, eval::Protocol::rgbt234, source, sequences, {"test", "now"});
   for (const AnnotatedSequence& s : sequences)
-    EXPECT_EQ(eval::read_boxes(root / "whole" / "gt" / s.name / "visible.txt"), s.visible);
+    EXPECT_EQ(eval::read_boxes(finished / "gt" / s.name / "visible.txt"), s.visible);
 }
 
 // A cut of 21 frames of a 320x240 source whose boxes all sit at (1,1), as a fresh session's might.

@@ -10,6 +10,8 @@ namespace rgbt::calibration {
 namespace {
 
 constexpr int one = 256;  // the weights' fixed point, as the registration's
+// Within half a weight step of the frame's edge is on it: the weights are rounded that fine.
+constexpr double edge = 0.5 / one;
 constexpr double radians = std::numbers::pi / 180.0;
 
 }  // namespace
@@ -33,8 +35,6 @@ void PanCompensation::turn(double from_deg, double to_deg) {
   unmoved_ = true;
   for (int x = 0; x < width_; ++x) {
     const double bearing = std::atan((x - centre) / focal_px_) + turned;
-    // Within half a weight step of the frame's edge is on it: the weights are rounded that fine.
-    constexpr double edge = 0.5 / one;
     const double seen = centre + focal_px_ * std::tan(bearing);
     const double s = std::clamp(seen, 0.0, width_ - 1.0);
     const auto k = static_cast<std::size_t>(x);
@@ -48,7 +48,7 @@ void PanCompensation::turn(double from_deg, double to_deg) {
     column_[k] = x0;
     weight_[k] = static_cast<std::int32_t>(std::lround((s - x0) * one));
     // Column x sampled whole from column x: the last column's, from the one before, weighs 1.
-    unmoved_ = unmoved_ && (x0 + weight_[k] / one == x) && weight_[k] % one == 0;
+    unmoved_ = unmoved_ && ((weight_[k] == 0 && x0 == x) || (weight_[k] == one && x0 + 1 == x));
   }
 }
 

@@ -38,7 +38,7 @@ class PanCompensation {
   std::vector<std::int32_t> column_;  // per column: the earlier frame's column on its left…
   std::vector<std::int32_t> weight_;  // …and its right neighbour's weight, in 1/256; -1: unseen
   // Every column maps onto itself (a turn under 1/512 px, as between exposures taken together):
-  // the move is a copy, the same bytes at a tenth of the cost (calibration_bench.cpp).
+  // the move is a copy, the same bytes for a hundredth of the cost (calibration_bench.cpp).
   bool unmoved_ = false;
 };
 

@@ -60,13 +60,14 @@ double centre_distance(const Placement& a, const Placement& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1]);
 }
 
-// How far a run's box may stray from the fill before its weight falls, and how much of SGT's
-// frame-to-frame jitter the fill smooths away: docs/annotation.md gives the sweep that set them.
+// How far a run's box may stray from the fill before its weight falls, and the smoothness's
+// scale: a turn as sharp as the runs' median costs as much as a miss of this many pixels.
+// docs/annotation.md gives the sweep that set them.
 constexpr double trusted_miss_px = 1.0;
-constexpr double run_jitter_px = 1.5;
+constexpr double smoothing_px = 1.5;
 // Below this the runs' acceleration is their jitter's, not the target's (px a frame squared).
 constexpr double least_acceleration = 0.1;
-constexpr int reweighing_rounds = 6;
+constexpr int solves = 6;  // and five reweighings between them
 
 // The median of |c(k-1) - 2 c(k) + c(k+1)| over both runs' centres: how sharply the target turns
 // between these keyframes, robust to the frames where one run lost it.
@@ -116,6 +117,7 @@ std::vector<Placement> smoothest_fit(const Placement& first, const Placement& la
     }
   }
   const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("keyframe fill: singular system");
   const Eigen::MatrixX4d solved = solver.solve(right);
   std::vector<Placement> fit;
   for (Eigen::Index k = 0; k < n - 1; ++k) fit.emplace_back(solved.row(k).transpose());
@@ -123,8 +125,8 @@ std::vector<Placement> smoothest_fit(const Placement& first, const Placement& la
 }
 
 // The runs' boxes smoothed into one track: a run weighs most near the keyframe it started from,
-// and a box far off the track is weighed down round by round, so where one run has lost the
-// target the other and the smooth path between the keyframes carry the fill.
+// and a box whose centre is far off the track is weighed down between rounds, so where one run
+// has lost the target the other and the smooth path between the keyframes carry the fill.
 std::vector<Box> smoothed_runs(const Box& first, const Box& last,
                                const std::array<std::vector<Box>, 2>& runs) {
   const std::size_t n = runs[0].size() - 1;
@@ -134,16 +136,18 @@ std::vector<Box> smoothed_runs(const Box& first, const Box& last,
     nearness[0][k] = is_valid(runs[0][k]) ? static_cast<double>(n - k) / static_cast<double>(n) : 0;
     nearness[1][k] = is_valid(runs[1][k]) ? static_cast<double>(k) / static_cast<double>(n) : 0;
   }
-  const double smoothness = std::pow(run_jitter_px / median_acceleration(runs), 2);
+  const double smoothness = std::pow(smoothing_px / median_acceleration(runs), 2);
   std::array<std::vector<double>, 2> weights = nearness;
   std::vector<Placement> fit;
-  for (int round = 0; round < reweighing_rounds; ++round) {
+  for (int round = 0;; ++round) {
     fit = smoothest_fit(placement_of(first), placement_of(last), runs, weights, smoothness);
+    if (round + 1 == solves) break;
     for (std::size_t r = 0; r < runs.size(); ++r) {
       for (std::size_t k = 1; k < n; ++k) {
-        if (nearness[r][k] == 0.0) continue;
+        if (nearness[r][k] == 0.0) continue;  // a run without a box there
         const double miss = centre_distance(placement_of(runs[r][k]), fit[k - 1]);
-        weights[r][k] = nearness[r][k] * std::min(1.0, std::pow(trusted_miss_px / miss, 2));
+        const double trust = miss <= trusted_miss_px ? 1.0 : std::pow(trusted_miss_px / miss, 2);
+        weights[r][k] = nearness[r][k] * trust;
       }
     }
   }

@@ -100,9 +100,9 @@ TEST(KeyframeFill, SgtBetweenKeyframesLandsNearTheTruthMoreOftenThanInterpolatio
   EXPECT_GT(sgt, line);
 }
 
-// The occluder crossing the target (frames 40-46) throws the forward run 10-19 px off and the
-// backward run started on an occluded keyframe 5-17 px: the fill must outvote the lost run.
-// Measured: 61 of 61; the runs blended by distance alone gave 52.
+// The occluder crossing the target (0-based frames 39-45) throws the forward run 10-19 px off and
+// the backward run started on an occluded keyframe 5-17 px: the fill must outvote the lost run.
+// Measured: 61 of 61 (54 of 54 filled frames); the runs blended by distance alone gave 52.
 TEST(KeyframeFill, SgtBetweenKeyframesEvery10FramesLandsWithin2PxOn95PercentOfFrames) {
   std::size_t total = 0;
   const std::size_t sgt = sgt_fill_within_2px(total);
@@ -142,18 +142,20 @@ TEST(KeyframeFill, OnTheSharedRealSequencesSgtMissesLessThanInterpolation) {
   double sgt_sum = 0;
   double line_sum = 0;
   int sequences = 0;
-  for (const char* name :
+  for (const std::string name :
        {"sequences/vot15_car1", "tno/tno_duine", "tno/tno_tree", "sequences/tir_crowd",
         "sequences/dtb70_surfing06", "sequences/uav_wakeboard3", "sequences/otb_human3",
         "sequences/otb_bird2", "sequences/uav_building5"}) {
-    const std::optional<fs::path> folder = test::shared_data(name);
-    if (!folder) continue;
-    const eval::SequenceFiles files = eval::find_sequence_files(*folder);
+    // The bound below is the nine's: without one of them it says nothing.
+    const fs::path folder = data.parent_path() / name;
+    if (!fs::is_directory(folder))
+      GTEST_SKIP() << "shared data " << name << " is not in this checkout";
+    const eval::SequenceFiles files = eval::find_sequence_files(folder);
     const FrameSource frames = [&files](std::size_t k) { return eval::decode_frame(files, k); };
-    const double sgt = mean_fill_miss(*folder, [&frames](std::vector<Box>& boxes, std::size_t k) {
+    const double sgt = mean_fill_miss(folder, [&frames](std::vector<Box>& boxes, std::size_t k) {
       track_between(boxes, k, k + 10, frames, "sgt");
     });
-    const double line = mean_fill_miss(*folder, [](std::vector<Box>& boxes, std::size_t k) {
+    const double line = mean_fill_miss(folder, [](std::vector<Box>& boxes, std::size_t k) {
       interpolate_between(boxes, k, k + 10);
     });
     std::cout << name << ": mean miss SGT fill " << sgt << " px, interpolation " << line << " px\n";

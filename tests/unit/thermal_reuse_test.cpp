@@ -1,6 +1,6 @@
 // A thermal camera slower than the loop, on the simulated rig in virtual time: an older thermal
-// frame is moved by the table's turn since its exposure before it is tracked with, and one too
-// old gives the thermal band no weight.
+// frame is moved by the table's turn since its exposure before it is tracked with (and one
+// exposed with the CCD's is left as it is), and one too old gives the thermal band no weight.
 #include "app/thermal_reuse.h"
 
 #include <gtest/gtest.h>

@@ -38,6 +38,13 @@ bool jumps(const Box& before, const Box& now) {
 
 nlohmann::json box_json(const Box& b) { return {b.x, b.y, b.w, b.h}; }
 
+// A filled box to 1/100 px, as a capture writes its boxes: the fill's arithmetic leaves digits
+// (290.299999999998) that no annotation means, and the export would write them all.
+Box in_hundredths(const Box& b) {
+  const auto hundredths = [](double v) { return std::round(v * 100.0) / 100.0; };
+  return Box{hundredths(b.x), hundredths(b.y), hundredths(b.w), hundredths(b.h)};
+}
+
 Box box_from(const nlohmann::json& value, const std::filesystem::path& file,
              const std::string& field) {
   // A frame the source left without a box: its NaNs are written as null.
@@ -185,8 +192,9 @@ void SequenceAnnotation::fill(const FrameSource* frames, const std::string& trac
   const Band other = reliable_ == Band::visible ? Band::infrared : Band::visible;
   for (std::size_t k = keys.front(); k <= keys.back(); ++k) {
     FrameAnnotation& f = frames_[k];
-    in_band(f, reliable_) = boxes[k];
-    if (!f.adjusted) in_band(f, other) = boxes[k];
+    const Box box = f.keyframe ? boxes[k] : in_hundredths(boxes[k]);
+    in_band(f, reliable_) = box;
+    if (!f.adjusted) in_band(f, other) = box;
   }
 }
 

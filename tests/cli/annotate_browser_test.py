@@ -174,11 +174,13 @@ try:
     if visible[0] != first or visible[19] != last:
         fail("visible.txt's ends %s %s are not the keyframes %s %s" % (visible[0], visible[19],
                                                                       first, last))
+    # The line between the keyframes, each filled box kept to 1/100 px.
     for k in range(20):
         line_box = [a + (b - a) * k / 19 for a, b in zip(first, last)]
-        if any(abs(a - b) > 1e-9 for a, b in zip(visible[k], line_box)):
-            fail("visible.txt frame %d is %s, not the interpolated %s" % (k + 1, visible[k],
-                                                                          line_box))
+        if any(abs(a - b) > 0.005 + 1e-9 or abs(a * 100 - round(a * 100)) > 1e-6
+               for a, b in zip(visible[k], line_box)):
+            fail("visible.txt frame %d is %s, not the interpolated %s in hundredths" %
+                 (k + 1, visible[k], line_box))
     for k in range(20):
         wanted = adjusted["infrared"] if k == 9 else visible[k]
         if any(abs(a - b) > 1e-9 for a, b in zip(infrared[k], wanted)):

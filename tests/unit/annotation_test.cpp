@@ -328,6 +328,17 @@ TEST(SequenceAnnotation, TwoStagesKeyframesFillAdjustAndUndo) {
   EXPECT_EQ(a.frame(11).visible, (Box{31, 41, 30, 40}));
 }
 
+// A fill's boxes are kept to 1/100 px, as a capture writes them; a keyframe's stand as drawn.
+TEST(SequenceAnnotation, AFilledBoxIsKeptToAHundredthOfAPixel) {
+  SequenceAnnotation a(still_cut(), 320, 240, Band::visible);
+  a.set_keyframe(1, Box{10.125, 20, 30, 40});
+  a.set_keyframe(4, Box{11, 21, 30, 41});  // a third of the way: 10.41666…, 20.3333…
+  a.fill(nullptr);
+  EXPECT_EQ(a.frame(2).visible, (Box{10.42, 20.33, 30, 40.33}));
+  EXPECT_EQ(a.frame(3).infrared, (Box{10.71, 20.67, 30, 40.67}));
+  EXPECT_EQ(a.frame(1).visible, (Box{10.125, 20, 30, 40}));
+}
+
 TEST(SequenceAnnotation, RefusesBadInputByField) {
   SequenceAnnotation a(still_cut(), 320, 240, Band::visible);
   EXPECT_EQ(refusal([&] {

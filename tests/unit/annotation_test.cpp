@@ -19,6 +19,7 @@
 #include "base/atomic_file.h"
 #include "base/input_error.h"
 #include "eval/box_file.h"
+#include "eval/dataset.h"
 #include "eval/sequence_images.h"
 #include "eval/synthetic_sequence.h"
 #include "tests/unit/test_data.h"
@@ -113,9 +114,9 @@ TEST(KeyframeFill, SgtBetweenKeyframesEvery10FramesLandsWithin2PxOn95PercentOfFr
 // Returns the mean centre miss, in pixels, over the filled frames that have a true box.
 double mean_fill_miss(const fs::path& folder,
                       const std::function<void(std::vector<Box>&, std::size_t)>& fill) {
-  const fs::path truth_file =
-      fs::exists(folder / "visible.txt") ? folder / "visible.txt" : folder / "infrared.txt";
-  const std::vector<Box> truth = eval::read_boxes(truth_file);
+  eval::Protocol protocol{};
+  // The first band's boxes: a thermal-only sequence's are held there too.
+  const std::vector<Box> truth = eval::load_sequence_truth(folder, protocol).value().visible;
   std::vector<Box> boxes(truth.size(), absent_target());
   for (std::size_t k = 0; k < truth.size(); k += 10) boxes[k] = truth[k];
   double miss = 0;

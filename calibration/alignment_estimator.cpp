@@ -19,6 +19,12 @@ constexpr int smallest_region_side = 8;
 constexpr std::size_t coarse_candidates = 3;
 constexpr int refinement_steps = 12;
 constexpr double converged_step = 0.005;  // level pixels
+// A stage of the refinement runs the correlation steps that visit this many times the finest
+// level's pixels: at 640x480 about as long as the other stages (docs/calibration.md).
+constexpr std::size_t refinement_frames_per_stage = 1;
+// A stage making a grey image reads at most this much of the frame: a third of a 640x480 BGR
+// frame, half of a Y16 one.
+constexpr std::size_t grey_bytes_per_stage = 320 * 1024;
 // Edge strength is divided by its local mean over this box (working pixels) plus this share of
 // the frame's mean: the bands' contrasts differ region by region, and a few strong edges in one
 // band must not outweigh everything else.
@@ -82,12 +88,12 @@ void lane_sums(int begin, int end, Terms terms, double (&total)[n]) {
 }
 
 // Block average of `d`×`d` pixels, luminance for BGR: the working-size grey image. `row` holds
-// one input row's grey levels.
+// one input row's grey levels. Rows [from, to) of the grey image.
 template <typename Pixel, int channels>
-void decimate(const cv::Mat& frame, int d, int width, int height, float* row, float* out) {
+void decimate(const cv::Mat& frame, int d, int width, int from, int to, float* row, float* out) {
   const int used = width * d;
   const float norm = 1.0f / static_cast<float>(d * d);
-  for (int y = 0; y < height; ++y) {
+  for (int y = from; y < to; ++y) {
     float* r = row;
     for (int k = 0; k < d; ++k) {
       const Pixel* in = frame.ptr<Pixel>(y * d + k);
@@ -155,11 +161,10 @@ double gradient_magnitude(const float* in, float* out, int width, int height) {
   return total / static_cast<double>(at(0, height, width));
 }
 
-// Mean over a (2r+1)² box, the edge pixel repeated, by running sums: along each row, then down
-// the columns with one running sum per column kept in `columns`.
-void box_mean(const float* in, float* tmp, float* columns, float* out, int width, int height,
-              int r) {
-  const float norm = 1.0f / static_cast<float>((2 * r + 1) * (2 * r + 1));
+// Mean over a (2r+1)² box, the edge pixel repeated, by running sums in two passes: along each
+// row into `tmp`, then down the columns of `tmp` with one running sum per column kept in
+// `columns`.
+void box_rows(const float* in, float* tmp, int width, int height, int r) {
   for (int y = 0; y < height; ++y) {
     const float* row = in + at(0, y, width);
     float* t = tmp + at(0, y, width);
@@ -170,6 +175,10 @@ void box_mean(const float* in, float* tmp, float* columns, float* out, int width
       sum += row[std::min(x + r + 1, width - 1)] - row[std::max(x - r, 0)];
     }
   }
+}
+
+void box_columns(const float* tmp, float* columns, float* out, int width, int height, int r) {
+  const float norm = 1.0f / static_cast<float>((2 * r + 1) * (2 * r + 1));
   float* c = columns;
   std::fill(c, c + width, 0.0f);
   for (int k = -r; k <= r; ++k) {
@@ -324,8 +333,12 @@ AlignmentEstimator::AlignmentEstimator(const AlignmentEstimatorConfig& config) :
   coarse_ = static_cast<int>(levels_.size()) - 1;
   coarse_radius_ = static_cast<int>(std::ceil(c_.search_px / levels_.back().scale));
   const std::size_t size = levels_.front().visible.size();
-  grey_visible_.assign(size, 0.0f);
-  grey_infrared_.assign(size, 0.0f);
+  const auto pixels = static_cast<std::size_t>(c_.width) * static_cast<std::size_t>(c_.height);
+  bands_[0].bytes.assign(3 * pixels, 0);  // BGR
+  bands_[1].bytes.assign(2 * pixels, 0);  // Y16
+  bands_[0].flat = "no structure in the visible frame";
+  bands_[1].flat = "no structure in the infrared frame";
+  for (Band& band : bands_) band.grey.assign(size, 0.0f);
   scratch_.assign(size, 0.0f);
   row_.assign(static_cast<std::size_t>(c_.width), 0.0f);
   columns_.assign(static_cast<std::size_t>(levels_.front().width), 0.0f);
@@ -350,38 +363,66 @@ void AlignmentEstimator::check_frames(const cv::Mat& visible, const cv::Mat& inf
     reject("infrared frame must be CV_8UC1 or CV_16UC1");
 }
 
-void AlignmentEstimator::load_grey(const cv::Mat& visible, const cv::Mat& infrared) {
+std::vector<float>& AlignmentEstimator::edges_of(std::size_t band) {
+  return band == 0 ? levels_.front().visible : levels_.front().infrared;
+}
+
+// The number of row bands the band's grey image is made in, a stage each: each reads at most
+// `grey_bytes_per_stage` of the frame.
+int AlignmentEstimator::grey_parts(const Band& band) const {
+  const std::size_t bytes = band.frame.total() * band.frame.elemSize();
+  const auto parts = static_cast<int>((bytes + grey_bytes_per_stage - 1) / grey_bytes_per_stage);
+  return std::clamp(parts, 1, levels_.front().height);
+}
+
+void AlignmentEstimator::load_grey(Band& band, int part) {
   const int d = c_.decimation;
   const int width = levels_.front().width;
   const int height = levels_.front().height;
-  if (visible.type() == CV_8UC3)
-    decimate<std::uint8_t, 3>(visible, d, width, height, row_.data(), grey_visible_.data());
-  else
-    decimate<std::uint8_t, 1>(visible, d, width, height, row_.data(), grey_visible_.data());
-  if (infrared.type() == CV_16UC1)
-    decimate<std::uint16_t, 1>(infrared, d, width, height, row_.data(), grey_infrared_.data());
-  else
-    decimate<std::uint8_t, 1>(infrared, d, width, height, row_.data(), grey_infrared_.data());
+  const int from = height * part / grey_parts(band);
+  const int to = height * (part + 1) / grey_parts(band);
+  float* out = band.grey.data();
+  switch (band.frame.type()) {
+    case CV_8UC3:
+      return decimate<std::uint8_t, 3>(band.frame, d, width, from, to, row_.data(), out);
+    case CV_16UC1:
+      return decimate<std::uint16_t, 1>(band.frame, d, width, from, to, row_.data(), out);
+    default:
+      return decimate<std::uint8_t, 1>(band.frame, d, width, from, to, row_.data(), out);
+  }
 }
 
-// Gradient magnitude of the grey image, divided by its local mean, then smoothed: what both
-// bands share is where edges are, not their sign or contrast. Returns the mean gradient;
-// `grey` is used up.
-double AlignmentEstimator::edge_strength(std::vector<float>& grey, std::vector<float>& out) {
-  const int width = levels_.front().width;
-  const int height = levels_.front().height;
-  binomial(grey.data(), scratch_.data(), grey.data(), width, height);
-  const double mean = gradient_magnitude(grey.data(), out.data(), width, height);
-  if (mean < flat_gradient) return mean;
-  box_mean(out.data(), scratch_.data(), columns_.data(), grey.data(), width, height,
+// The edge map is the gradient magnitude of the grey image, smoothed first, divided by its local
+// mean, then smoothed: what both bands share is where edges are, not their sign or contrast.
+// Each step is a stage; they use up `band.grey`.
+void AlignmentEstimator::smooth_grey(Band& band) {
+  binomial(band.grey.data(), scratch_.data(), band.grey.data(), levels_.front().width,
+           levels_.front().height);
+}
+
+void AlignmentEstimator::take_gradient(Band& band, std::vector<float>& edges) {
+  band.mean_gradient = gradient_magnitude(band.grey.data(), edges.data(), levels_.front().width,
+                                          levels_.front().height);
+}
+
+void AlignmentEstimator::sum_local_rows(std::vector<float>& edges) {
+  box_rows(edges.data(), scratch_.data(), levels_.front().width, levels_.front().height,
            contrast_radius);
-  const auto floor = static_cast<float>(contrast_floor * mean);
-  float* o = out.data();
-  const float* local = grey.data();
-  each(0, static_cast<int>(out.size()), [=](int i) { o[i] /= local[i] + floor; });
+}
+
+void AlignmentEstimator::divide_by_local_contrast(Band& band, std::vector<float>& edges) {
+  box_columns(scratch_.data(), columns_.data(), band.grey.data(), levels_.front().width,
+              levels_.front().height, contrast_radius);
+  const auto floor = static_cast<float>(contrast_floor * band.mean_gradient);
+  float* o = edges.data();
+  const float* local = band.grey.data();
+  each(0, static_cast<int>(edges.size()), [=](int i) { o[i] /= local[i] + floor; });
+}
+
+void AlignmentEstimator::smooth_features(std::vector<float>& edges) {
   for (int pass = 0; pass < feature_smoothing_passes; ++pass)
-    binomial(out.data(), scratch_.data(), out.data(), width, height);
-  return mean;
+    binomial(edges.data(), scratch_.data(), edges.data(), levels_.front().width,
+             levels_.front().height);
 }
 
 void AlignmentEstimator::build_pyramids() {
@@ -442,18 +483,20 @@ void AlignmentEstimator::coarse_search() {
     }
 }
 
-// Iterates the correlation step from the candidate's shift; false when it leaves the search
-// range or the correlation turns negative.
-bool AlignmentEstimator::refine(Level& level, Candidate& candidate) {
-  for (int i = 0; i < refinement_steps; ++i) {
-    const Step step = level.step(candidate.x, candidate.y);
-    if (!step.ok) return false;
-    candidate.correlation = step.correlation;
-    candidate.x += step.dx;
-    candidate.y += step.dy;
-    if (std::hypot(step.dx, step.dy) < converged_step) break;
-  }
-  return std::abs(candidate.x) <= level.reach && std::abs(candidate.y) <= level.reach;
+// One correlation step from the candidate's shift, the `steps_taken`+1st at this level: lost when
+// it leaves the search range or the correlation turns negative, settled once it converges or
+// has taken all its steps within range.
+AlignmentEstimator::Refined AlignmentEstimator::refine_step(Level& level, Candidate& candidate,
+                                                            int steps_taken) {
+  const Step step = level.step(candidate.x, candidate.y);
+  if (!step.ok) return Refined::lost;
+  candidate.correlation = step.correlation;
+  candidate.x += step.dx;
+  candidate.y += step.dy;
+  if (std::hypot(step.dx, step.dy) >= converged_step && steps_taken + 1 < refinement_steps)
+    return Refined::going;
+  const bool within = std::abs(candidate.x) <= level.reach && std::abs(candidate.y) <= level.reach;
+  return within ? Refined::settled : Refined::lost;
 }
 
 AlignmentShift AlignmentEstimator::estimate(const cv::Mat& visible, const cv::Mat& infrared) {
@@ -465,62 +508,132 @@ AlignmentShift AlignmentEstimator::estimate(const cv::Mat& visible, const cv::Ma
 
 void AlignmentEstimator::start(const cv::Mat& visible, const cv::Mat& infrared) {
   check_frames(visible, infrared);
-  load_grey(visible, infrared);
+  for (std::size_t b = 0; b < bands_.size(); ++b) {
+    const cv::Mat& frame = b == 0 ? visible : infrared;
+    Band& band = bands_[b];
+    band.frame = cv::Mat(frame.rows, frame.cols, frame.type(), band.bytes.data());
+    frame.copyTo(band.frame);
+  }
   result_ = AlignmentShift{};
-  stage_ = Stage::visible_edges;
+  band_ = 0;
+  part_ = 0;
+  stage_ = Stage::grey;
 }
 
-// One band's edge map; a flat band ends the estimate, with `flat` as the reason.
-AlignmentEstimator::Stage AlignmentEstimator::band_edges(std::vector<float>& grey,
-                                                         std::vector<float>& edges,
-                                                         const char* flat, Stage next) {
-  if (edge_strength(grey, edges) >= flat_gradient) return next;
-  result_.reason = flat;
-  return Stage::done;
+// A band's next step; a flat band ends the estimate with its reason.
+void AlignmentEstimator::run_band_stage() {
+  Band& band = bands_[band_];
+  std::vector<float>& edges = edges_of(band_);
+  switch (stage_) {
+    case Stage::grey:
+      load_grey(band, part_);
+      if (++part_ == grey_parts(band)) stage_ = Stage::smoothed_grey;
+      return;
+    case Stage::smoothed_grey:
+      smooth_grey(band);
+      stage_ = Stage::gradient;
+      return;
+    case Stage::gradient:
+      take_gradient(band, edges);
+      stage_ = Stage::local_rows;
+      if (band.mean_gradient >= flat_gradient) return;
+      finish(band.flat);
+      return;
+    case Stage::local_rows:
+      sum_local_rows(edges);
+      stage_ = Stage::contrast;
+      return;
+    case Stage::contrast:
+      divide_by_local_contrast(band, edges);
+      stage_ = Stage::features;
+      return;
+    default:
+      smooth_features(edges);
+      ++band_;
+      part_ = 0;
+      stage_ = band_ < bands_.size() ? Stage::grey : Stage::coarse_search;
+      return;
+  }
 }
 
 bool AlignmentEstimator::advance() {
   switch (stage_) {
-    case Stage::visible_edges:
-      stage_ = band_edges(grey_visible_, levels_.front().visible,
-                          "no structure in the visible frame", Stage::infrared_edges);
+    case Stage::coarse_search:
+      build_pyramids();
+      coarse_search();
+      start_refinement();
       break;
-    case Stage::infrared_edges:
-      stage_ = band_edges(grey_infrared_, levels_.front().infrared,
-                          "no structure in the infrared frame", Stage::search);
-      break;
-    case Stage::search:
-      result_ = search();
-      stage_ = Stage::done;
+    case Stage::refinement:
+      refine_some();
       break;
     case Stage::done:
+      break;
+    default:
+      run_band_stage();
       break;
   }
   return stage_ == Stage::done;
 }
 
-// Coarse to fine over both edge maps' pyramids.
-AlignmentShift AlignmentEstimator::search() {
-  AlignmentShift shift;
-  build_pyramids();
-  coarse_search();
-  Level& coarse = levels_[static_cast<std::size_t>(coarse_)];
-  Candidate best;
-  for (Candidate candidate : candidates_)
-    if (refine(coarse, candidate) && candidate.correlation > best.correlation) best = candidate;
-  if (best.correlation <= 0.0) {
-    shift.reason = "the bands do not correlate at any shift in the search range";
-    return shift;
-  }
-  for (int l = coarse_ - 1; l >= 0; --l) {
-    best.x *= 2.0;
-    best.y *= 2.0;
-    if (!refine(levels_[static_cast<std::size_t>(l)], best)) {
-      shift.reason = "the refinement left the search range";
-      return shift;
+// The coarse search's candidates are refined on its level first, one after the other; the best
+// of them goes on to the finer levels.
+void AlignmentEstimator::start_refinement() {
+  best_ = Candidate{};
+  candidate_ = 0;
+  level_ = static_cast<std::size_t>(coarse_);
+  steps_ = 0;
+  stage_ = Stage::refinement;
+  if (candidates_.empty()) end_candidates();
+}
+
+// As many correlation steps as visit `refinement_frames_per_stage` times the finest level's
+// pixels: a step costs what four a level coarser do.
+void AlignmentEstimator::refine_some() {
+  const auto pixels = [](const Level& level) {
+    return static_cast<std::size_t>(level.width) * static_cast<std::size_t>(level.height);
+  };
+  const std::size_t budget = refinement_frames_per_stage * pixels(levels_.front());
+  for (std::size_t spent = 0; spent < budget && stage_ == Stage::refinement;) {
+    const bool on_candidates = candidate_ < candidates_.size();
+    Level& level = levels_[level_];
+    Candidate& candidate = on_candidates ? candidates_[candidate_] : best_;
+    const Refined refined = refine_step(level, candidate, steps_++);
+    spent += pixels(level);
+    if (refined == Refined::going) continue;
+    steps_ = 0;
+    if (on_candidates) {
+      if (refined == Refined::settled && candidate.correlation > best_.correlation)
+        best_ = candidate;
+      if (++candidate_ == candidates_.size()) end_candidates();
+    } else if (refined == Refined::lost) {
+      finish("the refinement left the search range");
+    } else {
+      descend();
     }
   }
-  return judge(best);
+}
+
+void AlignmentEstimator::end_candidates() {
+  if (best_.correlation <= 0.0)
+    return finish("the bands do not correlate at any shift in the search range");
+  descend();
+}
+
+// From a level the best shift settled on to the next finer one, or to the result.
+void AlignmentEstimator::descend() {
+  if (level_ == 0) {
+    result_ = judge(best_);
+    stage_ = Stage::done;
+    return;
+  }
+  --level_;
+  best_.x *= 2.0;
+  best_.y *= 2.0;
+}
+
+void AlignmentEstimator::finish(const char* reason) {
+  result_.reason = reason;
+  stage_ = Stage::done;
 }
 
 // Confidence: the correlation coefficient of the edge maps at the shift found, from what

@@ -2,6 +2,8 @@
 // residual translation between the two bands from the edges both of them see.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -36,16 +38,28 @@ class AlignmentEstimator {
   // size, else std::invalid_argument.
   AlignmentShift estimate(const cv::Mat& visible, const cv::Mat& infrared);
 
-  // The same estimate in four stages of about equal cost, so that the rig loop spreads it over
-  // cycles instead of lengthening one: start() copies the frames (the caller may release them
-  // then) and each advance() runs the next stage, returning true once result() holds the estimate.
+  // The same estimate in stages of at most about half a millisecond at 640x480
+  // (docs/calibration.md), so that the rig loop spreads it over cycles instead of lengthening one:
+  // start() copies the frames (the caller may release them then) and each advance() runs the next
+  // stage, returning true once result() holds the estimate.
   void start(const cv::Mat& visible, const cv::Mat& infrared);
   bool advance();
   bool under_way() const { return stage_ != Stage::done; }
   const AlignmentShift& result() const { return result_; }
 
  private:
-  enum class Stage { visible_edges, infrared_edges, search, done };
+  // Each band goes through the first six in turn, the CCD's first; then the search.
+  enum class Stage {
+    grey,
+    smoothed_grey,
+    gradient,
+    local_rows,
+    contrast,
+    features,
+    coarse_search,
+    refinement,
+    done
+  };
   // How a refinement step came out: the shift's change, in level pixels, and the correlation
   // coefficient where it started.
   struct Step {
@@ -78,30 +92,54 @@ class AlignmentEstimator {
     double y = 0.0;
     double correlation = -1.0;
   };
+  // What a band's frame becomes, stage by stage: copied, grey at the working size, then its edge
+  // map on the finest level.
+  struct Band {
+    std::vector<std::uint8_t> bytes;  // the frame as start() was given it, sized for the largest
+    cv::Mat frame;                    // over `bytes`
+    std::vector<float> grey;
+    double mean_gradient = 0.0;
+    const char* flat = "";  // the reason an estimate ends when this band has no structure
+  };
+  enum class Refined { going, settled, lost };
 
   void check_frames(const cv::Mat& visible, const cv::Mat& infrared) const;
-  void load_grey(const cv::Mat& visible, const cv::Mat& infrared);
-  double edge_strength(std::vector<float>& grey, std::vector<float>& out);
+  std::vector<float>& edges_of(std::size_t band);
+  void run_band_stage();
+  int grey_parts(const Band& band) const;
+  void load_grey(Band& band, int part);
+  void smooth_grey(Band& band);
+  void take_gradient(Band& band, std::vector<float>& edges);
+  void sum_local_rows(std::vector<float>& edges);
+  void divide_by_local_contrast(Band& band, std::vector<float>& edges);
+  void smooth_features(std::vector<float>& edges);
   void build_pyramids();
   void coarse_search();
-  static bool refine(Level& level, Candidate& candidate);
+  static Refined refine_step(Level& level, Candidate& candidate, int steps_taken);
+  void start_refinement();
+  void refine_some();
+  void end_candidates();
+  void descend();
+  void finish(const char* reason);
   AlignmentShift judge(const Candidate& best) const;
-  Stage band_edges(std::vector<float>& grey, std::vector<float>& edges, const char* flat,
-                   Stage next);
-  AlignmentShift search();
 
   AlignmentEstimatorConfig c_;
   int coarse_ = 0;  // the level searched exhaustively
   int coarse_radius_ = 0;
   std::vector<Level> levels_;
-  std::vector<float> grey_visible_;
-  std::vector<float> grey_infrared_;
+  std::array<Band, 2> bands_;  // the CCD's, the thermal camera's
   std::vector<float> scratch_;
   std::vector<float> row_;      // one frame row's grey levels while decimating
   std::vector<float> columns_;  // running column sums of the local-contrast box
   std::vector<float> scores_;   // the coarse search's correlation at each integer shift
   std::vector<Candidate> candidates_;
+  Candidate best_;             // the refinement's shift so far
+  std::size_t candidate_ = 0;  // the coarse candidate being refined; past the last: best_
+  std::size_t level_ = 0;      // the level being refined on
+  int steps_ = 0;              // the steps taken there by this candidate
   Stage stage_ = Stage::done;
+  std::size_t band_ = 0;  // the band a band stage works on
+  int part_ = 0;          // the grey image's row band being made
   AlignmentShift result_;
 };
 

@@ -1,8 +1,10 @@
 // Cost of one drift estimate on a 640×480 CCD and Y16 thermal pair, at full resolution (the rig
-// loop's default) and at half; of registering one thermal frame onto the CCD; of moving one for
-// the table's turn.
+// loop's default) and at half, and of its largest stage; of registering one thermal frame onto the
+// CCD; of moving one for the table's turn.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <opencv2/imgproc.hpp>
 
 #include "calibration/alignment_estimator.h"
@@ -67,6 +69,34 @@ BENCHMARK(BM_AlignmentEstimate)->Unit(benchmark::kMicrosecond);
 // What the rig loop runs every Nth cycle by default.
 void BM_AlignmentEstimateFullResolution(benchmark::State& state) { estimate_at(state, 1); }
 BENCHMARK(BM_AlignmentEstimateFullResolution)->Unit(benchmark::kMicrosecond);
+
+// The most one cycle of the rig loop carries of that estimate: its largest stage (the time
+// reported), and how many cycles the estimate takes (`stages`, the frames' copy among them).
+void BM_AlignmentEstimateLargestStage(benchmark::State& state) {
+  const Pair pair = make_pair();
+  AlignmentEstimatorConfig config;
+  config.width = width;
+  config.height = height;
+  AlignmentEstimator estimator(config);
+  int stages = 0;
+  using Clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    Clock::duration largest{};
+    Clock::time_point from = Clock::now();
+    estimator.start(pair.visible, pair.infrared);
+    stages = 1;
+    for (bool done = false; !done; ++stages) {
+      largest = std::max(largest, Clock::now() - from);
+      from = Clock::now();
+      done = estimator.advance();
+    }
+    largest = std::max(largest, Clock::now() - from);
+    state.SetIterationTime(std::chrono::duration<double>(largest).count());
+  }
+  if (!estimator.result().valid) state.SkipWithError(estimator.result().reason);
+  state.counters["stages"] = stages;
+}
+BENCHMARK(BM_AlignmentEstimateLargestStage)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // The capture thread's warp of one thermal frame, 8-bit and its raw 16-bit, by a similarity.
 void BM_ThermalRegistration(benchmark::State& state) {

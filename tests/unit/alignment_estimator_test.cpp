@@ -193,12 +193,17 @@ TEST(DriftMonitor, DefersWhileTheTableTurnsThenEstimatesOnTheNextCalmCycle) {
   EXPECT_FALSE(monitor.state().known);
   ASSERT_TRUE(monitor.due(1));
   ASSERT_TRUE(monitor.observe(visible, infrared, -0.05));
-  // One stage a cycle: the frames copied, then three more before the estimate lands.
-  for (int stage = 0; stage < 3; ++stage) {
-    EXPECT_FALSE(monitor.due(2 + stage));
-    EXPECT_EQ(monitor.state().estimates, 0u);
+  // One stage a cycle after the frames are copied: no new estimate falls due until this one has
+  // landed, and it lands on its last stage.
+  int stages = 1;
+  while (monitor.state().estimates == 0) {
+    EXPECT_FALSE(monitor.due(static_cast<std::uint64_t>(1 + stages)));
     ASSERT_TRUE(monitor.advance());
+    ASSERT_LT(++stages, 40);
   }
+  // Each band's frame made grey, its gradient, its local contrast and its smoothing; the search;
+  // at least one stage of refinement.
+  EXPECT_GE(stages, 1 + 2 * 4 + 1 + 1);
   EXPECT_FALSE(monitor.advance());
   EXPECT_EQ(monitor.state().estimates, 1u);
   ASSERT_TRUE(monitor.state().known);

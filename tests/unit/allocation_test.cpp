@@ -269,6 +269,7 @@ namespace {
 // `slow_thermal`: a Lepton's 8.7 Hz thermal camera, whose frames the loop reuses, moved for the
 // table's turn, and, past an age limit of 80 ms (a third of the cycles), leaves out.
 void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = false) {
+  constexpr int drift_every = 30;  // longer than an estimate's stages at 320x240
   rt::VirtualClock clock(1'000'000'000);
   RigConfig config = default_rig_config();
   if (slow_thermal) config.sim.thermal_fps = 8.7;
@@ -286,7 +287,7 @@ void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = fa
   drift.estimator.width = 320;
   drift.estimator.height = 240;
   drift.estimator.search_px = 8;
-  drift.every = 10;
+  drift.every = drift_every;
   calibration::DriftMonitor monitor(drift);
   sgt::SgtTracker tracker;
   drivers::ServoConfig servo_config;
@@ -355,8 +356,8 @@ void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = fa
     EXPECT_GT(too_old, cycles / 6);
   }
   // An estimate starts only on a cycle with a thermal frame and the table still between the two
-  // exposures: with the slow camera, on fewer cycles than every 10th (18 of 300 here).
-  const int every = slow_thermal ? 20 : 10;
+  // exposures: with the slow camera, on fewer cycles than every 30th (6 of 300 here).
+  const int every = slow_thermal ? 2 * drift_every : drift_every;
   EXPECT_GE(monitor.state().estimates, static_cast<std::uint64_t>(cycles / every));
   EXPECT_TRUE(monitor.state().known);
   if (console) {

@@ -22,8 +22,8 @@ constexpr double converged_step = 0.005;  // level pixels
 // A stage of the refinement runs the correlation steps that visit this many times the finest
 // level's pixels: at 640x480 about as long as the other stages (docs/calibration.md).
 constexpr std::size_t refinement_frames_per_stage = 1;
-// A stage making a grey image reads at most this much of the frame: a third of a 640x480 BGR
-// frame, half of a Y16 one.
+// A stage making a grey image reads at most this much of the frame: a 640x480 BGR frame takes
+// three, a Y16 one two.
 constexpr std::size_t grey_bytes_per_stage = 320 * 1024;
 // Edge strength is divided by its local mean over this box (working pixels) plus this share of
 // the frame's mean: the bands' contrasts differ region by region, and a few strong edges in one
@@ -484,8 +484,8 @@ void AlignmentEstimator::coarse_search() {
 }
 
 // One correlation step from the candidate's shift, the `steps_taken`+1st at this level: lost when
-// it leaves the search range or the correlation turns negative, settled once it converges or
-// has taken all its steps within range.
+// it starts outside the search range or the maps give no step there, or when it ends outside the
+// range; settled once it converges or has taken all its steps within range.
 AlignmentEstimator::Refined AlignmentEstimator::refine_step(Level& level, Candidate& candidate,
                                                             int steps_taken) {
   const Step step = level.step(candidate.x, candidate.y);
@@ -493,7 +493,7 @@ AlignmentEstimator::Refined AlignmentEstimator::refine_step(Level& level, Candid
   candidate.correlation = step.correlation;
   candidate.x += step.dx;
   candidate.y += step.dy;
-  if (std::hypot(step.dx, step.dy) >= converged_step && steps_taken + 1 < refinement_steps)
+  if (!(std::hypot(step.dx, step.dy) < converged_step) && steps_taken + 1 < refinement_steps)
     return Refined::going;
   const bool within = std::abs(candidate.x) <= level.reach && std::abs(candidate.y) <= level.reach;
   return within ? Refined::settled : Refined::lost;
@@ -547,12 +547,16 @@ void AlignmentEstimator::run_band_stage() {
       divide_by_local_contrast(band, edges);
       stage_ = Stage::features;
       return;
-    default:
+    case Stage::features:
       smooth_features(edges);
       ++band_;
       part_ = 0;
       stage_ = band_ < bands_.size() ? Stage::grey : Stage::coarse_search;
       return;
+    case Stage::coarse_search:
+    case Stage::refinement:
+    case Stage::done:
+      return;  // not a band's
   }
 }
 
@@ -568,7 +572,12 @@ bool AlignmentEstimator::advance() {
       break;
     case Stage::done:
       break;
-    default:
+    case Stage::grey:
+    case Stage::smoothed_grey:
+    case Stage::gradient:
+    case Stage::local_rows:
+    case Stage::contrast:
+    case Stage::features:
       run_band_stage();
       break;
   }
@@ -586,16 +595,17 @@ void AlignmentEstimator::start_refinement() {
   if (candidates_.empty()) end_candidates();
 }
 
-// As many correlation steps as visit `refinement_frames_per_stage` times the finest level's
-// pixels: a step costs what four a level coarser do.
+// As many correlation steps as visit at most `refinement_frames_per_stage` times the finest
+// level's pixels, and at least one: a step costs what four a level coarser do.
 void AlignmentEstimator::refine_some() {
   const auto pixels = [](const Level& level) {
     return static_cast<std::size_t>(level.width) * static_cast<std::size_t>(level.height);
   };
   const std::size_t budget = refinement_frames_per_stage * pixels(levels_.front());
-  for (std::size_t spent = 0; spent < budget && stage_ == Stage::refinement;) {
+  for (std::size_t spent = 0; stage_ == Stage::refinement;) {
     const bool on_candidates = candidate_ < candidates_.size();
     Level& level = levels_[level_];
+    if (spent > 0 && spent + pixels(level) > budget) return;  // the next stage's step
     Candidate& candidate = on_candidates ? candidates_[candidate_] : best_;
     const Refined refined = refine_step(level, candidate, steps_++);
     spent += pixels(level);

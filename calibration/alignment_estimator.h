@@ -101,6 +101,7 @@ class AlignmentEstimator {
     double mean_gradient = 0.0;
     const char* flat = "";  // the reason an estimate ends when this band has no structure
   };
+  // Where a candidate's refinement stands after a step on its level.
   enum class Refined { going, settled, lost };
 
   void check_frames(const cv::Mat& visible, const cv::Mat& infrared) const;

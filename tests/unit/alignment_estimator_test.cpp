@@ -104,6 +104,26 @@ TEST(AlignmentEstimator, RigConfigurationRecoversShiftAt640x480) {
   }
 }
 
+// Stage by stage, an estimate keeps nothing of the one before: the rig's size, a BGR frame made
+// grey in three row bands and a Y16 one in two, the same pair measured before and after another.
+TEST(AlignmentEstimator, AnEstimateDependsOnlyOnItsOwnPair) {
+  const cv::Mat scene = render_scene(640, 480, 11);
+  const cv::Mat other = render_scene(640, 480, 12);
+  AlignmentEstimator estimator(config_for(640, 480));
+  const cv::Mat infrared = infrared_frame(scene, 3.6, -2.2, CV_16UC1, 1);
+  const AlignmentShift first = estimator.estimate(visible_frame(scene), infrared);
+  const AlignmentShift between =
+      estimator.estimate(visible_frame(other), infrared_frame(other, -9.3, 7.7, CV_16UC1, 2));
+  const AlignmentShift again = estimator.estimate(visible_frame(scene), infrared);
+  ASSERT_TRUE(first.valid) << first.reason;
+  ASSERT_TRUE(between.valid) << between.reason;
+  EXPECT_NEAR(first.dx, 3.6, 0.1);
+  EXPECT_NEAR(between.dx, -9.3, 0.1);
+  EXPECT_EQ(again.dx, first.dx);
+  EXPECT_EQ(again.dy, first.dy);
+  EXPECT_EQ(again.confidence, first.confidence);
+}
+
 TEST(AlignmentEstimator, StructurelessFramesAreNotValid) {
   AlignmentEstimator estimator(config_for(320, 240));
   const cv::Mat flat_visible(240, 320, CV_8UC3, cv::Scalar(90, 100, 110));
@@ -201,9 +221,10 @@ TEST(DriftMonitor, DefersWhileTheTableTurnsThenEstimatesOnTheNextCalmCycle) {
     ASSERT_TRUE(monitor.advance());
     ASSERT_LT(++stages, 40);
   }
-  // Each band's frame made grey, its gradient, its local contrast and its smoothing; the search;
-  // at least one stage of refinement.
-  EXPECT_GE(stages, 1 + 2 * 4 + 1 + 1);
+  // The frames copied; per band, grey (one part at this size), smoothed, its gradient, its local
+  // sums along the rows, then down the columns and divided out, smoothed again; the coarse
+  // search; at least one stage of refinement.
+  EXPECT_GE(stages, 1 + 2 * 6 + 1 + 1);
   EXPECT_FALSE(monitor.advance());
   EXPECT_EQ(monitor.state().estimates, 1u);
   ASSERT_TRUE(monitor.state().known);

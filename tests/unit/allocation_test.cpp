@@ -269,7 +269,9 @@ namespace {
 // `slow_thermal`: a Lepton's 8.7 Hz thermal camera, whose frames the loop reuses, moved for the
 // table's turn, and, past an age limit of 80 ms (a third of the cycles), leaves out.
 void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = false) {
-  constexpr int drift_every = 30;  // longer than an estimate's stages at 320x240
+  // Longer than an estimate's stages at 320x240: 15 at least, 34 if every refinement took all
+  // its steps.
+  constexpr int drift_every = 40;
   rt::VirtualClock clock(1'000'000'000);
   RigConfig config = default_rig_config();
   if (slow_thermal) config.sim.thermal_fps = 8.7;
@@ -356,7 +358,7 @@ void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = fa
     EXPECT_GT(too_old, cycles / 6);
   }
   // An estimate starts only on a cycle with a thermal frame and the table still between the two
-  // exposures: with the slow camera, on fewer cycles than every 30th (6 of 300 here).
+  // exposures: with the slow camera, on fewer cycles than every 40th (5 of 300 here).
   const int every = slow_thermal ? 2 * drift_every : drift_every;
   EXPECT_GE(monitor.state().estimates, static_cast<std::uint64_t>(cycles / every));
   EXPECT_TRUE(monitor.state().known);

@@ -598,9 +598,7 @@ void AlignmentEstimator::start_refinement() {
 // As many correlation steps as visit at most `refinement_frames_per_stage` times the finest
 // level's pixels, and at least one: a step costs what four a level coarser do.
 void AlignmentEstimator::refine_some() {
-  const auto pixels = [](const Level& level) {
-    return static_cast<std::size_t>(level.width) * static_cast<std::size_t>(level.height);
-  };
+  const auto pixels = [](const Level& level) { return at(0, level.height, level.width); };
   const std::size_t budget = refinement_frames_per_stage * pixels(levels_.front());
   for (std::size_t spent = 0; stage_ == Stage::refinement;) {
     const bool on_candidates = candidate_ < candidates_.size();

@@ -30,15 +30,15 @@ struct OrientationBoundaries {
 inline const OrientationBoundaries orientation_boundary;
 
 // Unsigned orientation (a dark-to-bright edge is a bright-to-dark one): the angle θ ∈ [0, π)
-// passes boundary φ exactly when sin(θ − φ) ∝ gy cos φ − gx sin φ is not negative.
+// passes boundary φ exactly when sin(θ − φ) ∝ gy cos φ − gx sin φ is not negative. A gradient
+// pointing down (or left) is turned round first, which negates each of those terms exactly: their
+// signs are read the other way instead, with no branch for noise to mispredict half the time.
 inline int orientation_bin(float gx, float gy) {
-  if (gy < 0.0f || (gy == 0.0f && gx < 0.0f)) {
-    gx = -gx;
-    gy = -gy;
-  }
+  const bool turned = (gy < 0.0f) | ((gy == 0.0f) & (gx < 0.0f));
   int bin = 0;
   for (int k = 0; k < bins - 1; ++k) {
-    bin += gy * orientation_boundary.cosine[k] - gx * orientation_boundary.sine[k] >= 0.0f;
+    const float side = gy * orientation_boundary.cosine[k] - gx * orientation_boundary.sine[k];
+    bin += turned ? side <= 0.0f : side >= 0.0f;
   }
   return bin;
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "tracker/sgt/orientation_bins.h"
@@ -21,6 +22,26 @@ int colour_bin(float value) {
   return std::min(bins - 1, static_cast<int>(value * (bins / 256.0f)));
 }
 
+// A pixel's votes are added to a row's running sums as whole unit rows (row i: 1 in bin i, 0
+// elsewhere), in vector registers. A vote stored into one bin of a sum held in memory made the
+// next vector load of that sum wait for the store: a third of the summing time
+// (docs/sgt.md, "The integral histograms").
+// A colour channel's 8 bin counts as one vector of the GCC and clang extension: one SIMD add on
+// SSE2 and NEON, lane by lane where there is none.
+using CountLanes = std::uint16_t __attribute__((vector_size(bins * sizeof(std::uint16_t))));
+constexpr std::array<CountLanes, bins> unit_count = {
+    CountLanes{1, 0, 0, 0, 0, 0, 0, 0}, CountLanes{0, 1, 0, 0, 0, 0, 0, 0},
+    CountLanes{0, 0, 1, 0, 0, 0, 0, 0}, CountLanes{0, 0, 0, 1, 0, 0, 0, 0},
+    CountLanes{0, 0, 0, 0, 1, 0, 0, 0}, CountLanes{0, 0, 0, 0, 0, 1, 0, 0},
+    CountLanes{0, 0, 0, 0, 0, 0, 1, 0}, CountLanes{0, 0, 0, 0, 0, 0, 0, 1}};
+struct UnitMasses {
+  alignas(16) std::array<std::array<float, bins>, bins> row{};
+  constexpr UnitMasses() {
+    for (int i = 0; i < bins; ++i) row[i][i] = 1.0f;
+  }
+};
+constexpr UnitMasses unit_mass;
+
 }  // namespace
 
 RegionFeatures::RegionFeatures(int colour_channels, int region_side)
@@ -32,7 +53,9 @@ RegionFeatures::RegionFeatures(int colour_channels, int region_side)
       column_x1_(static_cast<std::size_t>(region_side)),
       column_wx_(static_cast<std::size_t>(region_side)),
       grey_(static_cast<std::size_t>(region_side * region_side)),
-      integral_(static_cast<std::size_t>((region_side + 1) * (region_side + 1) * bins_per_patch_)) {
+      counts_(
+          static_cast<std::size_t>((region_side + 1) * (region_side + 1) * colour_channels * bins)),
+      masses_(static_cast<std::size_t>((region_side + 1) * (region_side + 1) * bins)) {
   if (colour_channels != 1 && colour_channels != 3) {
     throw std::invalid_argument("RegionFeatures: 1 or 3 colour channels");
   }
@@ -99,16 +122,22 @@ void RegionFeatures::resample(const cv::Mat& frame, const RegionGeometry& g, dou
 
 template <int channels>
 double RegionFeatures::accumulate() {
-  constexpr int b = (channels + 1) * bins;
-  const int stride = (width_ + 1) * b;
-  std::fill_n(integral_.begin(), stride, 0.0f);
+  constexpr int colour_bins = channels * bins;
+  const int count_stride = (width_ + 1) * colour_bins;
+  const int mass_stride = (width_ + 1) * bins;
+  std::fill_n(counts_.begin(), count_stride, std::uint16_t{0});
+  std::fill_n(masses_.begin(), mass_stride, 0.0f);
   double sum = 0.0;
   double sum_sq = 0.0;
   for (int v = 0; v < height_; ++v) {
-    Eigen::Array<float, b, 1> running = Eigen::Array<float, b, 1>::Zero();
-    float* row = &integral_[static_cast<std::size_t>((v + 1) * stride)];
-    const float* above = row - stride;
-    std::fill_n(row, b, 0.0f);
+    std::array<CountLanes, channels> counted{};
+    Eigen::Array<float, bins, 1> mass = Eigen::Array<float, bins, 1>::Zero();
+    std::uint16_t* count_row = &counts_[static_cast<std::size_t>((v + 1) * count_stride)];
+    const std::uint16_t* count_above = count_row - count_stride;
+    float* mass_row = &masses_[static_cast<std::size_t>((v + 1) * mass_stride)];
+    const float* mass_above = mass_row - mass_stride;
+    std::fill_n(count_row, colour_bins, std::uint16_t{0});
+    std::fill_n(mass_row, bins, 0.0f);
     // Central differences, one-sided at the region's border.
     const float* grey = &grey_[static_cast<std::size_t>(v * width_)];
     const float* grey_up = &grey_[static_cast<std::size_t>(std::max(v - 1, 0) * width_)];
@@ -116,12 +145,23 @@ double RegionFeatures::accumulate() {
         &grey_[static_cast<std::size_t>(std::min(v + 1, height_ - 1) * width_)];
     const float* colour = &samples_[static_cast<std::size_t>(v * width_ * channels)];
     for (int u = 0; u < width_; ++u, colour += channels) {
-      for (int k = 0; k < channels; ++k) running[k * bins + colour_bin(colour[k])] += 1.0f;
+      for (int k = 0; k < channels; ++k) counted[k] += unit_count[colour_bin(colour[k])];
       const float gx = grey[std::min(u + 1, width_ - 1)] - grey[std::max(u - 1, 0)];
       const float gy = grey_down[u] - grey_up[u];
-      running[channels * bins + orientation_bin(gx, gy)] += std::sqrt(gx * gx + gy * gy);
+      mass += ConstBins<bins>(unit_mass.row[orientation_bin(gx, gy)].data()) *
+              std::sqrt(gx * gx + gy * gy);
+      // Sums of counts wrap at 2¹⁶ on a large region; a patch's count, a difference of them, is
+      // exact all the same, being far below it.
+      std::uint16_t* count_out = count_row + (u + 1) * colour_bins;
+      const std::uint16_t* count_in = count_above + (u + 1) * colour_bins;
+      for (int k = 0; k < channels; ++k) {
+        CountLanes above;
+        std::memcpy(&above, count_in + k * bins, sizeof above);
+        above += counted[k];
+        std::memcpy(count_out + k * bins, &above, sizeof above);
+      }
       // Through Eigen the bins are added in SIMD registers; GCC unrolls a plain loop unvectorised.
-      Bins<b>(row + (u + 1) * b) = ConstBins<b>(above + (u + 1) * b) + running;
+      Bins<bins>(mass_row + (u + 1) * bins) = ConstBins<bins>(mass_above + (u + 1) * bins) + mass;
       sum += grey[u];
       sum_sq += static_cast<double>(grey[u]) * grey[u];
     }
@@ -159,28 +199,42 @@ void RegionFeatures::describe_patches(const RegionBox& box, float* out) const {
     xs[k] = std::clamp(static_cast<int>(std::lround(box.x + box.w * k / per_side)), 0, width_);
     ys[k] = std::clamp(static_cast<int>(std::lround(box.y + box.h * k / per_side)), 0, height_);
   }
-  constexpr int b = (channels + 1) * bins;
   constexpr int colour_bins = channels * bins;
-  const int stride = (width_ + 1) * b;
-  // Neighbouring patches share corners: the integral's differences along each of the 9 corner
+  const int count_stride = (width_ + 1) * colour_bins;
+  const int mass_stride = (width_ + 1) * bins;
+  // Neighbouring patches share corners: the integrals' differences along each of the 9 corner
   // rows first, then one difference of two of those per patch.
-  std::array<Eigen::Array<float, b, 1>, (per_side + 1) * per_side> along_row;
+  std::array<std::array<std::uint16_t, colour_bins>, (per_side + 1) * per_side> counts_along;
+  std::array<Eigen::Array<float, bins, 1>, (per_side + 1) * per_side> masses_along;
   for (int r = 0; r <= per_side; ++r) {
-    const float* corners = integral_.data() + ys[r] * stride;
+    const std::uint16_t* count_corners = counts_.data() + ys[r] * count_stride;
+    const float* mass_corners = masses_.data() + ys[r] * mass_stride;
     for (int px = 0; px < per_side; ++px) {
-      along_row[r * per_side + px] =
-          ConstBins<b>(corners + xs[px + 1] * b) - ConstBins<b>(corners + xs[px] * b);
+      const std::uint16_t* right = count_corners + xs[px + 1] * colour_bins;
+      const std::uint16_t* left = count_corners + xs[px] * colour_bins;
+      auto& along = counts_along[static_cast<std::size_t>(r * per_side + px)];
+      for (int i = 0; i < colour_bins; ++i)
+        along[i] = static_cast<std::uint16_t>(right[i] - left[i]);
+      masses_along[static_cast<std::size_t>(r * per_side + px)] =
+          ConstBins<bins>(mass_corners + xs[px + 1] * bins) -
+          ConstBins<bins>(mass_corners + xs[px] * bins);
     }
   }
   for (int py = 0; py < per_side; ++py) {
     for (int px = 0; px < per_side; ++px) {
-      Bins<b> patch(out + (py * per_side + px) * b);
-      patch = along_row[(py + 1) * per_side + px] - along_row[py * per_side + px];
+      const auto above = static_cast<std::size_t>(py * per_side + px);
+      const auto below = static_cast<std::size_t>((py + 1) * per_side + px);
+      float* patch = out + (py * per_side + px) * (colour_bins + bins);
       const float area = static_cast<float>((xs[px + 1] - xs[px]) * (ys[py + 1] - ys[py]));
-      patch.template head<colour_bins>() *= area > 0.0f ? 1.0f / area : 0.0f;
-      const float gradient_mass = patch.template tail<bins>().sum();
-      patch.template tail<bins>() /=
-          gradient_mass + gradient_floor_per_pixel * std::max(area, 1.0f);
+      const float per_pixel = area > 0.0f ? 1.0f / area : 0.0f;
+      for (int i = 0; i < colour_bins; ++i) {
+        patch[i] = static_cast<float>(static_cast<std::uint16_t>(counts_along[below][i] -
+                                                                 counts_along[above][i])) *
+                   per_pixel;
+      }
+      Bins<bins> gradient(patch + colour_bins);
+      gradient = masses_along[below] - masses_along[above];
+      gradient /= gradient.sum() + gradient_floor_per_pixel * std::max(area, 1.0f);
     }
   }
 }

@@ -2,6 +2,7 @@
 // histograms so that any box's 64 patch histograms cost corner lookups, not passes over pixels.
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -79,7 +80,11 @@ class RegionFeatures {
   std::vector<int> column_x1_;
   std::vector<float> column_wx_;  // …and the weight of the right one
   std::vector<float> grey_;       // side²
-  std::vector<float> integral_;   // (side + 1)² × bins, zero row and column first
+  // The integral histograms, zero row and column first: colour counts ((side + 1)² × colour
+  // channels × bins, modulo 2¹⁶: half the bytes of floats to write and read) and gradient masses
+  // ((side + 1)² × bins).
+  std::vector<std::uint16_t> counts_;
+  std::vector<float> masses_;
 };
 
 }  // namespace rgbt::sgt

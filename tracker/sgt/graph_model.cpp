@@ -6,31 +6,81 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <span>
 
 namespace rgbt::sgt {
 namespace {
 
 constexpr Real tiny = 1e-6f;
 
-// Euclidean projection of v onto the probability simplex, entry `excluded` held at 0 (a node is
-// not its own neighbour). The threshold needs only the entries that stay positive, about a
-// quarter of them on real patches: the largest come off a heap until the next cannot stay.
-NodeArray project_onto_simplex(const NodeArray& v, int excluded) {
-  std::array<Real, node_count> heap{};
-  int size = 0;
-  for (int i = 0; i < node_count; ++i) {
-    if (i != excluded) heap[static_cast<std::size_t>(size++)] = v(i);
+// `entries` in descending order, each put at its rank: the number of entries above it, or equal to
+// it and before it. The counts are branch-free and vectorise; the heap this replaces spent most
+// of its time in comparisons that went either way.
+void sort_descending(std::span<const Real> entries, std::span<Real> sorted) {
+  const auto size = static_cast<int>(entries.size());
+  for (int i = 0; i < size; ++i) {
+    const Real value = entries[static_cast<std::size_t>(i)];
+    int rank = 0;
+    for (int j = 0; j < size; ++j) {
+      const Real other = entries[static_cast<std::size_t>(j)];
+      rank += (other > value) | ((other == value) & (j < i));
+    }
+    sorted[static_cast<std::size_t>(rank)] = value;
   }
-  std::make_heap(heap.begin(), heap.begin() + size);
+}
+
+// The simplex projection's threshold from `entries`: they are taken largest first until one
+// cannot stay; then `next`, if given, is tried as the entry after them. False when `next` could
+// stay as well: then more entries than these could.
+bool simplex_threshold(std::span<const Real> entries, std::optional<Real> next, Real& threshold) {
+  std::array<Real, node_count> sorted{};
+  sort_descending(entries, sorted);
+  const auto size = static_cast<int>(entries.size());
   Real cumulative = 0;
-  Real threshold = 0;
-  for (int k = 0; k < size; ++k) {
-    const Real largest = heap.front();
-    std::pop_heap(heap.begin(), heap.begin() + size - k);
+  threshold = 0;
+  for (int k = 0; k < size || (k == size && next); ++k) {
+    const Real largest = k < size ? sorted[static_cast<std::size_t>(k)] : *next;
     const Real candidate = (cumulative + largest - 1) / static_cast<Real>(k + 1);
-    if (largest - candidate <= 0) break;
+    if (largest - candidate <= 0) return true;
+    if (k == size) return false;
     cumulative += largest;
     threshold = candidate;
+  }
+  return true;
+}
+
+// Euclidean projection of v onto the probability simplex, entry `excluded` held at 0 (a node is
+// not its own neighbour). The threshold needs only the entries that stay positive. It never
+// falls below the largest entry less 1, so only the entries above that are sorted, and the
+// largest of the others is tried after them, as a sort of all would have offered it; should
+// rounding keep that one too, all of them decide.
+NodeArray project_onto_simplex(const NodeArray& v, int excluded) {
+  Real largest = -std::numeric_limits<Real>::infinity();
+  for (int i = 0; i < node_count; ++i) {
+    if (i != excluded) largest = std::max(largest, v(i));
+  }
+  std::array<Real, node_count> entries{};
+  int size = 0;
+  std::optional<Real> next;  // the largest entry left out
+  for (int i = 0; i < node_count; ++i) {
+    if (i == excluded) continue;
+    if (v(i) > largest - 1) {
+      entries[static_cast<std::size_t>(size++)] = v(i);
+    } else if (!next || v(i) > *next) {
+      next = v(i);
+    }
+  }
+  Real threshold = 0;
+  if (!simplex_threshold(std::span(entries).first(static_cast<std::size_t>(size)), next,
+                         threshold)) {
+    size = 0;
+    for (int i = 0; i < node_count; ++i) {
+      if (i != excluded) entries[static_cast<std::size_t>(size++)] = v(i);
+    }
+    simplex_threshold(std::span(entries).first(static_cast<std::size_t>(size)), std::nullopt,
+                      threshold);
   }
   NodeArray a = (v - threshold).max(Real{0});
   a(excluded) = 0;

@@ -23,11 +23,11 @@ int colour_bin(float value) {
 }
 
 // A pixel's votes are added to a row's running sums as whole unit rows (row i: 1 in bin i, 0
-// elsewhere), in vector registers. A vote stored into one bin of a sum held in memory made the
-// next vector load of that sum wait for the store: a third of the summing time
-// (docs/sgt.md, "The integral histograms").
+// elsewhere), in vector registers: a vote stored into one bin of a sum held in memory made the
+// next vector load of that sum wait until the store had gone through (docs/sgt.md, item 7).
 // A colour channel's 8 bin counts as one vector of the GCC and clang extension: one SIMD add on
 // SSE2 and NEON, lane by lane where there is none.
+static_assert(bins == 8, "unit_count spells out 8 lanes");
 using CountLanes = std::uint16_t __attribute__((vector_size(bins * sizeof(std::uint16_t))));
 constexpr std::array<CountLanes, bins> unit_count = {
     CountLanes{1, 0, 0, 0, 0, 0, 0, 0}, CountLanes{0, 1, 0, 0, 0, 0, 0, 0},

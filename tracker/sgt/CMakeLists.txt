@@ -16,3 +16,6 @@ rgbt_target_defaults(rgbt_sgt)
 # then a board's boxes drift from the workstation's after a few dozen frames. Without fusion a
 # session replayed here gives the rig's own boxes, bit for bit.
 target_compile_options(rgbt_sgt PRIVATE -ffp-contract=off)
+# Nothing here reads errno, and a square root that may set it is a call the loops over a row's
+# gradients cannot vectorise round.
+target_compile_options(rgbt_sgt PRIVATE -fno-math-errno)

@@ -53,6 +53,8 @@ RegionFeatures::RegionFeatures(int colour_channels, int region_side)
       column_x1_(static_cast<std::size_t>(region_side)),
       column_wx_(static_cast<std::size_t>(region_side)),
       grey_(static_cast<std::size_t>(region_side * region_side)),
+      row_bin_(static_cast<std::size_t>(region_side)),
+      row_magnitude_(static_cast<std::size_t>(region_side)),
       counts_(
           static_cast<std::size_t>((region_side + 1) * (region_side + 1) * colour_channels * bins)),
       masses_(static_cast<std::size_t>((region_side + 1) * (region_side + 1) * bins)) {
@@ -138,18 +140,15 @@ double RegionFeatures::accumulate() {
     const float* mass_above = mass_row - mass_stride;
     std::fill_n(count_row, colour_bins, std::uint16_t{0});
     std::fill_n(mass_row, bins, 0.0f);
-    // Central differences, one-sided at the region's border.
     const float* grey = &grey_[static_cast<std::size_t>(v * width_)];
-    const float* grey_up = &grey_[static_cast<std::size_t>(std::max(v - 1, 0) * width_)];
-    const float* grey_down =
-        &grey_[static_cast<std::size_t>(std::min(v + 1, height_ - 1) * width_)];
+    row_gradients(grey, &grey_[static_cast<std::size_t>(std::max(v - 1, 0) * width_)],
+                  &grey_[static_cast<std::size_t>(std::min(v + 1, height_ - 1) * width_)], width_,
+                  row_bin_.data(), row_magnitude_.data());
     const float* colour = &samples_[static_cast<std::size_t>(v * width_ * channels)];
     for (int u = 0; u < width_; ++u, colour += channels) {
+      const auto column = static_cast<std::size_t>(u);
       for (int k = 0; k < channels; ++k) counted[k] += unit_count[colour_bin(colour[k])];
-      const float gx = grey[std::min(u + 1, width_ - 1)] - grey[std::max(u - 1, 0)];
-      const float gy = grey_down[u] - grey_up[u];
-      mass += ConstBins<bins>(unit_mass.row[orientation_bin(gx, gy)].data()) *
-              std::sqrt(gx * gx + gy * gy);
+      mass += ConstBins<bins>(unit_mass.row[row_bin_[column]].data()) * row_magnitude_[column];
       // Sums of counts wrap at 2¹⁶ on a large region; a patch's count, a difference of them, is
       // exact all the same, being far below it.
       std::uint16_t* count_out = count_row + (u + 1) * colour_bins;

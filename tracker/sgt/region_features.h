@@ -78,8 +78,10 @@ class RegionFeatures {
   std::vector<float> samples_;  // side² × colour channels, 0..255
   std::vector<int> column_x0_;  // per region column: the frame columns it interpolates…
   std::vector<int> column_x1_;
-  std::vector<float> column_wx_;  // …and the weight of the right one
-  std::vector<float> grey_;       // side²
+  std::vector<float> column_wx_;      // …and the weight of the right one
+  std::vector<float> grey_;           // side²
+  std::vector<int> row_bin_;          // per column of the row being summed: its gradient's bin…
+  std::vector<float> row_magnitude_;  // …and magnitude
   // The integral histograms, zero row and column first: colour counts ((side + 1)² × colour
   // channels × bins, modulo 2¹⁶: half the bytes of floats to write and read) and gradient masses
   // ((side + 1)² × bins).

@@ -185,13 +185,8 @@ void ScaleFilter::describe_template(float* out) {
     const float* up = template_.data() + static_cast<std::ptrdiff_t>(std::max(v - 1, 0)) * tw;
     const float* down =
         template_.data() + static_cast<std::ptrdiff_t>(std::min(v + 1, th - 1)) * tw;
-    // The row's gradients in one pass the compiler can vectorise, then their votes.
-    for (int u = 0; u < tw; ++u) {
-      const float gx = row[std::min(u + 1, tw - 1)] - row[std::max(u - 1, 0)];
-      const float gy = down[u] - up[u];
-      row_bin_[static_cast<std::size_t>(u)] = orientation_bin(gx, gy);
-      row_magnitude_[static_cast<std::size_t>(u)] = std::sqrt(gx * gx + gy * gy);
-    }
+    // The row's gradients in one pass the compiler vectorises, then their votes.
+    row_gradients(row, up, down, tw, row_bin_.data(), row_magnitude_.data());
     for (int u = 0; u < tw; ++u) {
       const int bin = row_bin_[static_cast<std::size_t>(u)];
       for (const CellShare& across : column_share_[static_cast<std::size_t>(u)]) {

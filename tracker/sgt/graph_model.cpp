@@ -23,10 +23,8 @@ void sort_descending(std::span<const Real> entries, std::span<Real> sorted) {
   for (int i = 0; i < size; ++i) {
     const Real value = entries[static_cast<std::size_t>(i)];
     int rank = 0;
-    for (int j = 0; j < size; ++j) {
-      const Real other = entries[static_cast<std::size_t>(j)];
-      rank += (other > value) | ((other == value) & (j < i));
-    }
+    for (int j = 0; j < i; ++j) rank += entries[static_cast<std::size_t>(j)] >= value;
+    for (int j = i; j < size; ++j) rank += entries[static_cast<std::size_t>(j)] > value;
     sorted[static_cast<std::size_t>(rank)] = value;
   }
 }

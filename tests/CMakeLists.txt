@@ -19,13 +19,15 @@ endfunction()
 set(core_test_sources unit/alignment_estimator_test.cpp unit/calibration_test.cpp unit/rt_test.cpp
                       unit/thermal_registration_test.cpp
                       unit/rendered_scene.cpp unit/scale_filter_test.cpp unit/sgt_core_test.cpp
-                      unit/sgt_weights_test.cpp
+                      unit/sgt_exactness_test.cpp unit/sgt_weights_test.cpp
                       unit/test_data.cpp)
 set(core_test_libraries rgbt_rt rgbt_calibration rgbt_sgt opencv_imgproc)
 if(TARGET opencv_imgcodecs)
   list(APPEND core_test_sources unit/alignment_roadscene_test.cpp)
   list(APPEND core_test_libraries opencv_imgcodecs)
 endif()
+# Its plain forms must round as the tracker does, unfused, on the boards too (tracker/sgt).
+set_source_files_properties(unit/sgt_exactness_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 rgbt_test_program(rgbt_core_tests GTest::gtest_main "${core_test_libraries}" ${core_test_sources})
 gtest_discover_tests(rgbt_core_tests DISCOVERY_TIMEOUT 120)
 

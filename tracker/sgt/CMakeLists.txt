@@ -16,6 +16,7 @@ rgbt_target_defaults(rgbt_sgt)
 # then a board's boxes drift from the workstation's after a few dozen frames. Without fusion a
 # session replayed here gives the rig's own boxes, bit for bit.
 target_compile_options(rgbt_sgt PRIVATE -ffp-contract=off)
-# Nothing here reads errno, and a square root that may set it is a call the loops over a row's
-# gradients cannot vectorise round.
+# Nothing here reads errno (set by sqrt, exp, pow and the like on a domain error), and a square
+# root that may set it is a call the loops over a row's gradients cannot vectorise round. The
+# results are the same IEEE ones.
 target_compile_options(rgbt_sgt PRIVATE -fno-math-errno)

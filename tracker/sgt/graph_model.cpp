@@ -49,11 +49,19 @@ bool simplex_threshold(std::span<const Real> entries, std::optional<Real> next, 
   return true;
 }
 
-// Euclidean projection of v onto the probability simplex, entry `excluded` held at 0 (a node is
-// not its own neighbour). The threshold needs only the entries that stay positive. It never
-// falls below the largest entry less 1, so only the entries above that are sorted, and the
-// largest of the others is tried after them, as a sort of all would have offered it; should
-// rounding keep that one too, all of them decide.
+// Σ_i ‖column_i‖: the l2,1 norm used for the noise E.
+double column_norms(const FeatureMatrix& m) {
+  double total = 0.0;
+  for (int i = 0; i < m.cols(); ++i) total += m.col(i).norm();
+  return total;
+}
+
+}  // namespace
+
+// The threshold needs only the entries that stay positive. It never falls below the largest entry
+// less 1, so only the entries above that are sorted, and the largest of the others is tried after
+// them, as a sort of all would have offered it; should rounding keep that one too, all of them
+// decide.
 NodeArray project_onto_simplex(const NodeArray& v, int excluded) {
   Real largest = -std::numeric_limits<Real>::infinity();
   for (int i = 0; i < node_count; ++i) {
@@ -84,15 +92,6 @@ NodeArray project_onto_simplex(const NodeArray& v, int excluded) {
   a(excluded) = 0;
   return a;
 }
-
-// Σ_i ‖column_i‖: the l2,1 norm used for the noise E.
-double column_norms(const FeatureMatrix& m) {
-  double total = 0.0;
-  for (int i = 0; i < m.cols(); ++i) total += m.col(i).norm();
-  return total;
-}
-
-}  // namespace
 
 GraphModel::GraphModel(const SgtParams& params) : params_(params) {
   for (int m = 0; m < max_modalities; ++m) {

@@ -24,9 +24,9 @@ int colour_bin(float value) {
 
 // A pixel's votes are added to a row's running sums as whole unit rows (row i: 1 in bin i, 0
 // elsewhere), in vector registers: a vote stored into one bin of a sum held in memory made the
-// next vector load of that sum wait until the store had gone through (docs/sgt.md, item 7).
-// A colour channel's 8 bin counts as one vector of the GCC and clang extension: one SIMD add on
-// SSE2 and NEON, lane by lane where there is none.
+// next vector load of that sum wait until the store had gone through (docs/sgt.md, "Three exact
+// speed-ups"). A colour channel's 8 bin counts as one vector of the GCC and clang extension: one
+// SIMD add on SSE2 and NEON, in narrower pieces where there is none.
 static_assert(bins == 8, "unit_count spells out 8 lanes");
 using CountLanes = std::uint16_t __attribute__((vector_size(bins * sizeof(std::uint16_t))));
 constexpr std::array<CountLanes, bins> unit_count = {
@@ -150,7 +150,8 @@ double RegionFeatures::accumulate() {
       for (int k = 0; k < channels; ++k) counted[k] += unit_count[colour_bin(colour[k])];
       mass += ConstBins<bins>(unit_mass.row[row_bin_[column]].data()) * row_magnitude_[column];
       // Sums of counts wrap at 2¹⁶ on a large region; a patch's count, a difference of them, is
-      // exact all the same, being far below it.
+      // exact all the same while the patch holds fewer than 65,536 pixels: a box under 2,048
+      // region pixels a side, where the region is at most 320.
       std::uint16_t* count_out = count_row + (u + 1) * colour_bins;
       const std::uint16_t* count_in = count_above + (u + 1) * colour_bins;
       for (int k = 0; k < channels; ++k) {

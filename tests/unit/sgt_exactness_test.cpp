@@ -1,9 +1,11 @@
 // SGT's fast paths against their plain forms, bit for bit: the simplex projection against a sort
 // of every entry, the orientation bins and a row's gradients against turning each gradient round,
-// and the integral's 16-bit colour counts on a region of more than 2¹⁶ pixels.
+// the integral's 16-bit colour counts on a region of more than 2¹⁶ pixels, and the SVM's dot
+// products four at a time against one at a time.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <opencv2/core.hpp>
 #include <random>
@@ -12,6 +14,7 @@
 #include "tracker/sgt/graph_model.h"
 #include "tracker/sgt/orientation_bins.h"
 #include "tracker/sgt/region_features.h"
+#include "tracker/sgt/structured_svm.h"
 
 namespace rgbt::sgt {
 namespace {
@@ -146,6 +149,33 @@ TEST(SgtExactness, PatchCountsAreExactWhereTheIntegralsSumsWrap) {
       }
     }
     for (int b = 0; b < bins; ++b) EXPECT_EQ(patch[3 * bins + b], 0.0f);  // a flat region
+  }
+}
+
+// Entries from 1e-3 to 1e3 of both signs: each sum's rounding depends on the order of its
+// additions, so one taken in any other order differs. Counts of 0 to 9 take the four-at-a-time
+// groups and the remainder after them.
+TEST(SgtExactness, DotProductsFourAtATimeEqualOneAtATime) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<float> exponent(-3.0f, 3.0f);
+  std::bernoulli_distribution negative(0.5);
+  const auto entry = [&] {
+    return (negative(random) ? -1.0f : 1.0f) * std::pow(10.0f, exponent(random));
+  };
+  constexpr int dimensions = 301;
+  for (int count = 0; count <= 9; ++count) {
+    std::vector<float> a(dimensions);
+    std::vector<float> b(static_cast<std::size_t>(count * dimensions));
+    std::generate(a.begin(), a.end(), entry);
+    std::generate(b.begin(), b.end(), entry);
+    std::vector<float> out(static_cast<std::size_t>(count), -1.0f);
+    dot_each(a.data(), b.data(), dimensions, count, out.data());
+    for (int k = 0; k < count; ++k) {
+      float plain = 0.0f;
+      for (int d = 0; d < dimensions; ++d)
+        plain += a[static_cast<std::size_t>(d)] * b[static_cast<std::size_t>(k * dimensions + d)];
+      EXPECT_EQ(out[static_cast<std::size_t>(k)], plain) << "vector " << k << " of " << count;
+    }
   }
 }
 

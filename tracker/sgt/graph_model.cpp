@@ -197,25 +197,25 @@ void GraphModel::update_noise(int m, const FeatureMatrix& x) {
 }
 
 // Group shrinkage of Z + Y_J/μ: each coefficient (j, i) is kept or dropped in all modalities at
-// once, which is what makes the representation joint.
+// once, which is what makes the representation joint. Whole-matrix expressions, vectorised: each
+// entry's sum of squares still adds the modalities in order, as one coefficient at a time would.
 void GraphModel::update_sparse_copy() {
   const Real threshold = static_cast<Real>(params_.gamma) / mu_;
-  for (int col = 0; col < node_count; ++col) {
-    for (int row = 0; row < node_count; ++row) {
-      Real norm2 = 0;
-      for (int m = 0; m < modalities_; ++m) {
-        const auto i = static_cast<std::size_t>(m);
-        const Real v = z_[i](row, col) + y_sparse_[i](row, col) / mu_;
-        j_[i](row, col) = v;
-        norm2 += v * v;
-      }
-      const Real norm = std::sqrt(norm2);
-      // A patch is represented by the others (diag Z = 0): else Z = I fits every patch exactly,
-      // all representations are equally far apart and the affinity says nothing.
-      const Real keep = row != col && norm > threshold ? 1 - threshold / norm : 0;
-      for (int m = 0; m < modalities_; ++m) j_[static_cast<std::size_t>(m)](row, col) *= keep;
-    }
+  NodeMatrix norm = NodeMatrix::Zero();
+  for (int m = 0; m < modalities_; ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    j_[i] = z_[i] + y_sparse_[i] / mu_;
+    norm.array() += j_[i].array().square();
   }
+  // std::sqrt, which the compiler vectorises correctly rounded: Eigen's fast-math square root of
+  // a packet is an approximation, and not that of one coefficient at a time.
+  std::transform(norm.data(), norm.data() + norm.size(), norm.data(),
+                 [](Real v) { return std::sqrt(v); });
+  NodeMatrix keep = (norm.array() > threshold).select(Real{1} - threshold / norm.array(), Real{0});
+  // A patch is represented by the others (diag Z = 0): else Z = I fits every patch exactly,
+  // all representations are equally far apart and the affinity says nothing.
+  keep.diagonal().setZero();
+  for (int m = 0; m < modalities_; ++m) j_[static_cast<std::size_t>(m)].array() *= keep.array();
 }
 
 // K (2δL + μI) = μZ + Y_K: one Cholesky of an n × n matrix shared by the modalities.

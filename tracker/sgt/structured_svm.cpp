@@ -11,7 +11,40 @@ namespace {
 
 constexpr float zero_beta = 1e-8f;
 
+float plain_dot(const float* a, const float* b, int dimensions) {
+  float sum = 0.0f;
+  for (int d = 0; d < dimensions; ++d) sum += a[d] * b[d];
+  return sum;
+}
+
 }  // namespace
+
+void dot_each(const float* a, const float* first, int dimensions, int count, float* out) {
+  const auto stride = static_cast<std::size_t>(dimensions);
+  int k = 0;
+  for (; k + 4 <= count; k += 4) {
+    const float* b0 = first + static_cast<std::size_t>(k) * stride;
+    const float* b1 = b0 + stride;
+    const float* b2 = b1 + stride;
+    const float* b3 = b2 + stride;
+    float s0 = 0.0f;
+    float s1 = 0.0f;
+    float s2 = 0.0f;
+    float s3 = 0.0f;
+    for (int d = 0; d < dimensions; ++d) {
+      s0 += a[d] * b0[d];
+      s1 += a[d] * b1[d];
+      s2 += a[d] * b2[d];
+      s3 += a[d] * b3[d];
+    }
+    out[k] = s0;
+    out[k + 1] = s1;
+    out[k + 2] = s2;
+    out[k + 3] = s3;
+  }
+  for (; k < count; ++k)
+    out[k] = plain_dot(a, first + static_cast<std::size_t>(k) * stride, dimensions);
+}
 
 StructuredSvm::StructuredSvm(int dimensions, const SgtCapacity& capacity, const SgtParams& params)
     : dimensions_(dimensions),
@@ -42,18 +75,17 @@ void StructuredSvm::reset() {
 }
 
 float StructuredSvm::dot(const float* a, const float* b) const {
-  float sum = 0.0f;
-  for (int d = 0; d < dimensions_; ++d) sum += a[d] * b[d];
-  return sum;
+  return plain_dot(a, b, dimensions_);
 }
 
 void StructuredSvm::update(const float* samples, const float* losses, int count) {
   count = std::min(count, static_cast<int>(sample_gradient_.size()));
   // The most violated box of the new frame: the smallest −loss − wᵀΦ.
+  dot_each(w_.data(), samples, dimensions_, count, sample_gradient_.data());
   int worst = 0;
   for (int k = 0; k < count; ++k) {
     sample_gradient_[static_cast<std::size_t>(k)] =
-        -losses[k] - dot(w_.data(), samples + static_cast<std::size_t>(k) * dimensions_);
+        -losses[k] - sample_gradient_[static_cast<std::size_t>(k)];
     if (sample_gradient_[static_cast<std::size_t>(k)] <
         sample_gradient_[static_cast<std::size_t>(worst)]) {
       worst = k;
@@ -77,11 +109,8 @@ void StructuredSvm::update(const float* samples, const float* losses, int count)
 int StructuredSvm::add_support_vector(const float* psi, float loss, int pattern, bool positive) {
   const int k = count_++;
   std::copy_n(psi, dimensions_, vector_of(k));
-  for (int other = 0; other <= k; ++other) {
-    const float value = dot(vector_of(k), vector_of(other));
-    gram(k, other) = value;
-    gram(other, k) = value;
-  }
+  dot_each(vector_of(k), vector_of(0), dimensions_, k + 1, &gram(k, 0));
+  for (int other = 0; other < k; ++other) gram(other, k) = gram(k, other);
   const auto i = static_cast<std::size_t>(k);
   beta_[i] = 0.0f;
   loss_[i] = loss;

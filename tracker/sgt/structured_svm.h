@@ -8,6 +8,11 @@
 
 namespace rgbt::sgt {
 
+// a·b for each of `count` vectors b, `dimensions` floats apart from `first`, into out: every sum
+// taken in the order of one plain loop over the dimensions, so bit for bit that loop's, but four
+// at a time, so that each addition does not wait for the one before it.
+void dot_each(const float* a, const float* first, int dimensions, int count, float* out);
+
 class StructuredSvm {
  public:
   StructuredSvm(int dimensions, const SgtCapacity& capacity, const SgtParams& params);

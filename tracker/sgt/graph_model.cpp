@@ -33,7 +33,7 @@ void sort_descending(std::span<const Real> entries, std::span<Real> sorted) {
 // cannot stay; then `next`, if given, is tried as the entry after them. False when `next` could
 // stay as well: then more entries than these could.
 bool simplex_threshold(std::span<const Real> entries, std::optional<Real> next, Real& threshold) {
-  std::array<Real, node_count> sorted{};
+  std::array<Real, node_count> sorted;  // not zero-filled: every entry read is written first
   sort_descending(entries, sorted);
   const auto size = static_cast<int>(entries.size());
   Real cumulative = 0;
@@ -47,6 +47,30 @@ bool simplex_threshold(std::span<const Real> entries, std::optional<Real> next, 
     threshold = candidate;
   }
   return true;
+}
+
+// The entries of v but `excluded` that are above `floor`, in order, in `entries[0, size)`, and
+// the largest of the others, if any.
+struct Collected {
+  int size = 0;
+  std::optional<Real> next;
+};
+
+Collected collect_above(const NodeArray& v, int excluded, Real floor,
+                        std::array<Real, node_count>& entries) {
+  int size = 0;
+  bool below = false;
+  Real next = 0;
+  for (int i = 0; i < node_count; ++i) {
+    if (i == excluded) continue;
+    if (v(i) > floor) {
+      entries[static_cast<std::size_t>(size++)] = v(i);
+    } else if (!below || v(i) > next) {
+      next = v(i);
+      below = true;
+    }
+  }
+  return {size, below ? std::optional<Real>(next) : std::nullopt};
 }
 
 // Σ_i ‖column_i‖: the l2,1 norm used for the noise E.
@@ -67,26 +91,15 @@ NodeArray project_onto_simplex(const NodeArray& v, int excluded) {
   for (int i = 0; i < node_count; ++i) {
     if (i != excluded) largest = std::max(largest, v(i));
   }
-  std::array<Real, node_count> entries{};
-  int size = 0;
-  std::optional<Real> next;  // the largest entry left out
-  for (int i = 0; i < node_count; ++i) {
-    if (i == excluded) continue;
-    if (v(i) > largest - 1) {
-      entries[static_cast<std::size_t>(size++)] = v(i);
-    } else if (!next || v(i) > *next) {
-      next = v(i);
-    }
-  }
+  std::array<Real, node_count> entries;
+  Collected collected = collect_above(v, excluded, largest - 1, entries);
+  const auto taken = [&] {
+    return std::span(entries).first(static_cast<std::size_t>(collected.size));
+  };
   Real threshold = 0;
-  if (!simplex_threshold(std::span(entries).first(static_cast<std::size_t>(size)), next,
-                         threshold)) {
-    size = 0;
-    for (int i = 0; i < node_count; ++i) {
-      if (i != excluded) entries[static_cast<std::size_t>(size++)] = v(i);
-    }
-    simplex_threshold(std::span(entries).first(static_cast<std::size_t>(size)), std::nullopt,
-                      threshold);
+  if (!simplex_threshold(taken(), collected.next, threshold)) {
+    collected = collect_above(v, excluded, -std::numeric_limits<Real>::infinity(), entries);
+    simplex_threshold(taken(), collected.next, threshold);
   }
   NodeArray a = (v - threshold).max(Real{0});
   a(excluded) = 0;

@@ -27,20 +27,17 @@ int colour_bin(float value) {
 // next vector load of that sum wait until the store had gone through (docs/sgt.md, "Three exact
 // speed-ups"). A colour channel's 8 bin counts as one vector of the GCC and clang extension: one
 // SIMD add on SSE2 and NEON, in narrower pieces where there is none.
-static_assert(bins == 8, "unit_count spells out 8 lanes");
 using CountLanes = std::uint16_t __attribute__((vector_size(bins * sizeof(std::uint16_t))));
-constexpr std::array<CountLanes, bins> unit_count = {
-    CountLanes{1, 0, 0, 0, 0, 0, 0, 0}, CountLanes{0, 1, 0, 0, 0, 0, 0, 0},
-    CountLanes{0, 0, 1, 0, 0, 0, 0, 0}, CountLanes{0, 0, 0, 1, 0, 0, 0, 0},
-    CountLanes{0, 0, 0, 0, 1, 0, 0, 0}, CountLanes{0, 0, 0, 0, 0, 1, 0, 0},
-    CountLanes{0, 0, 0, 0, 0, 0, 1, 0}, CountLanes{0, 0, 0, 0, 0, 0, 0, 1}};
-struct UnitMasses {
-  alignas(16) std::array<std::array<float, bins>, bins> row{};
-  constexpr UnitMasses() {
-    for (int i = 0; i < bins; ++i) row[i][i] = 1.0f;
-  }
-};
-constexpr UnitMasses unit_mass;
+
+// Built when the program starts: a vector type's lanes cannot be written in a constant expression.
+template <typename Row>
+std::array<Row, bins> unit_rows() {
+  std::array<Row, bins> rows{};
+  for (int i = 0; i < bins; ++i) rows[static_cast<std::size_t>(i)][i] = 1;
+  return rows;
+}
+const std::array<CountLanes, bins> unit_count = unit_rows<CountLanes>();
+const std::array<std::array<float, bins>, bins> unit_mass = unit_rows<std::array<float, bins>>();
 
 }  // namespace
 
@@ -148,7 +145,7 @@ double RegionFeatures::accumulate() {
     for (int u = 0; u < width_; ++u, colour += channels) {
       const auto column = static_cast<std::size_t>(u);
       for (int k = 0; k < channels; ++k) counted[k] += unit_count[colour_bin(colour[k])];
-      mass += ConstBins<bins>(unit_mass.row[row_bin_[column]].data()) * row_magnitude_[column];
+      mass += ConstBins<bins>(unit_mass[row_bin_[column]].data()) * row_magnitude_[column];
       // Sums of counts wrap at 2¹⁶ on a large region; a patch's count, a difference of them, is
       // exact all the same while the patch holds fewer than 65,536 pixels: a box under 2,048
       // region pixels a side, where the region is at most 320.

@@ -33,7 +33,9 @@ void sort_descending(std::span<const Real> entries, std::span<Real> sorted) {
 // cannot stay; then `next`, if given, is tried as the entry after them. False when `next` could
 // stay as well: then more entries than these could.
 bool simplex_threshold(std::span<const Real> entries, std::optional<Real> next, Real& threshold) {
-  std::array<Real, node_count> sorted;  // not zero-filled: every entry read is written first
+  // Not zero-filled: each entry has a rank of its own, so every one read is written first. Ranks
+  // would collide on NaN, which collect_above() never collects.
+  std::array<Real, node_count> sorted;
   sort_descending(entries, sorted);
   const auto size = static_cast<int>(entries.size());
   Real cumulative = 0;

@@ -26,8 +26,8 @@ using FeatureGram = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::C
                                   max_feature_rows, max_feature_rows>;
 
 // Euclidean projection of v onto the probability simplex with entry `excluded` held at 0 (a node
-// is not its own neighbour): each column of the affinity A. Exactly the result of sorting every
-// entry and taking them largest first, bit for bit, in a fraction of the time.
+// is not its own neighbour): each column of the affinity A. For finite entries, exactly the result
+// of sorting every entry and taking them largest first, bit for bit, in a fraction of the time.
 NodeArray project_onto_simplex(const NodeArray& v, int excluded);
 
 class GraphModel {

@@ -29,7 +29,7 @@ int colour_bin(float value) {
 // SIMD add on SSE2 and NEON, in narrower pieces where there is none.
 using CountLanes = std::uint16_t __attribute__((vector_size(bins * sizeof(std::uint16_t))));
 
-// Built when the program starts: a vector type's lanes cannot be written in a constant expression.
+// Built when the program starts: a constant expression cannot assign one lane of a vector type.
 template <typename Row>
 std::array<Row, bins> unit_rows() {
   std::array<Row, bins> rows{};

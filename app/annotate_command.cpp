@@ -7,11 +7,25 @@
 #include <string>
 #include <vector>
 
-#include "app/annotation/dataset_export.h"
-#include "app/annotation/workbench.h"
+#include "operator/annotation/dataset_export.h"
+#include "operator/annotation/workbench.h"
 #include "app/commands.h"
 
 namespace rgbt::app {
+
+using op::AnnotatedSequence;
+using op::AnnotationSource;
+using op::Workbench;
+using op::WorkbenchSettings;
+using op::check_attribute;
+using op::cut_sequence;
+using op::export_dataset;
+using op::export_record_now;
+using op::named_cut;
+using op::parse_cut;
+using op::parse_listen;
+using op::read_annotation_source;
+
 namespace {
 
 struct AnnotateOptions {
@@ -57,7 +71,7 @@ void run_export(const AnnotateOptions& options) {
 // threads start, so they inherit the mask and only this thread takes them.
 void run_workbench(const AnnotateOptions& options) {
   WorkbenchSettings settings;
-  parse_console_listen(options.listen, settings.http, "--listen");
+  parse_listen(options.listen, settings.http, "--listen");
   settings.http.token_file = options.token_file;
   const std::filesystem::path source = std::filesystem::path(options.source).lexically_normal();
   // Beside the source, never in it: "walk-01/" saves to walk-01.annotation.

@@ -4,11 +4,12 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "app/calibration_file.h"
+#include "calibration/calibration_file.h"
 #include "app/commands.h"
-#include "app/hardware_rig.h"
-#include "app/rig_alignment.h"
-#include "app/simulated_rig.h"
+#include "app/rig_config.h"
+#include "rig/hardware_rig.h"
+#include "rig/rig_alignment.h"
+#include "rig/simulated_rig.h"
 #include "base/atomic_file.h"
 #include "base/image_folder.h"
 #include "base/image_header.h"
@@ -17,6 +18,16 @@
 #include "calibration/collimator_target.h"
 
 namespace rgbt::app {
+
+using calibration::calibration_json;
+using calibration::save_calibration;
+using rig::CalibrationSettings;
+using rig::HardwareRig;
+using rig::SimulatedRig;
+using rig::calibrate_rig;
+using rig::fit_calibration;
+using rig::point_from;
+
 namespace {
 
 namespace fs = std::filesystem;

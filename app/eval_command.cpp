@@ -8,12 +8,16 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/session_folder.h"
+#include "rig/session_folder.h"
 #include "base/atomic_file.h"
 #include "eval/plots.h"
 #include "eval/report.h"
 
 namespace rgbt::app {
+
+using rig::complete_frames;
+using rig::is_session;
+
 namespace {
 
 struct EvalOptions {

@@ -1,30 +1,12 @@
-// How a range and a refusal read in the rig's errors.
+// The commands' option checks against the rig's input limits.
 #include "app/input_limits.h"
 
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include "app/commands.h"
 
 namespace rgbt::app {
-namespace {
-
-std::string number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", v);
-  return text;
-}
-
-}  // namespace
-
-std::string Range::text() const {
-  return (min_open ? "(" : "[") + number(min) + ", " + number(max) + (max_open ? ")" : "]");
-}
-
-std::string Range::refusal(const std::string& value) const {
-  return value + " is outside " + text() + (*why != '\0' ? std::string(" (") + why + ")" : "");
-}
 
 CLI::Validator within(const Range& range) {
   return CLI::Validator(

@@ -4,41 +4,14 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <string>
+
+#include "base/range.h"
 
 namespace rgbt::app {
 
-// The values a number may take: from `min` to `max`, each end included unless marked open, and
-// why the ends are where they are (the error says it).
-struct Range {
-  double min;
-  double max;
-  const char* why = "";
-  bool min_open = false;
-  bool max_open = false;
+using base::Range;
+using base::frame_side_px;
 
-  // False for NaN: no comparison holds for it.
-  bool holds(double v) const {
-    return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
-  }
-  // "[2, 32]", "(0, 180)"
-  std::string text() const;
-  // "VALUE is outside RANGE (WHY)"
-  std::string refusal(const std::string& value) const;
-};
-
-// The files the configuration and calibration are read from: both are a few kilobytes
-// (config/rig.yaml with every comment is under 4 KiB); the cap keeps the parser's memory bounded
-// whatever file is named, a device or a FIFO included.
-inline constexpr std::size_t max_yaml_file_bytes = 64 * 1024;
-// No setting holds more (a calibration sweep of one position per 2° of the table's whole turn
-// has 180): a longer list is a mistake, and each element costs the parser hundreds of bytes.
-inline constexpr std::size_t max_yaml_list_length = 256;
-
-// A camera's (or the simulated rig's) frame: 32 px is the smallest the tracker's patch grid and
-// the drift estimator's search fit in; 4096 px the largest the frame pools are sized for (a
-// 4096×4096 pair with its slots is already about 400 MB).
-inline const Range frame_side_px{32, 4096, "32: the tracker's patch grid; 4096: the frame pools"};
 // The simulated thermal camera's frame, rate and lens; 0 takes the CCD's size or field of view.
 inline const Range thermal_side_px{0, 4096, "0: the CCD's; else as a camera's frame side"};
 // From a Lepton's 8.7 Hz (under 9, the export limit) and below, to a Boson's 60 Hz and above.
@@ -66,9 +39,5 @@ inline const Range fifo_priority{0, 99, "0: none; SCHED_FIFO's priorities are 1-
 inline const Range cpu_number{-1, 1023, "-1: any; a CPU set holds 1024"};
 inline const Range run_seconds{0, 31 * 24 * 3600.0, "0: until stopped; at most 31 days"};
 inline const Range run_cycles{1, 1e12, "at least one cycle"};
-// The console's TCP port (`--console`, `console.port`); 0 in the configuration: no console.
-inline const Range console_port{0, 65535, "0: no console; else a TCP port"};
-// A console token shorter than this could be guessed over the network in reasonable time.
-inline constexpr std::size_t min_console_token_chars = 16;
 
 }  // namespace rgbt::app

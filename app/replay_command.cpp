@@ -7,9 +7,12 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "app/console/console.h"
-#include "app/loop_runner.h"
-#include "app/session_folder.h"
+#include "app/rig_config.h"
+#include "app/rig_console.h"
+#include "operator/console/console.h"
+#include "rig/rig_controls.h"
+#include "rig/loop_runner.h"
+#include "rig/session_folder.h"
 #include "base/atomic_file.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/sim/sim_rig.h"
@@ -17,6 +20,24 @@
 #include "tracker/registry.h"
 
 namespace rgbt::app {
+
+using op::Console;
+using op::ConsoleSettings;
+using op::parse_listen;
+using rig::CaptureBand;
+using rig::CaptureThread;
+using rig::CycleRecord;
+using rig::LoopFigures;
+using rig::LoopReport;
+using rig::LoopRun;
+using rig::RigLoop;
+using rig::RigLoopConfig;
+using rig::complete_frames;
+using rig::drive_loop;
+using rig::is_session;
+using rig::summary_text;
+using rig::write_stats_json;
+
 namespace {
 namespace fs = std::filesystem;
 
@@ -26,9 +47,10 @@ struct ReplayOptions {
   bool virtual_clock = false;
   std::string out;
   std::string stats;
-  double fps = 30.0;       // for sequences without timestamps
-  double hfov_deg = 40.0;  // the CCD's horizontal field of view, for the servo's focal length
-  std::string tracker = "sgt";
+  double fps = 30.0;      // for sequences without timestamps
+  double hfov_deg = 0.0;  // the CCD's horizontal field of view, for the servo; 0: the config's
+  std::string tracker;    // empty: the configuration's
+  std::string config_file;  // empty: the session's own, or the defaults for a sequence
   std::string console;  // ADDR:PORT, with --realtime
 };
 
@@ -37,6 +59,28 @@ struct ReplayOutput {
   std::string boxes;
   std::string angles;
 };
+
+// The configuration a replay runs on: --config's file, else what the session recorded (its last
+// segment's), else (a benchmark sequence) the defaults; then what the command line says.
+RigConfig replay_configuration(const ReplayOptions& options, bool session) {
+  RigConfig config = default_rig_config();
+  if (!options.config_file.empty()) {
+    config = load_rig_config(options.config_file);
+  } else if (session) {
+    const rig::RecordedConfiguration recorded = rig::recorded_configuration(options.source);
+    config = parse_rig_config(recorded.text, recorded.where);
+    if (recorded.segments_differ)
+      std::cerr << "note: " << options.source
+                << "'s segments ran on different configurations: the replay takes the last "
+                   "one's (--config FILE for another)\n";
+  }
+  if (!options.tracker.empty()) {
+    check_tracker_name(options.tracker);
+    config.tracker = options.tracker;
+  }
+  if (options.hfov_deg > 0) config.hfov_deg = config.sim.hfov_deg = options.hfov_deg;
+  return config;
+}
 
 void replay(const ReplayOptions& options) {
   const fs::path folder = options.source;
@@ -48,6 +92,7 @@ void replay(const ReplayOptions& options) {
   const std::size_t frames = session ? complete_frames(folder, "replay") : 0;
   if (session && frames == 0)
     throw std::runtime_error(folder.string() + ": the session holds no complete frame");
+  const RigConfig config = replay_configuration(options, session);
   eval::Protocol protocol = eval::Protocol::rgbt234;
   const Box start = eval::initial_box(folder, eval::load_sequence_truth(folder, protocol, frames));
   const bool virtual_time = !options.realtime;
@@ -56,7 +101,7 @@ void replay(const ReplayOptions& options) {
   drivers::sim::SceneConfig no_scene;
   no_scene.height = 16;
   no_scene.pixels_per_degree = 1.0;
-  const drivers::TurntableMechanics mechanics;
+  const drivers::TurntableMechanics& mechanics = config.turntable;
   drivers::sim::PlantConfig plant;
   plant.steps_per_degree = mechanics.steps_per_degree();
   drivers::sim::SimRig rig(base, no_scene, plant);
@@ -74,28 +119,32 @@ void replay(const ReplayOptions& options) {
   ccd.configure(source);
   source.device = (folder / "infrared").string();
   ir.configure(source);
-  CaptureThread visible(ccd, CaptureBand::visible);
-  CaptureThread thermal(ir, CaptureBand::thermal);
-  const std::unique_ptr<Tracker> tracker = make_tracker(options.tracker);
-  drivers::ServoConfig servo_config;
-  servo_config.focal_px = drivers::focal_length_px(ccd.granted().width, options.hfov_deg);
+  CaptureThread visible(ccd, CaptureBand::visible, config.thermal_mapping);
+  CaptureThread thermal(ir, CaptureBand::thermal, config.thermal_mapping);
+  const std::unique_ptr<Tracker> tracker = make_tracker(config.tracker);
+  drivers::ServoConfig servo_config = config.servo;
+  // The lens the session was recorded through: the simulated CCD's, or the configured one's.
+  servo_config.focal_px = drivers::focal_length_px(
+      ccd.granted().width, config.simulated ? config.sim.hfov_deg : config.hfov_deg);
   drivers::AxisServo servo(servo_config);
   drivers::convert_on_calling_thread();
-  RigLoopConfig config;
-  config.period_ns = static_cast<std::int64_t>(1e9 / ccd.granted().fps);
-  config.camera_stall_ns = 10'000'000'000;  // a recording's pauses are not a stalled camera
+  rig::RigLoopConfig loop_config = config.loop;
+  loop_config.period_ns = static_cast<std::int64_t>(1e9 / ccd.granted().fps);
+  loop_config.camera_stall_ns = 10'000'000'000;  // a recording's pauses are not a stalled camera
   ccd.start();
   ir.start();
-  RigLoop loop(rig, visible, thermal, *tracker, table, servo, config);
+  RigLoop loop(rig, visible, thermal, *tracker, table, servo, loop_config);
   loop.start_from(start);
   // The operator's console over the replay, as over the rig: a session's frames in the live
   // view, and a target dragged onto them taken at the next cycle.
+  rig::TurntableControl table_control(table);
   std::unique_ptr<Console> console;
   std::function<void(const CycleRecord&)> observe_console;
   if (!options.console.empty()) {
     ConsoleSettings settings;
-    parse_console_listen(options.console, settings);
-    console = std::make_unique<Console>(settings, table, ccd.granted().width, ccd.granted().height);
+    parse_listen(options.console, settings);
+    console =
+        std::make_unique<Console>(settings, table_control, ccd.granted().width, ccd.granted().height);
     observe_console = attach_console(*console, loop);
     std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
               << std::endl;
@@ -121,7 +170,7 @@ void replay(const ReplayOptions& options) {
   table.stop_thread();
   const LoopFigures figures = report.figures(loop);
   std::cout << "replayed " << folder.string() << " (" << ccd.frames() << " frames, "
-            << (virtual_time ? "virtual clock" : "real time") << "), " << options.tracker << "\n"
+            << (virtual_time ? "virtual clock" : "real time") << "), " << config.tracker << "\n"
             << summary_text(figures);
   if (virtual_time)
     std::printf("replay rate %.1f frames/s of wall time\n",
@@ -161,10 +210,15 @@ void add_replay_command(CLI::App& app) {
   command->add_option("--fps", options->fps, "Frame rate of a sequence without timestamps")
       ->capture_default_str()
       ->check(within(camera_fps));
-  command->add_option("--hfov", options->hfov_deg, "The CCD's horizontal field of view, degrees")
-      ->capture_default_str()
+  command->add_option("--config", options->config_file,
+                      "Replay on this rig configuration instead of the one the session recorded "
+                      "(a sequence: instead of the defaults)");
+  command
+      ->add_option("--hfov", options->hfov_deg,
+                   "The CCD's horizontal field of view, degrees (default: the configuration's)")
       ->check(within(field_of_view_deg));
-  command->add_option("--tracker", options->tracker, "Tracker to run")->capture_default_str();
+  command->add_option("--tracker", options->tracker,
+                      "Tracker to run (default: the configuration's, sgt unless it says)");
   // On the virtual clock the replay runs faster than anyone could watch or steer it.
   command
       ->add_option("--console", options->console,

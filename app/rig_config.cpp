@@ -6,10 +6,20 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/yaml_reader.h"
+#include "app/input_limits.h"
+#include "base/yaml_reader.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
+
+using op::ConsoleSettings;
+using op::listen_port;
+using op::listenable_address;
+using op::min_token_chars;
+using base::Field;
+using base::Reader;
+using rig::CalibrationSettings;
+
 namespace {
 
 // The bounds of the settings that only the configuration holds; those the command line shares
@@ -128,9 +138,9 @@ void read_calibration_settings(Reader& r, const YAML::Node& n, CalibrationSettin
 
 // A token is sent in headers and compared byte by byte: printable, no spaces, long enough.
 void check_console_token(Reader& r, const YAML::Node& n, const std::string& token) {
-  if (token.size() < min_console_token_chars)
+  if (token.size() < min_token_chars)
     r.fail(n, "console.token: " + std::to_string(token.size()) + " characters; at least " +
-                  std::to_string(min_console_token_chars) + " (a shorter token can be guessed)");
+                  std::to_string(min_token_chars) + " (a shorter token can be guessed)");
   for (const char ch : token)
     if (ch <= ' ' || ch > '~')
       r.fail(n, "console.token: printable ASCII without spaces only (it travels in a header)");
@@ -145,7 +155,7 @@ void read_console_settings(Reader& r, const YAML::Node& n, ConsoleSettings& c) {
                   r.fail(a, "console.address: \"" + c.address +
                                 "\" is not an IPv4 or IPv6 address (127.0.0.1, 0.0.0.0, ::1)");
               }},
-             {"port", r.value(c.port, console_port)},
+             {"port", r.value(c.port, listen_port)},
              {"view_fps", r.value(c.view_fps, {0, 30, "frames a second; a camera's rate", true})},
              {"view_width", r.value(c.view_width, {64, 4096, "pixels"})},
              {"max_viewers", r.value(c.max_viewers, {1, 64, "streams at once"})},
@@ -408,10 +418,15 @@ RigConfig default_rig_config() {
 }
 
 RigConfig load_rig_config(const std::filesystem::path& file) {
+  return parse_rig_config(base::read_yaml_text(file, "the configuration"), file.string());
+}
+
+RigConfig parse_rig_config(const std::string& text, const std::string& where) {
   RigConfig config = default_rig_config();
-  const YAML::Node root = load_yaml_file(file, "the configuration", &config.text);
+  config.text = text;
+  const YAML::Node root = base::parse_yaml_text(text, where, "the configuration");
   if (root.IsNull()) return config;  // an empty file: every default
-  Reader reader(file.string());
+  Reader reader(where);
   read_root(reader, root, config);
   map_degrees_to_counts(reader, root, config);
   check_across(reader, root, config);

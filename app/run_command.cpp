@@ -8,17 +8,44 @@
 #include <memory>
 #include <optional>
 
-#include "app/calibration_file.h"
+#include "calibration/calibration_file.h"
 #include "app/commands.h"
-#include "app/console/console.h"
-#include "app/hardware_rig.h"
-#include "app/loop_runner.h"
-#include "app/rig_alignment.h"
-#include "app/session_recorder.h"
-#include "app/simulated_rig.h"
+#include "app/rig_config.h"
+#include "app/rig_console.h"
+#include "operator/console/console.h"
+#include "rig/rig_controls.h"
+#include "rig/hardware_rig.h"
+#include "rig/loop_runner.h"
+#include "rig/recording_switch.h"
+#include "rig/rig_alignment.h"
+#include "rig/session_recorder.h"
+#include "rig/simulated_rig.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
+
+using calibration::load_calibration;
+using op::Console;
+using op::parse_listen;
+using rig::AlignmentInForce;
+using rig::CaptureBand;
+using rig::CaptureThread;
+using rig::HardwareRig;
+using rig::LoopFigures;
+using rig::LoopReport;
+using rig::LoopRun;
+using rig::RecordingSwitch;
+using rig::RigLoop;
+using rig::SessionOptions;
+using rig::SessionRecorder;
+using rig::ShowCollimator;
+using rig::SimulatedRig;
+using rig::StartupCheck;
+using rig::check_alignment_at_start;
+using rig::drive_loop;
+using rig::summary_text;
+using rig::write_stats_json;
+
 namespace {
 
 struct RunOptions {
@@ -49,7 +76,7 @@ RigConfig configuration(const RunOptions& o) {
   if (o.rt.fifo_priority > 0) c.rt.fifo_priority = o.rt.fifo_priority;
   if (o.rt.lock_memory) c.rt.lock_memory = true;
   if (o.rt.cpu >= 0) c.rt.cpu = o.rt.cpu;
-  if (!o.console.empty()) parse_console_listen(o.console, c.console);
+  if (!o.console.empty()) parse_listen(o.console, c.console);
   if (c.text.empty()) c.text = "# the embedded defaults (rig: sim)\n";
   return c;
 }
@@ -93,10 +120,11 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   if (!config.simulated && config.start_box.w > 0) loop.start_from(config.start_box);
   if (!config.simulated && config.start_box.w <= 0) loop.start_idle();
   std::unique_ptr<RecordingSwitch> recording_switch;  // the console's sessions, when not capturing
+  rig::TurntableControl table_control(table);
   std::unique_ptr<Console> console;
   if (config.console.enabled()) {
-    console =
-        std::make_unique<Console>(config.console, table, ccd.granted().width, ccd.granted().height);
+    console = std::make_unique<Console>(config.console, table_control, ccd.granted().width,
+                                        ccd.granted().height);
     if (!recording && !config.console.record_root.empty()) {
       SessionOptions session;
       session.configuration = config.text;

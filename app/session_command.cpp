@@ -5,9 +5,11 @@
 #include <string>
 
 #include "app/commands.h"
-#include "app/session_folder.h"
+#include "rig/session_folder.h"
 
 namespace rgbt::app {
+
+using rig::repair_session;
 
 void add_session_command(CLI::App& app) {
   CLI::App* session = app.add_subcommand("session", "Look after capture sessions");

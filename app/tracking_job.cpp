@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/session_folder.h"
+#include "rig/session_folder.h"
 #include "base/json.h"
 #include "eval/metrics.h"
 #include "eval/report.h"
@@ -14,6 +14,10 @@
 #include "tracker/registry.h"
 
 namespace rgbt::app {
+
+using rig::complete_frames;
+using rig::is_session;
+
 namespace {
 
 void check_inputs(const std::string& tracker, const Modalities& uses,

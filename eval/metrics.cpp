@@ -108,17 +108,6 @@ void accumulate_into(std::vector<double>& sum, const std::vector<double>& add) {
 
 }  // namespace
 
-double overlap(const Box& a, const Box& b) {
-  if (!is_finite(a) || !is_finite(b)) return nan;
-  const double left = std::max(a.x, b.x);
-  const double top = std::max(a.y, b.y);
-  const double right = std::min(a.x + a.w - 1.0, b.x + b.w - 1.0);
-  const double bottom = std::min(a.y + a.h - 1.0, b.y + b.h - 1.0);
-  const double intersection = std::max(0.0, right - left + 1.0) * std::max(0.0, bottom - top + 1.0);
-  const double united = a.w * a.h + b.w * b.h - intersection;
-  return intersection / united;
-}
-
 std::vector<const Box*> valid_truths(const SequenceTruth& truth, std::size_t frame) {
   std::vector<const Box*> boxes;
   for (const std::vector<Box>* modality : {&truth.visible, &truth.infrared}) {

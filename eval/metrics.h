@@ -9,9 +9,8 @@
 
 namespace rgbt::eval {
 
-// Intersection over union with inclusive pixel coordinates (right = x + w - 1), as the
-// toolkits compute it; NaN when either box is not finite.
-double overlap(const Box& a, const Box& b);
+// Intersection over union as the toolkits compute it (tracker/box.h: the rig's loop uses it too).
+using rgbt::overlap;
 
 // The frame's ground-truth boxes, visible first; a modality without a row or a valid box is
 // left out, so an empty list means the target is absent.

@@ -1,6 +1,7 @@
 // Target boxes as the benchmarks write them: 1-based top-left corner, width and height in pixels.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace rgbt {
@@ -30,5 +31,18 @@ inline Box absent_target() {
 
 inline double centre_x(const Box& box) { return box.x + box.w / 2.0; }
 inline double centre_y(const Box& box) { return box.y + box.h / 2.0; }
+
+// Intersection over union with inclusive pixel coordinates (right = x + w - 1), as the
+// toolkits compute it; NaN when either box is not finite.
+inline double overlap(const Box& a, const Box& b) {
+  if (!is_finite(a) || !is_finite(b)) return std::nan("");
+  const double left = std::max(a.x, b.x);
+  const double top = std::max(a.y, b.y);
+  const double right = std::min(a.x + a.w - 1.0, b.x + b.w - 1.0);
+  const double bottom = std::min(a.y + a.h - 1.0, b.y + b.h - 1.0);
+  const double intersection = std::max(0.0, right - left + 1.0) * std::max(0.0, bottom - top + 1.0);
+  const double united = a.w * a.h + b.w * b.h - intersection;
+  return intersection / united;
+}
 
 }  // namespace rgbt

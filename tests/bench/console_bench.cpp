@@ -9,9 +9,9 @@
 #include <thread>
 #include <vector>
 
-#include "app/console/console.h"
-#include "app/loop_runner.h"
-#include "app/simulated_rig.h"
+#include "operator/console/console.h"
+#include "rig/loop_runner.h"
+#include "rig/simulated_rig.h"
 #include "rt/rt_setup.h"
 #include "tracker/registry.h"
 

@@ -1,7 +1,7 @@
 // Fuzz target: an alignment calibration file, loaded and summarised as `calibrate --json` does.
 #include <stdexcept>
 
-#include "app/calibration_file.h"
+#include "calibration/calibration_file.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/session_recorder.h"
+#include "rig/session_recorder.h"
 #include "base/image_folder.h"
 #include "drivers/camera/recorded_frames.h"
 #include "eval/dataset.h"

@@ -11,9 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
-#include "app/console/console.h"
-#include "app/rig_loop.h"
-#include "app/simulated_rig.h"
+#include "operator/console/console.h"
+#include "rig/rig_loop.h"
+#include "rig/simulated_rig.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"

@@ -12,10 +12,10 @@
 #include <optional>
 #include <thread>
 
-#include "app/annotation/attribute_suggestions.h"
-#include "app/annotation/dataset_export.h"
-#include "app/annotation/keyframe_fill.h"
-#include "app/annotation/sequence_annotation.h"
+#include "operator/annotation/attribute_suggestions.h"
+#include "operator/annotation/dataset_export.h"
+#include "operator/annotation/keyframe_fill.h"
+#include "operator/annotation/sequence_annotation.h"
 #include "base/atomic_file.h"
 #include "base/input_error.h"
 #include "eval/box_file.h"

@@ -3,7 +3,7 @@
 // refusals naming the field, a target taken at the next cycle, jogs refused at a soft limit, the
 // e-stop latched until cleared, the viewer limit, live JPEG streams and the status feed, and only
 // the compiled-in files served.
-#include "app/console/console.h"
+#include "operator/console/console.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -385,16 +385,16 @@ TEST(Console, TokensCompareWhole) {
 
 TEST(ConsoleSettings, TheListenAddressIsAddrColonPort) {
   ConsoleSettings s;
-  parse_console_listen("0.0.0.0:8080", s);
+  parse_listen("0.0.0.0:8080", s);
   EXPECT_EQ(s.address, "0.0.0.0");
   EXPECT_EQ(s.port, 8080);
-  parse_console_listen("127.0.0.1:0", s);
+  parse_listen("127.0.0.1:0", s);
   EXPECT_EQ(s.port, ConsoleSettings::any_free_port);
-  parse_console_listen("[::1]:8080", s);
+  parse_listen("[::1]:8080", s);
   EXPECT_EQ(s.address, "::1");
   for (const char* bad : {"8080", ":8080", "localhost:http", "127.0.0.1:70000",
                           "1.2.3.4:", "127.0.0.1.1:8080", "rig.local:8080"})
-    EXPECT_THROW(parse_console_listen(bad, s), std::invalid_argument) << bad;
+    EXPECT_THROW(parse_listen(bad, s), std::invalid_argument) << bad;
 }
 
 // Field `n` of a thread's /proc stat file, a number (19: the niceness).

@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "app/calibration_file.h"
+#include "calibration/calibration_file.h"
 #include "app/rig_config.h"
 #include "base/input_error.h"
 #include "eval/dataset.h"

@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
-#include "app/rig_loop.h"
-#include "app/simulated_rig.h"
+#include "rig/rig_loop.h"
+#include "rig/simulated_rig.h"
 
 namespace rgbt::app {
 

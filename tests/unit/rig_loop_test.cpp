@@ -2,7 +2,7 @@
 // only while both cameras deliver, deadlines are kept and no e-stop is latched (which it names);
 // overruns degrade tracking to every other cycle and then stop the table; records reach a
 // consumer that drains them.
-#include "app/rig_loop.h"
+#include "rig/rig_loop.h"
 
 #include <gtest/gtest.h>
 

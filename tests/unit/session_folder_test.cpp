@@ -1,6 +1,6 @@
 // A session folder judged from its files: complete frames, what lies past them, the names that
 // are no frame, and a reader taking only the complete frames of an image folder.
-#include "app/session_folder.h"
+#include "rig/session_folder.h"
 
 #include <gtest/gtest.h>
 

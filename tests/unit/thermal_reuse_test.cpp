@@ -1,7 +1,7 @@
 // A thermal camera slower than the loop, on the simulated rig in virtual time: an older thermal
 // frame is moved by the table's turn since its exposure before it is tracked with (and one
 // exposed with the CCD's is left as it is), and one too old gives the thermal band no weight.
-#include "app/thermal_reuse.h"
+#include "rig/thermal_reuse.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
-#include "app/rig_loop.h"
-#include "app/simulated_rig.h"
+#include "rig/rig_loop.h"
+#include "rig/simulated_rig.h"
 #include "calibration/turn_compensation.h"
 #include "tests/unit/rig_bench.h"
 #include "tracker/sgt/sgt_tracker.h"

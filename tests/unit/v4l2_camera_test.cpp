@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/hardware_rig.h"
+#include "rig/hardware_rig.h"
 #include "drivers/camera/counts_camera.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/v4l2_devices.h"

@@ -1,7 +1,7 @@
 // The annotation workbench through real HTTP on a loopback port: the token on every change, each
 // call's refusals naming the field (and changing nothing), cuts, keyframes, fills, stage two,
 // absent marks, attributes, undo, the save after every change, the pictures, and the export.
-#include "app/annotation/workbench.h"
+#include "operator/annotation/workbench.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "app/session_folder.h"
+#include "rig/session_folder.h"
 #include "base/atomic_file.h"
 #include "base/json.h"
 #include "eval/box_file.h"

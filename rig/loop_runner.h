@@ -1,0 +1,30 @@
+// Drives a RigLoop to its end the same way for `run`, `capture` and `replay`: RT set-up, the
+// capture threads (real time) or cameras pumped in the loop (virtual clock), the watchdog, the
+// status line, SIGINT/SIGTERM/SIGHUP, and the turntable disabled at the end.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "rig/loop_report.h"
+#include "rig/rig_loop.h"
+#include "rig/session_recorder.h"
+#include "rt/rt_setup.h"
+
+namespace rgbt::rig {
+
+struct LoopRun {
+  bool virtual_clock = false;
+  std::uint64_t cycles = 0;  // 0: until the recorded streams end
+  rt::RtRequest rt;          // the loop thread
+  rt::RtRequest capture_rt;  // each capture thread
+  SessionRecorder* recorder = nullptr;
+  PairTap* tap = nullptr;  // without a recorder: what else takes the tracked pairs (the console's)
+  std::function<void(const CycleRecord&)> on_record;  // off the RT thread (or after the cycle)
+};
+
+// Runs the loop; the capture threads and the turntable's state are left stopped and disabled.
+LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infrared,
+                      drivers::Turntable& table, rt::Clock& clock, const LoopRun& run);
+
+}  // namespace rgbt::rig

@@ -1,0 +1,26 @@
+// The operator's turntable controls on the rig's turntable driver.
+#include "rig/rig_controls.h"
+
+#include "drivers/turntable/turntable.h"
+
+namespace rgbt::rig {
+
+TableStatus TurntableControl::status() const {
+  TableStatus s;
+  const drivers::TurntableState state = table_.state();
+  s.reason = table_.stop_reason();
+  s.held = state == drivers::TurntableState::fault;
+  s.state = s.held && s.reason.rfind("e-stop", 0) == 0 ? "e-stop" : drivers::to_string(state);
+  s.angle_deg = table_.angle_deg();
+  s.rate_deg_s = table_.rate_deg_s();
+  s.homed = table_.homed();
+  s.soft_min_deg = table_.mechanics().soft_min_deg;
+  s.soft_max_deg = table_.mechanics().soft_max_deg;
+  return s;
+}
+
+void TurntableControl::estop() { table_.estop(); }
+
+void TurntableControl::clear_estop() { table_.reset_fault(); }
+
+}  // namespace rgbt::rig

@@ -7,16 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "app/commands.h"
 #include "operator/annotation/dataset_export.h"
 #include "operator/annotation/workbench.h"
-#include "app/commands.h"
 
 namespace rgbt::app {
 
 using op::AnnotatedSequence;
 using op::AnnotationSource;
-using op::Workbench;
-using op::WorkbenchSettings;
 using op::check_attribute;
 using op::cut_sequence;
 using op::export_dataset;
@@ -25,6 +23,8 @@ using op::named_cut;
 using op::parse_cut;
 using op::parse_listen;
 using op::read_annotation_source;
+using op::Workbench;
+using op::WorkbenchSettings;
 
 namespace {
 

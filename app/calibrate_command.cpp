@@ -4,29 +4,29 @@
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "calibration/calibration_file.h"
 #include "app/commands.h"
 #include "app/rig_config.h"
-#include "rig/hardware_rig.h"
-#include "rig/rig_alignment.h"
-#include "rig/simulated_rig.h"
 #include "base/atomic_file.h"
 #include "base/image_folder.h"
 #include "base/image_header.h"
 #include "base/json.h"
 #include "calibration/alignment_estimator.h"
+#include "calibration/calibration_file.h"
 #include "calibration/collimator_target.h"
+#include "rig/hardware_rig.h"
+#include "rig/rig_alignment.h"
+#include "rig/simulated_rig.h"
 
 namespace rgbt::app {
 
 using calibration::calibration_json;
 using calibration::save_calibration;
-using rig::CalibrationSettings;
-using rig::HardwareRig;
-using rig::SimulatedRig;
 using rig::calibrate_rig;
+using rig::CalibrationSettings;
 using rig::fit_calibration;
+using rig::HardwareRig;
 using rig::point_from;
+using rig::SimulatedRig;
 
 namespace {
 

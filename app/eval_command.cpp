@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "rig/session_folder.h"
 #include "base/atomic_file.h"
 #include "eval/plots.h"
 #include "eval/report.h"
+#include "rig/session_folder.h"
 
 namespace rgbt::app {
 

@@ -9,8 +9,8 @@
 
 namespace rgbt::app {
 
-using base::Range;
 using base::frame_side_px;
+using base::Range;
 
 // The simulated thermal camera's frame, rate and lens; 0 takes the CCD's size or field of view.
 inline const Range thermal_side_px{0, 4096, "0: the CCD's; else as a camera's frame side"};

@@ -9,14 +9,14 @@
 #include "app/commands.h"
 #include "app/rig_config.h"
 #include "app/rig_console.h"
-#include "operator/console/console.h"
-#include "rig/rig_controls.h"
-#include "rig/loop_runner.h"
-#include "rig/session_folder.h"
 #include "base/atomic_file.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/sim/sim_rig.h"
 #include "eval/dataset.h"
+#include "operator/console/console.h"
+#include "rig/loop_runner.h"
+#include "rig/rig_controls.h"
+#include "rig/session_folder.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {
@@ -26,15 +26,15 @@ using op::ConsoleSettings;
 using op::parse_listen;
 using rig::CaptureBand;
 using rig::CaptureThread;
+using rig::complete_frames;
 using rig::CycleRecord;
+using rig::drive_loop;
+using rig::is_session;
 using rig::LoopFigures;
 using rig::LoopReport;
 using rig::LoopRun;
 using rig::RigLoop;
 using rig::RigLoopConfig;
-using rig::complete_frames;
-using rig::drive_loop;
-using rig::is_session;
 using rig::summary_text;
 using rig::write_stats_json;
 
@@ -47,11 +47,11 @@ struct ReplayOptions {
   bool virtual_clock = false;
   std::string out;
   std::string stats;
-  double fps = 30.0;      // for sequences without timestamps
-  double hfov_deg = 0.0;  // the CCD's horizontal field of view, for the servo; 0: the config's
-  std::string tracker;    // empty: the configuration's
+  double fps = 30.0;        // for sequences without timestamps
+  double hfov_deg = 0.0;    // the CCD's horizontal field of view, for the servo; 0: the config's
+  std::string tracker;      // empty: the configuration's
   std::string config_file;  // empty: the session's own, or the defaults for a sequence
-  std::string console;  // ADDR:PORT, with --realtime
+  std::string console;      // ADDR:PORT, with --realtime
 };
 
 // What a replay wrote, one line per tracked frame: the frame, the box, the table's angle.
@@ -143,8 +143,8 @@ void replay(const ReplayOptions& options) {
   if (!options.console.empty()) {
     ConsoleSettings settings;
     parse_listen(options.console, settings);
-    console =
-        std::make_unique<Console>(settings, table_control, ccd.granted().width, ccd.granted().height);
+    console = std::make_unique<Console>(settings, table_control, ccd.granted().width,
+                                        ccd.granted().height);
     observe_console = attach_console(*console, loop);
     std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
               << std::endl;

@@ -12,12 +12,12 @@
 
 namespace rgbt::app {
 
+using base::Field;
+using base::Reader;
 using op::ConsoleSettings;
 using op::listen_port;
 using op::listenable_address;
 using op::min_token_chars;
-using base::Field;
-using base::Reader;
 using rig::CalibrationSettings;
 
 namespace {

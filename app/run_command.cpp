@@ -8,16 +8,16 @@
 #include <memory>
 #include <optional>
 
-#include "calibration/calibration_file.h"
 #include "app/commands.h"
 #include "app/rig_config.h"
 #include "app/rig_console.h"
+#include "calibration/calibration_file.h"
 #include "operator/console/console.h"
-#include "rig/rig_controls.h"
 #include "rig/hardware_rig.h"
 #include "rig/loop_runner.h"
 #include "rig/recording_switch.h"
 #include "rig/rig_alignment.h"
+#include "rig/rig_controls.h"
 #include "rig/session_recorder.h"
 #include "rig/simulated_rig.h"
 #include "tracker/registry.h"
@@ -30,6 +30,8 @@ using op::parse_listen;
 using rig::AlignmentInForce;
 using rig::CaptureBand;
 using rig::CaptureThread;
+using rig::check_alignment_at_start;
+using rig::drive_loop;
 using rig::HardwareRig;
 using rig::LoopFigures;
 using rig::LoopReport;
@@ -41,8 +43,6 @@ using rig::SessionRecorder;
 using rig::ShowCollimator;
 using rig::SimulatedRig;
 using rig::StartupCheck;
-using rig::check_alignment_at_start;
-using rig::drive_loop;
 using rig::summary_text;
 using rig::write_stats_json;
 

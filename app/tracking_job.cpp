@@ -5,12 +5,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rig/session_folder.h"
 #include "base/json.h"
 #include "eval/metrics.h"
 #include "eval/report.h"
 #include "eval/reset_metrics.h"
 #include "eval/sequence_images.h"
+#include "rig/session_folder.h"
 #include "tracker/registry.h"
 
 namespace rgbt::app {

@@ -25,7 +25,6 @@ inline constexpr std::size_t max_yaml_file_bytes = 64 * 1024;
 // has 180): a longer list is a mistake, and each element costs the parser hundreds of bytes.
 inline constexpr std::size_t max_yaml_list_length = 256;
 
-
 // One key of a section and how to read its value.
 struct Field {
   std::string key;

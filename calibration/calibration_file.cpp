@@ -6,10 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "base/yaml_reader.h"
 #include "base/atomic_file.h"
 #include "base/json.h"
 #include "base/utc_time.h"
+#include "base/yaml_reader.h"
 
 namespace rgbt::calibration {
 namespace {

@@ -1,6 +1,6 @@
 # Turns a page, its script and style (the console's, the annotation workbench's) into a C++
 # source holding their bytes, so the binary serves them without touching the file system. Run by
-# app/CMakeLists.txt at build time, once per page; FUNCTION names the set's accessor, each file
+# operator/CMakeLists.txt at build time, once per page; FUNCTION names the set's accessor, each file
 # is served at /NAME (index.html at /):
 #   cmake -DOUT=console_assets.cpp -DFUNCTION=console_assets
 #         -DFILES="/src/operator/console/assets/index.html;/src/operator/console/assets/console.js" -P ...

@@ -8,12 +8,12 @@
 #include <optional>
 #include <string>
 
-#include "rig/rig_settings.h"
 #include "drivers/camera/counts_camera.h"
 #include "drivers/camera/v4l2_camera.h"
 #include "drivers/gpio/fake_gpio.h"
 #include "drivers/gpio/libgpiod_lines.h"
 #include "drivers/sim/turntable_plant.h"
+#include "rig/rig_settings.h"
 
 namespace rgbt::rig {
 

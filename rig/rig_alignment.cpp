@@ -6,11 +6,11 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "calibration/calibration_file.h"
-#include "rig/simulated_rig.h"
 #include "base/json.h"
+#include "calibration/calibration_file.h"
 #include "calibration/collimator_target.h"
 #include "drivers/camera/frame_conversion.h"
+#include "rig/simulated_rig.h"
 
 namespace rgbt::rig {
 namespace {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "rig/rig_settings.h"
 #include "calibration/alignment_check.h"
 #include "calibration/collimator_target.h"
 #include "drivers/camera/camera.h"
 #include "drivers/turntable/turntable.h"
+#include "rig/rig_settings.h"
 #include "rt/clock.h"
 
 namespace rgbt::rig {

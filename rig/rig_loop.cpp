@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "calibration/turn_compensation.h"
-#include "tracker/box.h"
 #include "rt/monotonic_clock.h"
+#include "tracker/box.h"
 
 namespace rgbt::rig {
 

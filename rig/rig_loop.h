@@ -10,14 +10,14 @@
 #include <atomic>
 #include <cstdint>
 
+#include "calibration/drift_monitor.h"
+#include "drivers/turntable/turntable.h"
+#include "drivers/turntable/visual_servo.h"
 #include "rig/capture_thread.h"
 #include "rig/cycle_topic.h"
 #include "rig/loop_command.h"
 #include "rig/rig_settings.h"
 #include "rig/thermal_reuse.h"
-#include "calibration/drift_monitor.h"
-#include "drivers/turntable/turntable.h"
-#include "drivers/turntable/visual_servo.h"
 #include "rt/periodic_loop.h"
 #include "rt/spsc_ring.h"
 #include "tracker/tracker.h"

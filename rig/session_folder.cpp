@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -16,7 +17,6 @@
 #include <iterator>
 #include <set>
 #include <stdexcept>
-#include <yaml-cpp/yaml.h>
 #include <string_view>
 
 #include "base/atomic_file.h"
@@ -245,14 +245,14 @@ RecordedConfiguration recorded_configuration(const fs::path& session) {
   const std::size_t count = segments.IsSequence() ? segments.size() : 1;
   const YAML::Node last = segments.IsSequence() && count > 0 ? segments[count - 1] : root;
   if (!last["configuration"] || !last["configuration"].IsScalar())
-    throw base::InputError(file, 0, "segment " + std::to_string(count) +
-                                        " holds no configuration: replay it with --config FILE");
+    throw base::InputError(file, 0,
+                           "segment " + std::to_string(count) +
+                               " holds no configuration: replay it with --config FILE");
   RecordedConfiguration recorded;
   recorded.text = last["configuration"].as<std::string>();
   recorded.where = file.string() + ": segment " + std::to_string(count) + "'s configuration";
   for (std::size_t i = 0; i + 1 < count; ++i)
-    recorded.segments_differ = recorded.segments_differ ||
-                               !segments[i]["configuration"] ||
+    recorded.segments_differ = recorded.segments_differ || !segments[i]["configuration"] ||
                                segments[i]["configuration"].as<std::string>() != recorded.text;
   return recorded;
 }

@@ -3,8 +3,8 @@
 // driver on the fake GPIO, and the two simulated cameras, set up from the configuration.
 #pragma once
 
-#include "rig/rig_settings.h"
 #include "drivers/sim/sim_camera.h"
+#include "rig/rig_settings.h"
 
 namespace rgbt::rig {
 

@@ -7,10 +7,10 @@
 #include <array>
 #include <cstdint>
 
-#include "rig/capture_thread.h"
-#include "rig/cycle_topic.h"
 #include "calibration/turn_compensation.h"
 #include "drivers/turntable/turntable.h"
+#include "rig/capture_thread.h"
+#include "rig/cycle_topic.h"
 
 namespace rgbt::rig {
 

@@ -106,7 +106,7 @@ foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missi
                  camera-test-recording run-sim-virtual run-sim-thermal-boson640 run-sim-thermal-lepton-8hz
                  run-thermal-size-refused
                  run-sim-occlusion capture-session
-                 capture-killed capture-disk-full replay-deterministic config-check config-check-ranges
+                 capture-killed capture-disk-full replay-deterministic replay-recorded-config config-check config-check-ranges
                  config-check-profiles
                  run-number-ranges eval-ambiguous-input
                  run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
@@ -179,6 +179,8 @@ if(CLANG_FORMAT)
        ${PROJECT_SOURCE_DIR}/calibration/*.cpp ${PROJECT_SOURCE_DIR}/calibration/*.h
        ${PROJECT_SOURCE_DIR}/drivers/*.cpp ${PROJECT_SOURCE_DIR}/drivers/*.h
        ${PROJECT_SOURCE_DIR}/eval/*.cpp ${PROJECT_SOURCE_DIR}/eval/*.h
+       ${PROJECT_SOURCE_DIR}/rig/*.cpp ${PROJECT_SOURCE_DIR}/rig/*.h
+       ${PROJECT_SOURCE_DIR}/operator/*.cpp ${PROJECT_SOURCE_DIR}/operator/*.h
        ${PROJECT_SOURCE_DIR}/rt/*.cpp ${PROJECT_SOURCE_DIR}/rt/*.h
        ${PROJECT_SOURCE_DIR}/tracker/*.cpp ${PROJECT_SOURCE_DIR}/tracker/*.h
        ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h)
@@ -187,6 +189,8 @@ endif()
 
 # Each folder includes only the folders docs/architecture.md allows it, so no circle comes back.
 add_test(NAME include-rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh ${PROJECT_SOURCE_DIR})
+# The check refuses upward includes planted in a copy of the tree: it can fail.
+add_test(NAME include-rules-self-test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh --self-test)
 # Every relative link in README.md and docs/*.md names a file (and heading) that exists.
 add_test(NAME doc-links COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_links.py ${PROJECT_SOURCE_DIR})
 

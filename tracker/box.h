@@ -45,4 +45,13 @@ inline double overlap(const Box& a, const Box& b) {
   return intersection / united;
 }
 
+// Intersection over union of the boxes' areas, as continuous rectangles (the annotation's and
+// the tests' measure of agreement, which no toolkit figure depends on).
+inline double area_overlap(const Box& a, const Box& b) {
+  const double w = std::max(0.0, std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x));
+  const double h = std::max(0.0, std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y));
+  const double both = w * h;
+  return both / (a.w * a.h + b.w * b.h - both);
+}
+
 }  // namespace rgbt

@@ -9,13 +9,13 @@
 #include <map>
 #include <stdexcept>
 
-#include "operator/annotation/attribute_suggestions.h"
-#include "rig/session_folder.h"
 #include "base/atomic_file.h"
 #include "base/input_error.h"
 #include "base/utc_time.h"
 #include "eval/box_file.h"
 #include "eval/sequence_images.h"
+#include "operator/annotation/attribute_suggestions.h"
+#include "rig/session_folder.h"
 
 namespace rgbt::op {
 

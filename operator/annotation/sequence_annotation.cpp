@@ -5,10 +5,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "operator/annotation/attribute_suggestions.h"
 #include "base/atomic_file.h"
 #include "base/input_error.h"
 #include "base/json.h"
+#include "operator/annotation/attribute_suggestions.h"
 
 namespace rgbt::op {
 
@@ -22,14 +22,6 @@ constexpr double confidence_jump = 0.5;
 constexpr const char* save_format = "rgbt-rig sequence annotation 1";
 
 const char* band_name(Band band) { return band == Band::visible ? "visible" : "infrared"; }
-
-// Intersection over union of the boxes' areas.
-double area_overlap(const Box& a, const Box& b) {
-  const double w = std::max(0.0, std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x));
-  const double h = std::max(0.0, std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y));
-  const double both = w * h;
-  return both / (a.w * a.h + b.w * b.h - both);
-}
 
 bool jumps(const Box& before, const Box& now) {
   return is_valid(before) && is_valid(now) &&

@@ -7,12 +7,12 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "operator/annotation/attribute_suggestions.h"
-#include "operator/http/band_pictures.h"
 #include "base/folder_name.h"
 #include "base/input_error.h"
 #include "base/json.h"
 #include "eval/dataset.h"
+#include "operator/annotation/attribute_suggestions.h"
+#include "operator/http/band_pictures.h"
 
 // Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
 #include <httplib.h>

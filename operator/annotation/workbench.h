@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "eval/sequence_images.h"
 #include "operator/annotation/dataset_export.h"
 #include "operator/annotation/sequence_annotation.h"
 #include "operator/http/operator_server.h"
-#include "eval/sequence_images.h"
 
 namespace rgbt::op {
 

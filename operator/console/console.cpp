@@ -33,8 +33,8 @@ nlohmann::json table_json(const rig::TableStatus& table) {
 
 void refuse_when_held(const rig::TableStatus& table, const std::string& call) {
   if (table.held)
-    throw Refusal{409, call + ": the table is held: " + table.reason +
-                           "; POST /api/estop/clear first"};
+    throw Refusal{409,
+                  call + ": the table is held: " + table.reason + "; POST /api/estop/clear first"};
 }
 
 // A jog that way would only press the table against the soft limit it has braked onto.
@@ -215,7 +215,8 @@ void Console::record_routes() {
       throw Refusal{400, "name: missing (the session's folder under console.record_root)"};
     if (!body["name"].is_string())
       throw Refusal{400, "name: " + body["name"].dump() + " is not text"};
-    return record([&body](RecordingControl& r) { return r.start(body["name"].get<std::string>()); });
+    return record(
+        [&body](RecordingControl& r) { return r.start(body["name"].get<std::string>()); });
   });
   server_.post("/api/record/stop", [this](const nlohmann::json&) {
     return record([](RecordingControl& r) { return r.stop(); });

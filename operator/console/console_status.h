@@ -36,7 +36,8 @@ class ConsoleStatus {
   // The last cycle that tracked, or idled on a new pair: a cycle without one says nothing of the
   // tracker or the true box.
   rig::CycleRecord tracker_;
-  rig::CycleRecord started_;  // the last cycle the tracker started on: where the operator's box landed
+  rig::CycleRecord
+      started_;  // the last cycle the tracker started on: where the operator's box landed
   LoopCounters counters_;
 };
 

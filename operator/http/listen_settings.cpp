@@ -12,8 +12,7 @@
 
 namespace rgbt::op {
 
-void parse_listen(const std::string& text, ListenSettings& settings,
-                  const std::string& option) {
+void parse_listen(const std::string& text, ListenSettings& settings, const std::string& option) {
   const std::size_t colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0)
     throw std::invalid_argument(option + ": \"" + text + "\" is not ADDR:PORT (127.0.0.1:8080)");

@@ -16,8 +16,8 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "operator/http/listen_settings.h"
 #include "base/json.h"
+#include "operator/http/listen_settings.h"
 
 // Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
 #include <httplib.h>

@@ -11,8 +11,8 @@
 #include <string>
 #include <thread>
 
-#include "operator/http/page_assets.h"
 #include "operator/http/listen_settings.h"
+#include "operator/http/page_assets.h"
 #include "tracker/box.h"
 
 namespace httplib {

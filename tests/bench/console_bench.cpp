@@ -9,8 +9,11 @@
 #include <thread>
 #include <vector>
 
+#include "app/rig_config.h"
+#include "app/rig_console.h"
 #include "operator/console/console.h"
 #include "rig/loop_runner.h"
+#include "rig/rig_controls.h"
 #include "rig/simulated_rig.h"
 #include "rt/rt_setup.h"
 #include "tracker/registry.h"
@@ -19,6 +22,10 @@
 #include <httplib.h>
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
+using namespace op;
 namespace {
 
 const std::string viewer_token = "console-benchmark-token";
@@ -105,7 +112,8 @@ void BM_RigLoopWithConsoleViewers(benchmark::State& state) {
   ConsoleSettings settings = config.console;
   settings.port = ConsoleSettings::any_free_port;
   settings.token = viewer_token;
-  Console console(settings, sim.table(), config.sim.width, config.sim.height);
+  TurntableControl table(sim.table());
+  Console console(settings, table, config.sim.width, config.sim.height);
   LoopRun drive;
   drive.cycles = 150;
   drive.rt = config.rt;

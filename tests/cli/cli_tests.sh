@@ -771,6 +771,30 @@ PY
     "$rig" replay "$work/nowhere" 2>"$work/err.txt" && fail "replayed nothing"
     expect_in "not a session or sequence" "$work/err.txt"
     ;;
+  replay-recorded-config)
+    # A replay runs on the configuration the session recorded (a servo gain and a thermal age not
+    # the defaults), unless --config names another.
+    printf 'rig: sim\nloop:\n  thermal_max_age_ms: 40\nservo:\n  kp: 2.5\n' >"$work/c.yaml"
+    : >"$work/defaults.yaml"
+    "$rig" capture --config "$work/c.yaml" --out "$work/s" --virtual-clock --seconds 3 \
+      --width 320 --height 240 >/dev/null 2>&1 || fail "capture exited $?"
+    expect_in "kp: 2.5" "$work/s/session.yaml"
+    "$rig" replay "$work/s" --out "$work/own" >/dev/null 2>&1 || fail "replay exited $?"
+    "$rig" replay "$work/s" --config "$work/c.yaml" --out "$work/same" >/dev/null 2>&1 ||
+      fail "replay --config exited $?"
+    "$rig" replay "$work/s" --config "$work/defaults.yaml" --out "$work/defaults" >/dev/null 2>&1 ||
+      fail "replay --config defaults exited $?"
+    for f in boxes.txt turntable.txt gpio-trace.txt; do
+      cmp "$work/own/$f" "$work/same/$f" || fail "$f: the session's configuration and --config of the same file differ"
+    done
+    cmp -s "$work/own/turntable.txt" "$work/defaults/turntable.txt" &&
+      fail "the replay turned the table as the defaults do: the session's servo gain was not used"
+    "$rig" replay "$work/s" --config "$work/nowhere.yaml" 2>"$work/err.txt" && fail "replayed on a missing configuration"
+    expect_in "$work/nowhere.yaml: cannot read the configuration: no such file" "$work/err.txt"
+    sed -i 's/    configuration: |/    configuration: |\n      servo: {kp: -1}/' "$work/s/session.yaml"
+    "$rig" replay "$work/s" 2>"$work/err.txt" && fail "replayed on a recorded configuration that is refused"
+    expect_in "$work/s/session.yaml: segment 1's configuration:" "$work/err.txt"
+    ;;
   config-check)
     config="$checkout/config"
     "$rig" config --check "$config/sim.yaml" >"$work/out.txt" || fail "sim.yaml refused"

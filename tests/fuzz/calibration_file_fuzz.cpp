@@ -8,8 +8,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::filesystem::path file = rgbt::fuzz::fresh_scratch_folder() / "calibration.yaml";
   rgbt::fuzz::write_bytes(file, {reinterpret_cast<const char*>(data), size});
   try {
-    const rgbt::calibration::Calibration loaded = rgbt::app::load_calibration(file);
-    rgbt::app::calibration_json(loaded);
+    const rgbt::calibration::Calibration loaded = rgbt::calibration::load_calibration(file);
+    rgbt::calibration::calibration_json(loaded);
   } catch (const std::exception&) {
     // A refusal with a message is the loader's answer to bad input; only a crash is a finding.
   }

@@ -7,11 +7,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rig/session_recorder.h"
 #include "base/image_folder.h"
 #include "drivers/camera/recorded_frames.h"
 #include "eval/dataset.h"
 #include "eval/sequence_images.h"
+#include "rig/session_recorder.h"
 #include "tests/fuzz/fuzz_input.h"
 
 namespace {
@@ -80,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     rgbt::fuzz::refused_or_read([&] { rgbt::base::image_files_in(root / band); });
     rgbt::fuzz::refused_or_read([&] { rgbt::drivers::ImageFolderFrames frames(root / band); });
   }
-  rgbt::fuzz::refused_or_read([&] { rgbt::app::read_session(root); });
+  rgbt::fuzz::refused_or_read([&] { rgbt::rig::read_session(root); });
   rgbt::fuzz::refused_or_read([&] {
     rgbt::eval::Protocol protocol = rgbt::eval::Protocol::rgbt234;
     rgbt::eval::initial_box(root, rgbt::eval::load_sequence_truth(root, protocol));

@@ -11,15 +11,17 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
-#include "operator/console/console.h"
-#include "rig/rig_loop.h"
-#include "rig/simulated_rig.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/v4l2_camera.h"
 #include "eval/dataset.h"
 #include "eval/sequence_images.h"
+#include "app/rig_config.h"
+#include "operator/console/console.h"
+#include "rig/rig_controls.h"
+#include "rig/rig_loop.h"
+#include "rig/simulated_rig.h"
 #include "rt/monotonic_clock.h"
 #include "tests/unit/test_data.h"
 #include "tracker/sgt/sgt_tracker.h"
@@ -260,6 +262,10 @@ TEST(CameraAllocations, NoneWhileReplayingAContainerWithFaults) {
 }  // namespace rgbt::drivers
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
+using namespace op;
 namespace {
 
 // The whole rig loop on the simulated rig, on a virtual clock so the cameras render and the
@@ -307,12 +313,13 @@ void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = fa
   settings.port = ConsoleSettings::any_free_port;
   settings.token = "allocation-test-token";
   settings.view_fps = 30;  // a view copy every cycle
+  TurntableControl table(sim.table());
   std::optional<Console> attached;
   std::atomic<int> views_seen{0};
   std::atomic<bool> done{false};
   std::thread viewer;
   if (console) {
-    attached.emplace(settings, sim.table(), 320, 240);
+    attached.emplace(settings, table, 320, 240);
     loop.view(&attached->view());
     loop.take_commands(&attached->commands());
     viewer = std::thread([&] {

@@ -12,19 +12,22 @@
 #include <optional>
 #include <thread>
 
-#include "operator/annotation/attribute_suggestions.h"
-#include "operator/annotation/dataset_export.h"
-#include "operator/annotation/keyframe_fill.h"
-#include "operator/annotation/sequence_annotation.h"
 #include "base/atomic_file.h"
 #include "base/input_error.h"
 #include "eval/box_file.h"
 #include "eval/dataset.h"
 #include "eval/sequence_images.h"
 #include "eval/synthetic_sequence.h"
+#include "operator/annotation/attribute_suggestions.h"
+#include "operator/annotation/dataset_export.h"
+#include "operator/annotation/keyframe_fill.h"
+#include "operator/annotation/sequence_annotation.h"
 #include "tests/unit/test_data.h"
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace op;
 namespace {
 namespace fs = std::filesystem;
 

@@ -14,6 +14,10 @@
 #include "tests/unit/test_data.h"
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
+using namespace op;
 namespace {
 
 const std::vector<CameraProfile>& shipped_profiles() {

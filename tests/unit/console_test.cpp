@@ -14,6 +14,8 @@
 #include <set>
 #include <thread>
 
+#include "rig/recording_switch.h"
+#include "rig/rig_controls.h"
 #include "tests/unit/rig_bench.h"
 #include "tests/unit/test_data.h"
 
@@ -21,6 +23,10 @@
 #include <httplib.h>
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
+using namespace op;
 namespace {
 
 const std::string token = "test-token-0123456789";
@@ -39,7 +45,8 @@ struct ConsoleBench {
   explicit ConsoleBench(const ConsoleSettings& settings = test_settings(),
                         const RigConfig& config = Bench::small())
       : bench(config),
-        console(settings, bench.sim.table(), 160, 120),
+        table(bench.sim.table()),
+        console(settings, table, 160, 120),
         client("127.0.0.1", console.port()) {
     bench.loop->view(&console.view());
     bench.loop->take_commands(&console.commands());
@@ -63,6 +70,7 @@ struct ConsoleBench {
     return r ? nlohmann::json::parse(r->body) : nlohmann::json::object();
   }
   Bench bench;
+  TurntableControl table;
   Console console;
   httplib::Client client;
 };

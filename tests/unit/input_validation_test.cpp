@@ -4,9 +4,9 @@
 
 #include <fstream>
 
-#include "calibration/calibration_file.h"
 #include "app/rig_config.h"
 #include "base/input_error.h"
+#include "calibration/calibration_file.h"
 #include "eval/dataset.h"
 #include "eval/results.h"
 #include "tests/unit/test_data.h"
@@ -186,7 +186,7 @@ std::string calibration_text(const std::string& model, const std::string& matrix
 
 std::string calibration_error(const std::string& text) {
   try {
-    app::load_calibration(write_text("calib.yaml", text));
+    calibration::load_calibration(write_text("calib.yaml", text));
   } catch (const std::exception& e) {
     return e.what();
   }
@@ -232,18 +232,18 @@ TEST(CalibrationFileValidation, KeepsAHomographyAndTheThermalSize) {
   c.thermal_height = 120;
   c.created_s = 1'800'000'000;
   const fs::path file = test::scratch_folder() / "homography.yaml";
-  app::save_calibration(file, c);
-  const calibration::Calibration back = app::load_calibration(file);
+  calibration::save_calibration(file, c);
+  const calibration::Calibration back = calibration::load_calibration(file);
   EXPECT_EQ(back.model.kind, calibration::AlignmentKind::homography);
   EXPECT_LT((back.model.homography() - c.model.homography()).norm(), 1e-5);
   EXPECT_EQ(back.thermal_width, 160);
   EXPECT_EQ(back.thermal_height, 120);
-  const std::string json = app::calibration_json(back);
+  const std::string json = calibration::calibration_json(back);
   EXPECT_NE(json.find("\"thermal_size\":[160,120]"), std::string::npos) << json;
   EXPECT_NE(json.find("\"scale\":4"), std::string::npos) << json;
   EXPECT_NE(json.find("[6e-05,-5e-05,1]]"), std::string::npos) << json;
 
-  const calibration::Calibration before = app::load_calibration(
+  const calibration::Calibration before = calibration::load_calibration(
       write_text("calib.yaml", calibration_text("similarity", "[[1, 0, 2], [0, 1, -1]]")));
   EXPECT_EQ(before.thermal_width, 640);
   EXPECT_EQ(before.thermal_height, 480);

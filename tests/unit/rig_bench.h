@@ -5,10 +5,14 @@
 #include <memory>
 #include <vector>
 
+#include "app/rig_config.h"
 #include "rig/rig_loop.h"
 #include "rig/simulated_rig.h"
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
 
 // A tracker that costs a fixed stretch of virtual time: overruns on demand.
 class SlowTracker final : public Tracker {

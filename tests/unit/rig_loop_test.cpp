@@ -9,6 +9,9 @@
 #include "tests/unit/rig_bench.h"
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
 namespace {
 
 TEST(RigLoop, TracksEveryPairAndEnablesTheTableWhileHealthy) {

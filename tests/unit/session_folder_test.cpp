@@ -11,6 +11,9 @@
 #include "tests/unit/test_data.h"
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
 namespace {
 namespace fs = std::filesystem;
 

@@ -25,13 +25,6 @@ FrameSet render(int k) {
   return test::render_scene(target_at(k), static_cast<std::uint64_t>(100 + k), {width, height});
 }
 
-double overlap(const Box& a, const Box& b) {
-  const double w = std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x);
-  const double h = std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y);
-  const double both = std::max(0.0, w) * std::max(0.0, h);
-  return both / (a.w * a.h + b.w * b.h - both);
-}
-
 std::vector<Box> track(int frames) {
   SgtTracker tracker;
   tracker.init(render(0), target_at(0));
@@ -44,9 +37,9 @@ TEST(SgtCore, FollowsATargetRenderedInMemory) {
   const std::vector<Box> boxes = track(30);
   double sum = 0.0;
   for (std::size_t i = 0; i < boxes.size(); ++i)
-    sum += overlap(boxes[i], target_at(static_cast<int>(i) + 1));
+    sum += area_overlap(boxes[i], target_at(static_cast<int>(i) + 1));
   EXPECT_GT(sum / static_cast<double>(boxes.size()), 0.6);
-  EXPECT_GT(overlap(boxes.back(), target_at(29)), 0.5);
+  EXPECT_GT(area_overlap(boxes.back(), target_at(29)), 0.5);
 }
 
 TEST(SgtCore, GivesIdenticalBoxesRunToRun) {
@@ -71,7 +64,8 @@ TEST(SgtCore, KeepsATargetThatMovesFurtherThanItsWindowEachFrame) {
   SgtTracker tracker;
   tracker.init(render_fast(0), fast_at(0));
   double sum = 0.0;
-  for (int k = 1; k < frames; ++k) sum += overlap(tracker.update(render_fast(k)).box, fast_at(k));
+  for (int k = 1; k < frames; ++k)
+    sum += area_overlap(tracker.update(render_fast(k)).box, fast_at(k));
   EXPECT_GT(sum / (frames - 1), 0.6);
 }
 
@@ -115,7 +109,7 @@ void expect_size_follows(double zoom) {
   const double ratio = std::sqrt(box.w * box.h / (truth.w * truth.h));
   EXPECT_NEAR(ratio, 1.0, 0.10) << "zoom " << zoom << ": box " << box.w << "x" << box.h
                                 << ", target " << truth.w << "x" << truth.h;
-  EXPECT_GT(overlap(box, truth), 0.6) << "zoom " << zoom;
+  EXPECT_GT(area_overlap(box, truth), 0.6) << "zoom " << zoom;
 }
 
 TEST(SgtCore, ItsBoxFollowsAGrowingTarget) { expect_size_follows(1.015); }

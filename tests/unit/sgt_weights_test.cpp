@@ -148,13 +148,6 @@ TEST(SgtWeights, PatchWeightsMoveWithTheBackgroundInsideTheBox) {
 // The rendered striped target walking right over the checkerboard (tests/unit/rendered_scene.h).
 Box walker_at(int k) { return {60.0 + 3.0 * k, 80.0 + 0.5 * k, 40.0, 60.0}; }
 
-double overlap(const Box& a, const Box& b) {
-  const double w = std::min(a.x + a.w, b.x + b.w) - std::max(a.x, b.x);
-  const double h = std::min(a.y + a.h, b.y + b.h) - std::max(a.y, b.y);
-  const double both = std::max(0.0, w) * std::max(0.0, h);
-  return both / (a.w * a.h + b.w * b.h - both);
-}
-
 using Degrade = void (*)(FrameSet&, int k);
 
 struct WeightTrace {
@@ -178,7 +171,7 @@ WeightTrace trace(Degrade degrade, int from) {
     t.visible.push_back(tracker.learned_weights()->modalities[0]);
     t.infrared.push_back(tracker.learned_weights()->modalities[1]);
     if (k >= from) {
-      t.overlap_after += overlap(r.box, walker_at(k));
+      t.overlap_after += area_overlap(r.box, walker_at(k));
       ++after;
     }
   }
@@ -261,7 +254,7 @@ TEST(SgtWeights, AFullOcclusionClosesTheLearningGateAndTheTrackResumes) {
     }
     const TrackResult r = tracker.update(f);
     EXPECT_EQ(tracker.learned_last_frame(), !hidden) << "frame " << k;
-    if (k >= 24) overlap_after += overlap(r.box, walker_at(k)) / 12.0;
+    if (k >= 24) overlap_after += area_overlap(r.box, walker_at(k)) / 12.0;
   }
   EXPECT_GT(overlap_after, 0.6);
 }

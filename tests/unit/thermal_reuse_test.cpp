@@ -9,13 +9,16 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
+#include "calibration/turn_compensation.h"
 #include "rig/rig_loop.h"
 #include "rig/simulated_rig.h"
-#include "calibration/turn_compensation.h"
 #include "tests/unit/rig_bench.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
 namespace {
 
 // A copy of a captured frame that outlives the capture's slot.

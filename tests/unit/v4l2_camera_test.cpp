@@ -11,10 +11,10 @@
 #include <thread>
 #include <vector>
 
-#include "rig/hardware_rig.h"
 #include "drivers/camera/counts_camera.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/v4l2_devices.h"
+#include "rig/hardware_rig.h"
 #include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
@@ -80,15 +80,15 @@ TEST(V4l2Camera, ReadsBackTheRateTheDriverGrantsAndWarnsWhenTheLoopOutpacesIt) {
   asked.fps = 60;
   camera.configure(asked);
   EXPECT_EQ(camera.granted().fps, 30);  // the fastest it lists
-  EXPECT_EQ(app::slow_camera_warning(asked, camera.granted(), 33'333'333), "");
+  EXPECT_EQ(rig::slow_camera_warning(asked, camera.granted(), 33'333'333), "");
   asked.fps = 25;
   camera.configure(asked);
   EXPECT_EQ(camera.granted().fps, 15);
-  EXPECT_EQ(app::slow_camera_warning(asked, camera.granted(), 33'333'333),
+  EXPECT_EQ(rig::slow_camera_warning(asked, camera.granted(), 33'333'333),
             std::string(device) +
                 ": the driver grants 15 fps at 640x480, not the 25 asked: some of the loop's "
                 "cycles find no new frame");
-  EXPECT_EQ(app::slow_camera_warning(asked, camera.granted(), 66'666'667), "");
+  EXPECT_EQ(rig::slow_camera_warning(asked, camera.granted(), 66'666'667), "");
 }
 
 // vivid lists Y16_BE, whose code has bit 31 set: the listing names it as v4l2-ctl does, in ASCII.

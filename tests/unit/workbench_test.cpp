@@ -10,17 +10,21 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "rig/session_folder.h"
 #include "base/atomic_file.h"
 #include "base/json.h"
 #include "eval/box_file.h"
 #include "eval/synthetic_sequence.h"
+#include "rig/session_folder.h"
 #include "tests/unit/test_data.h"
 
 // Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
 #include <httplib.h>
 
 namespace rgbt::app {
+
+// The tests reach the rooms the application assembles.
+using namespace rig;
+using namespace op;
 namespace {
 namespace fs = std::filesystem;
 
@@ -66,7 +70,7 @@ struct WorkbenchBench {
   }
   static WorkbenchSettings settings(const fs::path& root) {
     WorkbenchSettings s;
-    s.http.port = ConsoleSettings::any_free_port;
+    s.http.port = ListenSettings::any_free_port;
     s.http.token = token;
     s.save_folder = root / "saves";
     s.export_root = root;

@@ -99,26 +99,32 @@ rgbt_test_program(rgbt_benchmarks benchmark::benchmark_main "rgbt_app;PkgConfig:
   bench/calibration_bench.cpp bench/camera_bench.cpp bench/console_bench.cpp bench/eval_bench.cpp
   bench/tracker_bench.cpp)
 
-foreach(cli_case eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
-                 track-sequence track-sgt-weights track-unknown-tracker track-dataset-shards-and-resume
-                 track-reset-protocol cameras-none camera-test-fake convert-round-trip
-                 convert-bad-input convert-overflowing-count convert-streams
-                 camera-test-recording run-sim-virtual run-sim-thermal-boson640 run-sim-thermal-lepton-8hz
-                 run-thermal-size-refused
-                 run-sim-occlusion capture-session
-                 capture-killed capture-disk-full replay-deterministic replay-recorded-config config-check config-check-ranges
-                 config-check-profiles
-                 run-number-ranges eval-ambiguous-input
-                 run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning
-                 calibrate-sim calibrate-offline align-pair
-                 capture-append-refused capture-lock capture-segments session-interrupted
-                 session-repair-refuses run-sighup symlink-loop console-ctl replay-console
-                 console-record-disk-full annotate-export)
-  add_test(NAME cli.${cli_case}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh ${cli_case}
-                   $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
-  set_tests_properties(cli.${cli_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
-endforeach()
+# The command line's cases, each in its command's script: tests/cli/SCRIPT_tests.sh CASE.
+function(rgbt_cli_tests script)
+  foreach(cli_case IN LISTS ARGN)
+    add_test(NAME cli.${cli_case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}_tests.sh ${cli_case}
+                     $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
+    set_tests_properties(cli.${cli_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endfunction()
+rgbt_cli_tests(eval eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
+               eval-ambiguous-input)
+rgbt_cli_tests(track track-sequence track-sgt-weights track-unknown-tracker
+               track-dataset-shards-and-resume track-reset-protocol)
+rgbt_cli_tests(camera cameras-none camera-test-fake camera-test-recording)
+rgbt_cli_tests(convert convert-round-trip convert-bad-input convert-overflowing-count convert-streams)
+rgbt_cli_tests(run run-sim-virtual run-sim-thermal-boson640 run-sim-thermal-lepton-8hz
+               run-thermal-size-refused run-sim-occlusion run-sighup run-number-ranges
+               run-hardware-absent run-hardware-dry run-sigint run-rt-threads drift-while-turning)
+rgbt_cli_tests(capture capture-session capture-killed capture-disk-full capture-append-refused
+               capture-lock capture-segments symlink-loop)
+rgbt_cli_tests(session session-interrupted session-repair-refuses)
+rgbt_cli_tests(replay replay-console replay-deterministic replay-recorded-config)
+rgbt_cli_tests(config config-check config-check-profiles config-check-ranges)
+rgbt_cli_tests(calibrate calibrate-sim calibrate-offline align-pair)
+rgbt_cli_tests(console console-ctl console-record-disk-full)
+rgbt_cli_tests(annotate annotate-export)
 # The console in headless Chromium through WebDriver (Debian's chromium, chromium-driver and
 # python3-selenium; skipped without them), by Debian's own Python, which has the bindings; its
 # screenshot is left in the build tree as the test's artefact.
@@ -134,7 +140,7 @@ add_test(NAME cli.annotate-browser
 set_tests_properties(cli.annotate-browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # Builds a Release tree of its own for the package: minutes, not seconds.
 add_test(NAME cli.package-deb
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh package-deb
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/package_tests.sh package-deb
                  $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
 set_tests_properties(cli.package-deb PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
 # The shipped unit's sandbox, rated by systemd-analyze (3.0 at most, each exposure explained),
@@ -159,7 +165,7 @@ add_test(NAME ci.board-skips
 # Boots Debian's kernel under qemu (TCG) with vivid and gpio-sim: about a minute, plus one fetch
 # and build of the kernel's packages into build/kernel-rig on the first run.
 add_test(NAME cli.run-kernel-devices
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh run-kernel-devices
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_tests.sh run-kernel-devices
                  $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
 set_tests_properties(cli.run-kernel-devices PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
@@ -200,7 +206,7 @@ add_test(NAME scripts.loop-trace-report
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/loop_trace_report_test.py
                  ${PROJECT_SOURCE_DIR}/scripts/loop_trace_report.py)
 add_test(NAME cli.loop-trace
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.sh loop-trace
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_tests.sh loop-trace
                  $<TARGET_FILE:rgbt-rig> ${RGBT_SHARED_DATA})
 set_tests_properties(cli.loop-trace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 

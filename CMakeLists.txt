@@ -37,6 +37,7 @@ add_subdirectory(rt)
 add_subdirectory(calibration)
 if(NOT RGBT_BUILD_RIG)
   add_subdirectory(tracker/sgt)
+  add_subdirectory(drivers)  # rgbt_control alone: the turntable's logic
 endif()
 if(RGBT_BUILD_RIG)
   # base is below every folder; the board core (rt, calibration, SGT) does not use it yet.

@@ -26,6 +26,8 @@ using rig::CalibrationSettings;
 using rig::fit_calibration;
 using rig::HardwareRig;
 using rig::point_from;
+using rig::Rig;
+using rig::ShowCollimator;
 using rig::SimulatedRig;
 
 namespace {
@@ -116,26 +118,28 @@ calibration::Calibration calibrate_offline(const CalibrateOptions& o,
                          {size.width, size.height, thermal_size.width, thermal_size.height});
 }
 
+// Homes the rig, puts the collimator before the cameras where the rig can itself (on hardware
+// an operator has), and measures.
+calibration::Calibration calibrate_on(Rig& rig, const rig::CalibrationSettings& settings) {
+  rig.home();
+  if (const ShowCollimator show = rig.collimator()) show(true);
+  rig.ccd().start();
+  rig.thermal().start();
+  return calibrate_rig(rig.ccd(), rig.thermal(), rig.table(), rig.clock(), settings);
+}
+
 calibration::Calibration calibrate_live(const RigConfig& config, bool virtual_clock) {
   if (config.simulated) {
     rt::VirtualClock virtual_time(1'000'000'000);
     rt::Clock& clock =
         virtual_clock ? static_cast<rt::Clock&>(virtual_time) : rt::monotonic_clock();
     SimulatedRig sim(clock, config);
-    sim.home();
-    sim.rig().show_collimator(true);
-    sim.ccd().start();
-    sim.thermal().start();
-    return calibrate_rig(sim.ccd(), sim.thermal(), sim.table(), sim.rig(), config.calibration);
+    return calibrate_on(sim, config.calibration);
   }
   if (virtual_clock)
     throw std::invalid_argument("--virtual-clock calibrates the simulated rig only");
-  HardwareRig rig(config);
-  rig.home();
-  rig.ccd().start();
-  rig.thermal().start();
-  return calibrate_rig(rig.ccd(), rig.thermal(), rig.table(), rt::monotonic_clock(),
-                       config.calibration);
+  HardwareRig hardware(config);
+  return calibrate_on(hardware, config.calibration);
 }
 
 void print_calibration(const calibration::Calibration& c, const std::string& out) {

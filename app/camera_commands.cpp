@@ -12,10 +12,8 @@
 
 #include "app/camera_profiles.h"
 #include "app/commands.h"
-#include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/file_camera.h"
-#include "drivers/camera/v4l2_camera.h"
-#include "drivers/camera/v4l2_devices.h"
+#include "drivers/camera/open_camera.h"
 #include "rt/monotonic_clock.h"
 
 namespace rgbt::app {
@@ -50,9 +48,8 @@ void print_profiles(const drivers::DeviceDescription& device,
 void list_cameras(const std::filesystem::path& profile_folder) {
   const std::vector<CameraProfile> profiles =
       profile_folder.empty() ? std::vector<CameraProfile>{} : load_camera_profiles(profile_folder);
-  drivers::LinuxV4l2Io io;
   const std::vector<std::string> paths = drivers::video_device_paths();
-  const std::vector<drivers::DeviceDescription> devices = drivers::describe_devices(io, paths);
+  const std::vector<drivers::DeviceDescription> devices = drivers::list_capture_devices(paths);
   if (devices.empty()) {
     throw std::runtime_error("no V4L2 capture device on this machine (looked at " +
                              std::to_string(paths.size()) + " /dev/video* nodes)");
@@ -98,12 +95,7 @@ void print_report(const drivers::Camera& camera, int asked_fps,
             << " fps; dropped " << c.dropped << ", timed out " << c.timed_out << ", errors "
             << c.errored << ", reopened " << c.reopened << "\n"
             << "interval mean " << mean << " ms, jitter (std) " << std::sqrt(variance) << " ms\n";
-  if (const auto* v4l2 = dynamic_cast<const drivers::V4l2Camera*>(&camera)) {
-    if (v4l2->sequence_unreliable())
-      std::cout << "note: the driver never sets sequence numbers: drops are not countable\n";
-    if (v4l2->stamped_at_dequeue())
-      std::cout << "note: timestamps are not CLOCK_MONOTONIC: stamped at dequeue\n";
-  }
+  for (const std::string& note : camera.notes()) std::cout << "note: " << note << "\n";
   std::vector<int> histogram(histogram_buckets + 1, 0);
   for (double v : intervals_ms) {
     ++histogram[static_cast<std::size_t>(
@@ -156,9 +148,8 @@ void test_camera(CameraTestOptions options) {
   }
   if (!options.faults.empty())
     throw std::invalid_argument("--faults applies to file-backed cameras (a folder or container)");
-  const std::unique_ptr<drivers::V4l2Io> io = drivers::v4l2_io_for(options.config.device);
-  drivers::V4l2Camera camera(*io);
-  stream(camera, options);
+  const std::unique_ptr<drivers::Camera> camera = drivers::open_camera(options.config);
+  stream(*camera, options);
 }
 
 }  // namespace

@@ -10,7 +10,6 @@
 #include "app/rig_config.h"
 #include "drivers/camera/counts_camera.h"
 #include "drivers/camera/pixel_format.h"
-#include "drivers/camera/v4l2_io.h"
 
 namespace rgbt::app {
 namespace {
@@ -21,7 +20,7 @@ constexpr double rate_tolerance = 0.5;
 
 bool offers(const drivers::DeviceDescription& device, const drivers::CameraConfig& band) {
   const drivers::CameraConfig camera = drivers::device_frames(band);
-  const std::string fourcc = drivers::fourcc_text(drivers::fourcc_of(camera.format));
+  const std::string fourcc = drivers::to_string(camera.format);
   for (const drivers::FormatDescription& format : device.formats) {
     if (format.fourcc != fourcc) continue;
     for (const drivers::FrameSizeRates& size : format.sizes) {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "drivers/camera/camera.h"
-#include "drivers/camera/v4l2_devices.h"
+#include "drivers/camera/open_camera.h"
 
 namespace rgbt::app {
 

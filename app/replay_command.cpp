@@ -10,12 +10,11 @@
 #include "app/rig_config.h"
 #include "app/rig_console.h"
 #include "base/atomic_file.h"
-#include "drivers/camera/file_camera.h"
-#include "drivers/sim/sim_rig.h"
 #include "eval/dataset.h"
 #include "operator/console/console.h"
-#include "rig/loop_runner.h"
+#include "rig/replay_rig.h"
 #include "rig/rig_controls.h"
+#include "rig/rig_pipeline.h"
 #include "rig/session_folder.h"
 #include "tracker/registry.h"
 
@@ -24,17 +23,13 @@ namespace rgbt::app {
 using op::Console;
 using op::ConsoleSettings;
 using op::parse_listen;
-using rig::CaptureBand;
-using rig::CaptureThread;
 using rig::complete_frames;
 using rig::CycleRecord;
-using rig::drive_loop;
 using rig::is_session;
 using rig::LoopFigures;
 using rig::LoopReport;
 using rig::LoopRun;
 using rig::RigLoop;
-using rig::RigLoopConfig;
 using rig::summary_text;
 using rig::write_stats_json;
 
@@ -95,63 +90,37 @@ void replay(const ReplayOptions& options) {
   const RigConfig config = replay_configuration(options, session);
   eval::Protocol protocol = eval::Protocol::rgbt234;
   const Box start = eval::initial_box(folder, eval::load_sequence_truth(folder, protocol, frames));
-  const bool virtual_time = !options.realtime;
-  rt::VirtualClock virtual_clock(1'000'000'000);
-  rt::Clock& base = virtual_time ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
-  drivers::sim::SceneConfig no_scene;
-  no_scene.height = 16;
-  no_scene.pixels_per_degree = 1.0;
-  const drivers::TurntableMechanics& mechanics = config.turntable;
-  drivers::sim::PlantConfig plant;
-  plant.steps_per_degree = mechanics.steps_per_degree();
-  drivers::sim::SimRig rig(base, no_scene, plant);
-  drivers::Turntable table(mechanics, rig.gpio());
-  rig.attach(&table);
-  if (!virtual_time) table.start_thread(base);
-  drivers::home_and_wait(table, rig, 30'000'000'000);
-  drivers::FileCameraOptions paced;
-  paced.fps = options.fps;
-  paced.first_frames = frames;
-  drivers::FileCamera ccd(paced, rig);
-  drivers::FileCamera ir(paced, rig);
-  drivers::CameraConfig source;
-  source.device = (folder / "visible").string();
-  ccd.configure(source);
-  source.device = (folder / "infrared").string();
-  ir.configure(source);
-  CaptureThread visible(ccd, CaptureBand::visible, config.thermal_mapping);
-  CaptureThread thermal(ir, CaptureBand::thermal, config.thermal_mapping);
-  const std::unique_ptr<Tracker> tracker = make_tracker(config.tracker);
-  drivers::ServoConfig servo_config = config.servo;
+  rig::ReplaySource source;
+  source.folder = folder;
+  source.frames = frames;
+  source.fps = options.fps;
+  source.virtual_time = !options.realtime;
   // The lens the session was recorded through: the simulated CCD's, or the configured one's.
-  servo_config.focal_px = drivers::focal_length_px(
-      ccd.granted().width, config.simulated ? config.sim.hfov_deg : config.hfov_deg);
-  drivers::AxisServo servo(servo_config);
-  drivers::convert_on_calling_thread();
+  rig::ReplayRig replayed(source, config.turntable,
+                          config.simulated ? config.sim.hfov_deg : config.hfov_deg);
   rig::RigLoopConfig loop_config = config.loop;
-  loop_config.period_ns = static_cast<std::int64_t>(1e9 / ccd.granted().fps);
+  loop_config.period_ns = static_cast<std::int64_t>(1e9 / replayed.ccd().granted().fps);
   loop_config.camera_stall_ns = 10'000'000'000;  // a recording's pauses are not a stalled camera
-  ccd.start();
-  ir.start();
-  RigLoop loop(rig, visible, thermal, *tracker, table, servo, loop_config);
+  rig::RigPipeline pipeline(replayed, config, loop_config, nullptr);
+  RigLoop& loop = pipeline.loop();
   loop.start_from(start);
+  const drivers::CameraConfig ccd = replayed.ccd().granted();
   // The operator's console over the replay, as over the rig: a session's frames in the live
   // view, and a target dragged onto them taken at the next cycle.
-  rig::TurntableControl table_control(table);
+  rig::TurntableControl table_control(replayed.table());
   std::unique_ptr<Console> console;
   std::function<void(const CycleRecord&)> observe_console;
   if (!options.console.empty()) {
     ConsoleSettings settings;
     parse_listen(options.console, settings);
-    console = std::make_unique<Console>(settings, table_control, ccd.granted().width,
-                                        ccd.granted().height);
+    console = std::make_unique<Console>(settings, table_control, ccd.width, ccd.height);
     observe_console = attach_console(*console, loop);
     std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
               << std::endl;
   }
   ReplayOutput out;
   LoopRun drive;
-  drive.virtual_clock = virtual_time;
+  drive.virtual_clock = source.virtual_time;
   drive.on_record = [&out, &observe_console](const CycleRecord& r) {
     if (observe_console) observe_console(r);
     if (!r.tracked) return;
@@ -165,24 +134,24 @@ void replay(const ReplayOptions& options) {
     out.angles += line;
   };
   const std::int64_t started = rt::monotonic_ns();
-  const LoopReport report = drive_loop(loop, visible, thermal, table, rig, drive);
+  const LoopReport report = pipeline.drive(drive);
   const double wall_s = static_cast<double>(rt::monotonic_ns() - started) / 1e9;
-  table.stop_thread();
   const LoopFigures figures = report.figures(loop);
-  std::cout << "replayed " << folder.string() << " (" << ccd.frames() << " frames, "
-            << (virtual_time ? "virtual clock" : "real time") << "), " << config.tracker << "\n"
+  std::cout << "replayed " << folder.string() << " (" << replayed.ccd().frames() << " frames, "
+            << (source.virtual_time ? "virtual clock" : "real time") << "), " << config.tracker
+            << "\n"
             << summary_text(figures);
-  if (virtual_time)
+  if (source.virtual_time)
     std::printf("replay rate %.1f frames/s of wall time\n",
                 static_cast<double>(figures.tracked) / wall_s);
   if (!options.out.empty()) {
     fs::create_directories(options.out);
     base::write_file_atomically(fs::path(options.out) / "boxes.txt", out.boxes);
     base::write_file_atomically(fs::path(options.out) / "turntable.txt", out.angles);
-    drivers::write_gpio_edges(fs::path(options.out) / "gpio-trace.txt", rig.gpio().edges());
-    if (rig.gpio().edges_not_kept() > 0)
-      std::cout << "note: gpio-trace.txt stops short: " << rig.gpio().edges_not_kept()
-                << " later edges were not kept\n";
+    if (const std::size_t lost =
+            replayed.write_gpio_trace(fs::path(options.out) / "gpio-trace.txt");
+        lost > 0)
+      std::cout << "note: gpio-trace.txt stops short: " << lost << " later edges were not kept\n";
   }
   if (!options.stats.empty()) write_stats_json(options.stats, figures);
 }

@@ -1,5 +1,5 @@
 // The console joined to the loop: its view as the loop's view tap, its ring as the loop's
-// commands, and the loop's counters beside each record for its status.
+// commands, and its registry of figures for the status beside each record.
 #include "app/rig_console.h"
 
 namespace rgbt::app {
@@ -8,10 +8,8 @@ std::function<void(const rig::CycleRecord&)> attach_console(op::Console& console
                                                             rig::RigLoop& loop) {
   loop.view(&console.view());
   loop.take_commands(&console.commands());
-  return [&console, &loop](const rig::CycleRecord& record) {
-    console.observe(record, {loop.timing().misses(), loop.camera_drops() + loop.records_dropped(),
-                             loop.unpaired()});
-  };
+  console.figures_from(&loop.figures());
+  return [&console](const rig::CycleRecord& record) { console.observe(record); };
 }
 
 }  // namespace rgbt::app

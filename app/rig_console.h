@@ -9,8 +9,8 @@
 
 namespace rgbt::app {
 
-// Connects `console` to `loop`, its view and its commands; the observer returned, called with
-// each cycle's record on the drain thread (LoopRun::on_record), keeps the console's status.
+// Connects `console` to `loop`, its view, its commands and its figures; the observer returned,
+// called with each cycle's record on the drain thread (LoopRun::on_record), keeps the status.
 std::function<void(const rig::CycleRecord&)> attach_console(op::Console& console,
                                                             rig::RigLoop& loop);
 

@@ -14,10 +14,10 @@
 #include "calibration/calibration_file.h"
 #include "operator/console/console.h"
 #include "rig/hardware_rig.h"
-#include "rig/loop_runner.h"
 #include "rig/recording_switch.h"
 #include "rig/rig_alignment.h"
 #include "rig/rig_controls.h"
+#include "rig/rig_pipeline.h"
 #include "rig/session_recorder.h"
 #include "rig/simulated_rig.h"
 #include "tracker/registry.h"
@@ -27,20 +27,16 @@ namespace rgbt::app {
 using calibration::load_calibration;
 using op::Console;
 using op::parse_listen;
-using rig::AlignmentInForce;
-using rig::CaptureBand;
-using rig::CaptureThread;
-using rig::check_alignment_at_start;
-using rig::drive_loop;
 using rig::HardwareRig;
 using rig::LoopFigures;
 using rig::LoopReport;
 using rig::LoopRun;
 using rig::RecordingSwitch;
+using rig::Rig;
 using rig::RigLoop;
+using rig::RigPipeline;
 using rig::SessionOptions;
 using rig::SessionRecorder;
-using rig::ShowCollimator;
 using rig::SimulatedRig;
 using rig::StartupCheck;
 using rig::summary_text;
@@ -81,57 +77,28 @@ RigConfig configuration(const RunOptions& o) {
   return c;
 }
 
-// The loop, the recorder and the report around the rig's two cameras and turntable.
-void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loop_clock,
-              drivers::Camera& ccd, drivers::Camera& ir, drivers::Turntable& table, double focal_px,
-              bool recording, const ShowCollimator& show, const std::function<void()>& home) {
-  CaptureThread visible(ccd, CaptureBand::visible, config.thermal_mapping);
-  CaptureThread thermal(ir, CaptureBand::thermal, config.thermal_mapping);
-  const std::unique_ptr<Tracker> tracker = make_tracker(config.tracker);
-  drivers::ServoConfig servo_config = config.servo;
-  servo_config.focal_px = focal_px;
-  drivers::AxisServo servo(servo_config);
-  drivers::convert_on_calling_thread();
-  ccd.start();
-  ir.start();
+// The loop on `rig`, with the console, the recorder and the report around it.
+void run_loop(const RunOptions& options, const RigConfig& config, Rig& rig, bool recording) {
   StartupCheck check = options.check;
   check.config_file = options.config_file;
-  const AlignmentInForce alignment =
-      check_alignment_at_start(config, ccd, ir, loop_clock, check, show);
-  // A thermal camera of another size is always registered: the tracker needs both bands on the
-  // CCD's grid.
-  const cv::Size ccd_size(ccd.granted().width, ccd.granted().height);
-  if (!alignment.model.matrix.isIdentity() || thermal.frame_size() != ccd_size)
-    thermal.register_onto_ccd(alignment.model, ccd_size);
-  home();  // only once the alignment passed: a refused rig does not move
-  RigLoop loop(loop_clock, visible, thermal, *tracker, table, servo, config.loop);
-  calibration::DriftMonitorConfig drift;
-  drift.estimator.width = ccd.granted().width;
-  drift.estimator.height = ccd.granted().height;
-  drift.estimator.search_px = config.calibration.drift_search_px;
-  drift.estimator.decimation = config.calibration.drift_decimation;
-  drift.every = config.calibration.drift_every;
-  drift.smoothing = config.calibration.drift_smoothing;
-  drift.max_motion_px = config.calibration.drift_max_motion_px;
-  drift.tolerance_px = config.calibration.policy.tolerance_px;
-  std::optional<calibration::DriftMonitor> monitor;  // its buffers only when it is used
-  if (drift.every > 0) loop.watch_alignment(&monitor.emplace(drift));
+  RigPipeline pipeline(rig, config, config.loop, &check);
+  RigLoop& loop = pipeline.loop();
+  const drivers::CameraConfig ccd = rig.ccd().granted();
   // The hardware rig without a start box waits for the operator's target.
   if (!config.simulated && config.start_box.w > 0) loop.start_from(config.start_box);
   if (!config.simulated && config.start_box.w <= 0) loop.start_idle();
+  rig::TurntableControl table_control(rig.table());
   std::unique_ptr<RecordingSwitch> recording_switch;  // the console's sessions, when not capturing
-  rig::TurntableControl table_control(table);
   std::unique_ptr<Console> console;
   if (config.console.enabled()) {
-    console = std::make_unique<Console>(config.console, table_control, ccd.granted().width,
-                                        ccd.granted().height);
+    console = std::make_unique<Console>(config.console, table_control, ccd.width, ccd.height);
     if (!recording && !config.console.record_root.empty()) {
       SessionOptions session;
       session.configuration = config.text;
-      session.calibration = alignment.session_yaml;
+      session.calibration = pipeline.alignment().session_yaml;
       session.wait_for_disk = options.virtual_clock;
-      recording_switch =
-          std::make_unique<RecordingSwitch>(visible, thermal, session, config.console.record_root);
+      recording_switch = std::make_unique<RecordingSwitch>(pipeline.visible(), pipeline.thermal(),
+                                                           session, config.console.record_root);
       console->record_with(recording_switch.get());
     }
     std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
@@ -141,9 +108,9 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   if (recording) {
     SessionOptions session = options.session;
     session.configuration = config.text;
-    session.calibration = alignment.session_yaml;
+    session.calibration = pipeline.alignment().session_yaml;
     session.wait_for_disk = options.virtual_clock;
-    recorder = std::make_unique<SessionRecorder>(session, visible, thermal);
+    recorder = std::make_unique<SessionRecorder>(session, pipeline.visible(), pipeline.thermal());
   }
   LoopRun drive;
   drive.virtual_clock = options.virtual_clock;
@@ -156,7 +123,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   drive.recorder = recorder.get();
   drive.tap = recording_switch.get();
   if (console) drive.on_record = attach_console(*console, loop);
-  const LoopReport report = drive_loop(loop, visible, thermal, table, loop_clock, drive);
+  const LoopReport report = pipeline.drive(drive);
   if (recorder) {
     recorder->finish();
     std::cout << "recorded " << recorder->written() << " pairs to "
@@ -167,11 +134,11 @@ void run_loop(const RunOptions& options, const RigConfig& config, rt::Clock& loo
   }
   const LoopFigures figures = report.figures(loop);
   std::cout << (config.simulated ? "simulated rig, " : "rig, ") << config.tracker << ", "
-            << ccd.granted().width << "x" << ccd.granted().height
+            << ccd.width << "x" << ccd.height
             << (options.virtual_clock ? ", virtual clock\n" : ", real time\n")
             << summary_text(figures);
-  if (table.state() == drivers::TurntableState::fault)
-    std::cout << "turntable stopped: " << table.stop_reason() << " (latched until reset)\n";
+  if (rig.table().state() == drivers::TurntableState::fault)
+    std::cout << "turntable stopped: " << rig.table().stop_reason() << " (latched until reset)\n";
   if (!options.stats.empty()) write_stats_json(options.stats, figures);
   if (recorder && !recorder->failure().empty())
     throw std::runtime_error("the session is short of the run: recording stopped: " +
@@ -185,17 +152,12 @@ void run(const RunOptions& options, bool recording) {
     rt::Clock& clock =
         options.virtual_clock ? static_cast<rt::Clock&>(virtual_clock) : rt::monotonic_clock();
     SimulatedRig sim(clock, config);
-    return run_loop(
-        options, config, sim.rig(), sim.ccd(), sim.thermal(), sim.table(), sim.ccd().focal_px(),
-        recording, [&sim](bool shown) { sim.rig().show_collimator(shown); },
-        [&sim] { sim.home(); });
+    return run_loop(options, config, sim, recording);
   }
   if (options.virtual_clock)
     throw std::invalid_argument("--virtual-clock runs the simulated rig or a replay, not hardware");
-  HardwareRig rig(config);
-  run_loop(options, config, rt::monotonic_clock(), rig.ccd(), rig.thermal(), rig.table(),
-           drivers::focal_length_px(rig.ccd().granted().width, config.hfov_deg), recording, {},
-           [&rig] { rig.home(); });
+  HardwareRig hardware(config);
+  run_loop(options, config, hardware, recording);
 }
 
 // What `run` checks, then the files the configuration names, opened and read as `run` would.

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "eval/metrics.h"
+#include "rt/latency_histogram.h"
 
 namespace rgbt::eval {
 namespace {
@@ -96,11 +97,11 @@ StepTiming summarise_timing(const std::vector<double>& step_ms) {
   std::vector<double> sorted = step_ms;
   std::sort(sorted.begin(), sorted.end());
   const double total = std::accumulate(sorted.begin(), sorted.end(), 0.0);
-  // Nearest-rank percentile: the smallest step at least 99% of the steps do not exceed.
-  const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(sorted.size())));
+  // Nearest rank, the convention of every figure the rig reports (rt/latency_histogram.h).
+  const std::size_t rank = rt::nearest_rank(0.99, sorted.size());
   StepTiming timing;
   timing.mean_ms = total / static_cast<double>(sorted.size());
-  timing.p99_ms = sorted[std::max<std::size_t>(rank, 1) - 1];
+  timing.p99_ms = sorted[rank - 1];
   timing.fps = total > 0.0 ? 1000.0 * static_cast<double>(sorted.size()) / total : 0.0;
   return timing;
 }

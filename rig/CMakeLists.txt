@@ -6,9 +6,11 @@ add_library(rgbt_rig STATIC
   loop_report.cpp
   loop_runner.cpp
   recording_switch.cpp
+  replay_rig.cpp
   rig_controls.cpp
   rig_alignment.cpp
   rig_loop.cpp
+  rig_pipeline.cpp
   session_folder.cpp
   session_recorder.cpp
   simulated_rig.cpp

@@ -3,14 +3,17 @@
 
 #include <iostream>
 
-#include "drivers/camera/fake_v4l2_io.h"
+#include "drivers/camera/open_camera.h"
+#include "drivers/gpio/fake_gpio.h"
+#include "drivers/gpio/open_gpio.h"
+#include "drivers/sim/turntable_plant.h"
 
 namespace rgbt::rig {
 
 namespace {
 
 std::unique_ptr<drivers::GpioLines> lines_for(const RigSettings& config) {
-  if (!config.gpio_fake) return std::make_unique<drivers::LibgpiodLines>(config.gpio);
+  if (!config.gpio_fake) return drivers::open_gpio(config.gpio);
   return std::make_unique<drivers::FakeGpioLines>(rt::monotonic_clock());
 }
 
@@ -27,10 +30,8 @@ std::string slow_camera_warning(const drivers::CameraConfig& asked,
 }
 
 HardwareRig::HardwareRig(const RigSettings& config)
-    : ccd_io_(drivers::v4l2_io_for(config.visible.device)),
-      thermal_io_(drivers::v4l2_io_for(config.infrared.device)),
-      ccd_(*ccd_io_),
-      thermal_(*thermal_io_),
+    : ccd_(drivers::open_camera(config.visible)),
+      thermal_(drivers::open_camera(config.infrared)),
       gpio_(lines_for(config)),
       plant_(config.gpio_fake ? std::make_unique<drivers::sim::TurntablePlant>(
                                     static_cast<drivers::FakeGpioLines&>(*gpio_),
@@ -38,13 +39,12 @@ HardwareRig::HardwareRig(const RigSettings& config)
                                         config.turntable.steps_per_degree(), 7.0, -175.0, 175.0,
                                         config.turntable.home_angle_deg, 1'000, 200})
                               : nullptr),
-      table_(config.turntable, *gpio_) {
-  ccd_.configure(config.visible);
-  if (config.infrared.packing == drivers::FramePacking::counts_below_picture)
-    counts_.emplace(thermal_);
-  thermal().configure(config.infrared);
+      table_(config.turntable, *gpio_),
+      hfov_deg_(config.hfov_deg) {
+  ccd_->configure(config.visible);
+  thermal_->configure(config.infrared);
   for (const drivers::CameraConfig* asked : {&config.visible, &config.infrared}) {
-    const drivers::Camera& camera = asked == &config.visible ? ccd_ : thermal();
+    const drivers::Camera& camera = asked == &config.visible ? *ccd_ : *thermal_;
     const std::string warning =
         slow_camera_warning(*asked, camera.granted(), config.loop.period_ns);
     if (!warning.empty()) std::cerr << "warning: " << warning << "\n";

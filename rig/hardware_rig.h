@@ -8,12 +8,15 @@
 #include <optional>
 #include <string>
 
-#include "drivers/camera/counts_camera.h"
-#include "drivers/camera/v4l2_camera.h"
-#include "drivers/gpio/fake_gpio.h"
-#include "drivers/gpio/libgpiod_lines.h"
-#include "drivers/sim/turntable_plant.h"
+#include "drivers/camera/camera.h"
+#include "drivers/gpio/gpio_lines.h"
+#include "drivers/turntable/turntable.h"
+#include "rig/rig.h"
 #include "rig/rig_settings.h"
+
+namespace rgbt::drivers::sim {
+class TurntablePlant;
+}  // namespace rgbt::drivers::sim
 
 namespace rgbt::rig {
 
@@ -23,32 +26,31 @@ namespace rgbt::rig {
 std::string slow_camera_warning(const drivers::CameraConfig& asked,
                                 const drivers::CameraConfig& granted, std::int64_t period_ns);
 
-class HardwareRig {
+class HardwareRig final : public Rig {
  public:
   // Opens and negotiates both cameras and requests the GPIO lines; every failure names the
   // device or line, and a camera slower than the loop is warned of. The turntable starts
   // disabled.
   explicit HardwareRig(const RigSettings& config);
-  ~HardwareRig();
-  // Homes the table; throws std::runtime_error if it has not homed within 60 s.
-  void home();
+  ~HardwareRig() override;
 
-  drivers::V4l2Camera& ccd() { return ccd_; }
+  rt::Clock& clock() override { return rt::monotonic_clock(); }
+  drivers::Camera& ccd() override { return *ccd_; }
   // The thermal device, or its counts when they come below a picture (cameras.infrared.packing).
-  drivers::Camera& thermal() {
-    return counts_ ? static_cast<drivers::Camera&>(*counts_) : thermal_;
-  }
-  drivers::Turntable& table() { return table_; }
+  drivers::Camera& thermal() override { return *thermal_; }
+  drivers::Turntable& table() override { return table_; }
+  // A pinhole lens of the configured field of view over the width the CCD granted.
+  double focal_px() override { return drivers::focal_length_px(ccd_->granted().width, hfov_deg_); }
+  // Within 60 s.
+  void home() override;
 
  private:
-  std::unique_ptr<drivers::V4l2Io> ccd_io_;
-  std::unique_ptr<drivers::V4l2Io> thermal_io_;
-  drivers::V4l2Camera ccd_;
-  drivers::V4l2Camera thermal_;
-  std::optional<drivers::CountsBelowPictureCamera> counts_;
+  std::unique_ptr<drivers::Camera> ccd_;
+  std::unique_ptr<drivers::Camera> thermal_;
   std::unique_ptr<drivers::GpioLines> gpio_;
   std::unique_ptr<drivers::sim::TurntablePlant> plant_;  // behind fake lines only
   drivers::Turntable table_;
+  double hfov_deg_;
 };
 
 }  // namespace rgbt::rig

@@ -1,7 +1,7 @@
 // Status line, summary and --stats JSON from the loop's records.
 #include "rig/loop_report.h"
 
-#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "base/atomic_file.h"
@@ -10,10 +10,15 @@
 namespace rgbt::rig {
 namespace {
 
-double quantile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<std::size_t>(p * static_cast<double>(values.size() - 1))];
+using rt::LoopCount;
+using rt::LoopFigure;
+
+// A figure's p-quantile in microseconds.
+double us(const rt::LoopRegistry& registry, LoopFigure figure, double p) {
+  return registry.figure(figure).percentile_us(p);
+}
+double max_us(const rt::LoopRegistry& registry, LoopFigure figure) {
+  return static_cast<double>(registry.figure(figure).max_ns()) / 1000.0;
 }
 
 std::string format(const char* pattern, auto... values) {
@@ -35,16 +40,6 @@ void LoopReport::add(const CycleRecord& r) {
   ++cycles_;
   last_ns_ = r.deadline_ns;
   latest_ = r;
-  if (r.drift_ns > 0) drift_us_.push_back(static_cast<double>(r.drift_ns) / 1000.0);
-  if (!r.tracked) return;
-  centre_errors_.push_back(r.centre_error_px);
-  tracker_us_.push_back(static_cast<double>(r.tracker_ns) / 1000.0);
-  if (r.paired) thermal_age_ms_.push_back(static_cast<double>(r.thermal_age_ns) / 1e6);
-  thermal_reused_ += r.thermal == ThermalUse::reused ? 1 : 0;
-  if (r.truth_visible) {
-    ++truth_frames_;
-    successes_ += r.overlap > 0.5 ? 1 : 0;
-  }
 }
 
 std::string LoopReport::status_line(const RigLoop& loop) {
@@ -53,50 +48,59 @@ std::string LoopReport::status_line(const RigLoop& loop) {
   const double fps = static_cast<double>(cycles_ - cycles_at_line_) / seconds;
   line_ns_ = last_ns_;
   cycles_at_line_ = cycles_;
-  const rt::PeriodicLoop& t = loop.timing();
+  const rt::LoopRegistry& r = loop.figures();
+  // The age's sign says which band was exposed first; the line says how far apart, as the
+  // summary does.
+  const double age_ms = std::abs(static_cast<double>(latest_.thermal_age_ns)) / 1e6;
   return format(
       "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  drops %llu"
       "  unpaired %llu  ir reused %llu age %3.0f ms"
       "  conf %.2f  w %.2f/%.2f  bg %2d/%zu  table %7.2f deg%s%s%s",
-      static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, t.lateness().percentile_us(0.99),
-      t.compute().percentile_us(0.99) / 1000.0, static_cast<unsigned long long>(t.misses()),
-      static_cast<unsigned long long>(loop.camera_drops()),
-      static_cast<unsigned long long>(loop.unpaired()),
-      static_cast<unsigned long long>(thermal_reused_),
-      static_cast<double>(latest_.thermal_age_ns) / 1e6, latest_.confidence, latest_.visible_weight,
-      latest_.infrared_weight, latest_.patch_weights.suppressed, PatchWeights{}.size(),
-      latest_.table_deg, *latest_.safety ? "  HELD: " : "", latest_.safety,
-      drift_text(latest_.drift).c_str());
+      static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, us(r, LoopFigure::lateness, 0.99),
+      us(r, LoopFigure::compute, 0.99) / 1000.0,
+      static_cast<unsigned long long>(r.count(LoopCount::misses)),
+      static_cast<unsigned long long>(r.count(LoopCount::camera_drops)),
+      static_cast<unsigned long long>(r.count(LoopCount::unpaired)),
+      static_cast<unsigned long long>(r.count(LoopCount::thermal_reused)), age_ms,
+      latest_.confidence, latest_.visible_weight, latest_.infrared_weight,
+      latest_.patch_weights.suppressed, PatchWeights{}.size(), latest_.table_deg,
+      *latest_.safety ? "  HELD: " : "", latest_.safety, drift_text(latest_.drift).c_str());
+}
+
+LoopFigures figures_of(const rt::LoopRegistry& r) {
+  LoopFigures f;
+  f.cycles = r.count(LoopCount::cycles);
+  f.misses = r.count(LoopCount::misses);
+  f.lateness_us[0] = us(r, LoopFigure::lateness, 0.5);
+  f.lateness_us[1] = us(r, LoopFigure::lateness, 0.99);
+  f.lateness_us[2] = max_us(r, LoopFigure::lateness);
+  f.compute_us[0] = us(r, LoopFigure::compute, 0.5);
+  f.compute_us[1] = us(r, LoopFigure::compute, 0.99);
+  f.compute_us[2] = max_us(r, LoopFigure::compute);
+  f.tracker_us[0] = us(r, LoopFigure::tracker, 0.5);
+  f.tracker_us[1] = us(r, LoopFigure::tracker, 0.99);
+  f.drops = r.count(LoopCount::camera_drops) + r.count(LoopCount::records_dropped);
+  f.unpaired = r.count(LoopCount::unpaired);
+  f.tracked = r.count(LoopCount::tracked);
+  f.thermal_reused = r.count(LoopCount::thermal_reused);
+  f.thermal_age_ms[0] = us(r, LoopFigure::thermal_age, 0.5) / 1000.0;
+  f.thermal_age_ms[1] = us(r, LoopFigure::thermal_age, 0.95) / 1000.0;
+  f.thermal_age_ms[2] = max_us(r, LoopFigure::thermal_age) / 1000.0;
+  // Micro-pixels: a pixel is a thousand of the histogram's microseconds.
+  f.centre_error_px[0] = us(r, LoopFigure::centre_error, 0.5) / 1000.0;
+  f.centre_error_px[1] = us(r, LoopFigure::centre_error, 0.95) / 1000.0;
+  if (const std::uint64_t truth = r.count(LoopCount::truth_frames); truth > 0)
+    f.tracking_success =
+        static_cast<double>(r.count(LoopCount::successes)) / static_cast<double>(truth);
+  f.drift_us[0] = us(r, LoopFigure::drift_stage, 0.5);
+  f.drift_us[1] = max_us(r, LoopFigure::drift_stage);
+  return f;
 }
 
 LoopFigures LoopReport::figures(const RigLoop& loop) const {
-  const rt::PeriodicLoop& t = loop.timing();
-  LoopFigures f;
-  f.cycles = t.cycles();
-  f.misses = t.misses();
-  f.lateness_us[0] = t.lateness().percentile_us(0.5);
-  f.lateness_us[1] = t.lateness().percentile_us(0.99);
-  f.lateness_us[2] = static_cast<double>(t.lateness().max_ns()) / 1000.0;
-  f.compute_us[0] = t.compute().percentile_us(0.5);
-  f.compute_us[1] = t.compute().percentile_us(0.99);
-  f.compute_us[2] = static_cast<double>(t.compute().max_ns()) / 1000.0;
-  f.tracker_us[0] = quantile(tracker_us_, 0.5);
-  f.tracker_us[1] = quantile(tracker_us_, 0.99);
-  f.drops = loop.camera_drops() + loop.records_dropped();
-  f.unpaired = loop.unpaired();
-  f.tracked = centre_errors_.size();
-  f.thermal_reused = thermal_reused_;
-  f.thermal_age_ms[0] = quantile(thermal_age_ms_, 0.5);
-  f.thermal_age_ms[1] = quantile(thermal_age_ms_, 0.95);
-  f.thermal_age_ms[2] = quantile(thermal_age_ms_, 1.0);
-  f.centre_error_px[0] = quantile(centre_errors_, 0.5);
-  f.centre_error_px[1] = quantile(centre_errors_, 0.95);
-  if (truth_frames_ > 0)
-    f.tracking_success = static_cast<double>(successes_) / static_cast<double>(truth_frames_);
+  LoopFigures f = figures_of(loop.figures());
   f.seconds = static_cast<double>(last_ns_ - first_ns_) / 1e9;
   f.drift = latest_.drift;
-  f.drift_us[0] = quantile(drift_us_, 0.5);
-  f.drift_us[1] = quantile(drift_us_, 1.0);
   return f;
 }
 

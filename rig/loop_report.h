@@ -1,11 +1,11 @@
-// What the rig loop did, from its cycle records: the status line once a second, the summary on
-// exit and the --stats JSON. Runs off the RT thread; it may allocate.
+// What the rig loop did, from its registry of figures (rt/loop_registry.h) and its latest cycle
+// record: the status line once a second, the summary on exit and the --stats JSON. Runs off the
+// RT thread; it may allocate.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <vector>
 
 #include "rig/rig_loop.h"
 
@@ -20,7 +20,7 @@ struct LoopFigures {
   std::uint64_t drops = 0;        // camera drops, frames without a free slot, records not published
   std::uint64_t unpaired = 0;     // CCD frames with no thermal frame young enough to use
   std::uint64_t thermal_reused = 0;      // tracked with a thermal frame from beyond the skew
-  double thermal_age_ms[3] = {0, 0, 0};  // p50, p95, max of the thermal frames tracked with
+  double thermal_age_ms[3] = {0, 0, 0};  // p50, p95, max of how far apart a pair was exposed
   std::uint64_t tracked = 0;
   double centre_error_px[2] = {0, 0};  // p50, p95
   double tracking_success = -1.0;      // frames with overlap > 0.5 against the truth; sim only
@@ -28,6 +28,9 @@ struct LoopFigures {
   calibration::DriftState drift;  // the alignment as last watched
   double drift_us[2] = {0, 0};    // p50, max of a drift estimate stage's cost
 };
+
+// The figures as they stand in the loop's registry.
+LoopFigures figures_of(const rt::LoopRegistry& registry);
 
 class LoopReport {
  public:
@@ -37,13 +40,6 @@ class LoopReport {
   LoopFigures figures(const RigLoop& loop) const;
 
  private:
-  std::vector<double> centre_errors_;
-  std::vector<double> tracker_us_;
-  std::vector<double> drift_us_;
-  std::vector<double> thermal_age_ms_;
-  std::uint64_t thermal_reused_ = 0;
-  std::uint64_t truth_frames_ = 0;
-  std::uint64_t successes_ = 0;
   std::int64_t first_ns_ = 0;
   std::int64_t last_ns_ = 0;
   std::int64_t line_ns_ = 0;

@@ -12,14 +12,11 @@
 #include "calibration/collimator_target.h"
 #include "drivers/camera/camera.h"
 #include "drivers/turntable/turntable.h"
+#include "rig/rig.h"
 #include "rig/rig_settings.h"
 #include "rt/clock.h"
 
 namespace rgbt::rig {
-
-// The collimator in front of the cameras, or taken away; only the simulated rig can do this
-// itself (on hardware an operator does).
-using ShowCollimator = std::function<void(bool shown)>;
 
 // One target position from its averaged detections in both bands: as few frames as the band
 // with fewer, as much spread as the band with more.

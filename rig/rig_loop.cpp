@@ -48,7 +48,7 @@ RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrar
       config_(config),
       thermal_(table, servo.config().focal_px, config.skew_ns, thermal_age_limit(config, infrared),
                infrared),
-      loop_(clock, config.period_ns, config.phase_ns) {}
+      loop_(clock, config.period_ns, config.phase_ns, figures_) {}
 
 // The turntable runs only while the loop is healthy: both cameras delivering, deadlines kept.
 const char* RigLoop::safety_check(std::int64_t now_ns) {
@@ -88,7 +88,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
   if (record.paired) {
     record.infrared_sequence = ir->sequence;
   } else {
-    ++unpaired_;
+    figures_.tally(rt::LoopCount::unpaired);
   }
   if (idle_) return;                  // the table is the operator's, or holds
   if (!started_ && !record.paired) {  // the tracker starts on both bands
@@ -194,6 +194,23 @@ void RigLoop::apply(const LoopCommand& command) {
   if (command.kind == LoopCommandKind::home) table_.home();
 }
 
+// The cycle into the registry: a few buckets and counters, whatever the cycle did.
+void RigLoop::count(const CycleRecord& r) {
+  using rt::LoopCount;
+  using rt::LoopFigure;
+  figures_.set(LoopCount::camera_drops, visible_.dropped() + infrared_.dropped());
+  if (r.drift_ns > 0) figures_.add(LoopFigure::drift_stage, r.drift_ns);
+  if (!r.tracked) return;
+  figures_.tally(LoopCount::tracked);
+  figures_.add(LoopFigure::tracker, r.tracker_ns);
+  figures_.add(LoopFigure::centre_error, std::llround(r.centre_error_px * 1e6));
+  if (r.paired) figures_.add(LoopFigure::thermal_age, std::abs(r.thermal_age_ns));
+  if (r.thermal == ThermalUse::reused) figures_.tally(LoopCount::thermal_reused);
+  if (!r.truth_visible) return;
+  figures_.tally(LoopCount::truth_frames);
+  if (r.overlap > 0.5) figures_.tally(LoopCount::successes);
+}
+
 std::uint64_t RigLoop::recent_misses() const {
   std::uint64_t n = 0;
   for (const std::uint8_t m : missed_) n += m;
@@ -231,7 +248,8 @@ bool RigLoop::cycle() {
   record.idle = idle_;
   if (view_ != nullptr && v != nullptr && fresh) view_->show(*v, ir, record);
   loop_.done();
-  if (!records_.push(record)) ++records_dropped_;
+  count(record);
+  if (!records_.push(record)) figures_.tally(rt::LoopCount::records_dropped);
   return true;
 }
 

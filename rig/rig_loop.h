@@ -54,11 +54,9 @@ class RigLoop {
   bool stop_requested() const { return stop_.load(std::memory_order_acquire); }
 
   const rt::PeriodicLoop& timing() const { return loop_; }
+  // What the loop counted and timed so far: every report of it reads this, on any thread.
+  const rt::LoopRegistry& figures() const { return figures_; }
   rt::SpscRing<CycleRecord, 512>& records() { return records_; }
-  std::uint64_t records_dropped() const { return records_dropped_; }
-  // CCD frames tracked without a thermal frame, or not tracked for want of one to start on.
-  std::uint64_t unpaired() const { return unpaired_; }
-  std::uint64_t camera_drops() const { return visible_.dropped() + infrared_.dropped(); }
   // When the last cycle began, on CLOCK_MONOTONIC whatever clock the loop runs on.
   std::int64_t heartbeat_ns() const { return heartbeat_ns_.load(std::memory_order_acquire); }
 
@@ -73,6 +71,7 @@ class RigLoop {
   void watch_drift(const CapturedFrame& v, const CapturedFrame& ir, CycleRecord& record);
   const char* safety_check(std::int64_t now_ns);
   void apply(const LoopCommand& command);
+  void count(const CycleRecord& record);
 
   rt::Clock& clock_;
   CaptureThread& visible_;
@@ -82,6 +81,7 @@ class RigLoop {
   drivers::AxisServo& servo_;
   RigLoopConfig config_;
   ThermalReuse thermal_;
+  rt::LoopRegistry figures_;
   rt::PeriodicLoop loop_;
   bool pump_ = false;
   PairTap* tap_ = nullptr;
@@ -94,10 +94,8 @@ class RigLoop {
   Box start_box_;
   std::uint64_t recent_misses() const;
   static constexpr std::size_t miss_window = 30;
-  std::array<std::uint8_t, miss_window> missed_{};  // overran before this cycle, by cycle
-  std::uint64_t unpaired_ = 0;
+  std::array<std::uint8_t, miss_window> missed_{};     // overran before this cycle, by cycle
   std::uint64_t paired_sequence_ = ~std::uint64_t{0};  // the CCD frame last paired
-  std::uint64_t records_dropped_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<std::int64_t> heartbeat_ns_{0};
   rt::SpscRing<CycleRecord, 512> records_;

@@ -89,15 +89,16 @@ drivers::sim::SceneConfig default_scene() {
 }
 
 SimulatedRig::SimulatedRig(rt::Clock& clock, const RigSettings& config)
-    : rig_(clock, scene_for(config), plant_for(config)),
-      table_(config.turntable, rig_.gpio()),
-      ccd_(rig_, camera_for(config, drivers::sim::Band::visible)),
-      thermal_(rig_, camera_for(config, drivers::sim::Band::thermal)) {
+    : simulator_(clock, scene_for(config), plant_for(config)),
+      table_(config.turntable, simulator_.gpio()),
+      ccd_(simulator_, camera_for(config, drivers::sim::Band::visible)),
+      thermal_(simulator_, camera_for(config, drivers::sim::Band::thermal)) {
   ccd_.configure(frame_size(config.sim.width, config.sim.height, 30.0));
   thermal_.configure(frame_size(simulated_thermal_width(config.sim),
                                 simulated_thermal_height(config.sim), config.sim.thermal_fps));
-  rig_.attach(&table_);  // on the real clock for its step record only: its own thread steps it
-  if (!rig_.virtual_time()) table_.start_thread(clock, config.step_rt);
+  simulator_.attach(
+      &table_);  // on the real clock for its step record only: its own thread steps it
+  if (!simulator_.virtual_time()) table_.start_thread(clock, config.step_rt);
 }
 
 SimulatedRig::~SimulatedRig() {
@@ -105,6 +106,6 @@ SimulatedRig::~SimulatedRig() {
   table_.stop_thread();
 }
 
-void SimulatedRig::home() { drivers::home_and_wait(table_, rig_, 30'000'000'000); }
+void SimulatedRig::home() { drivers::home_and_wait(table_, simulator_, 30'000'000'000); }
 
 }  // namespace rgbt::rig

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "drivers/sim/sim_camera.h"
+#include "rig/rig.h"
 #include "rig/rig_settings.h"
 
 namespace rgbt::rig {
@@ -17,23 +18,29 @@ int simulated_thermal_height(const SimSettings& sim);
 // identity for the CCD's twin, else the two lenses' scale about the frames' centres.
 calibration::AlignmentModel simulated_lens_alignment(const SimSettings& sim);
 
-class SimulatedRig {
+class SimulatedRig final : public Rig {
  public:
   // On a virtual clock the rig runs the turntable's step events; on the real clock the
   // turntable steps on its own thread.
   SimulatedRig(rt::Clock& clock, const RigSettings& config);
-  ~SimulatedRig();
+  ~SimulatedRig() override;
 
-  // Homes the table; throws std::runtime_error if it has not homed within 30 s.
-  void home();
+  // The simulator's clock: on a virtual clock it runs the turntable's step events.
+  rt::Clock& clock() override { return simulator_; }
+  drivers::sim::SimCamera& ccd() override { return ccd_; }
+  drivers::sim::SimCamera& thermal() override { return thermal_; }
+  drivers::Turntable& table() override { return table_; }
+  double focal_px() override { return ccd_.focal_px(); }
+  // Within 30 s.
+  void home() override;
+  ShowCollimator collimator() override {
+    return [this](bool shown) { simulator_.show_collimator(shown); };
+  }
 
-  drivers::sim::SimRig& rig() { return rig_; }
-  drivers::Turntable& table() { return table_; }
-  drivers::sim::SimCamera& ccd() { return ccd_; }
-  drivers::sim::SimCamera& thermal() { return thermal_; }
+  drivers::sim::Simulator& simulator() { return simulator_; }
 
  private:
-  drivers::sim::SimRig rig_;
+  drivers::sim::Simulator simulator_;
   drivers::Turntable table_;
   drivers::sim::SimCamera ccd_;
   drivers::sim::SimCamera thermal_;

@@ -1,12 +1,12 @@
 // The fixed-period loop's clockwork: absolute deadlines, wake-up lateness and compute time into
-// histograms, and on an overrun the missed deadlines counted and skipped, never made up in a
-// burst.
+// the loop's registry, and on an overrun the missed deadlines counted and skipped, never made up
+// in a burst.
 #pragma once
 
 #include <cstdint>
 
 #include "rt/clock.h"
-#include "rt/latency_histogram.h"
+#include "rt/loop_registry.h"
 
 namespace rgbt::rt {
 
@@ -23,7 +23,7 @@ class PeriodicLoop {
   // memory, starting threads) is not counted as the first cycle's lateness. Compute time is
   // measured on `work` (the real clock, so a replay on a virtual clock still reports what the work
   // costs).
-  PeriodicLoop(Clock& clock, std::int64_t period_ns, std::int64_t phase_ns,
+  PeriodicLoop(Clock& clock, std::int64_t period_ns, std::int64_t phase_ns, LoopRegistry& figures,
                Clock& work = monotonic_clock());
 
   // Sleeps until the next deadline still ahead. A cycle that overran past deadlines counts them
@@ -34,31 +34,27 @@ class PeriodicLoop {
 
   std::int64_t period_ns() const { return period_ns_; }
   std::uint64_t cycles() const { return cycles_; }
-  std::uint64_t misses() const { return misses_; }
+  std::uint64_t misses() const { return figures_.count(LoopCount::misses); }
   std::uint64_t miss_streak() const { return miss_streak_; }  // consecutive cycles that overran
-  const LatencyHistogram& lateness() const { return lateness_; }
-  const LatencyHistogram& compute() const { return compute_; }
   std::int64_t last_compute_ns() const { return last_compute_ns_; }
 
  private:
   Clock& clock_;
   Clock& work_;
+  LoopRegistry& figures_;
   std::int64_t period_ns_;
   std::int64_t phase_ns_;
   std::int64_t deadline_ns_ = 0;
   std::uint64_t cycle_ = 0;
   std::uint64_t cycles_ = 0;
-  std::uint64_t misses_ = 0;
   std::uint64_t miss_streak_ = 0;
   std::int64_t work_started_ns_ = 0;
   std::int64_t last_compute_ns_ = 0;
-  LatencyHistogram lateness_;
-  LatencyHistogram compute_;
 };
 
 inline PeriodicLoop::PeriodicLoop(Clock& clock, std::int64_t period_ns, std::int64_t phase_ns,
-                                  Clock& work)
-    : clock_(clock), work_(work), period_ns_(period_ns), phase_ns_(phase_ns) {}
+                                  LoopRegistry& figures, Clock& work)
+    : clock_(clock), work_(work), figures_(figures), period_ns_(period_ns), phase_ns_(phase_ns) {}
 
 inline CycleStart PeriodicLoop::wait() {
   CycleStart start;
@@ -68,7 +64,7 @@ inline CycleStart PeriodicLoop::wait() {
   if (cycles_ > 0 && now > next) {
     start.skipped = static_cast<std::uint64_t>((now - next) / period_ns_ + 1);
     next += static_cast<std::int64_t>(start.skipped) * period_ns_;
-    misses_ += start.skipped;
+    figures_.tally(LoopCount::misses, start.skipped);
     ++miss_streak_;
   } else {
     miss_streak_ = 0;
@@ -80,15 +76,16 @@ inline CycleStart PeriodicLoop::wait() {
   start.cycle = cycle_;
   start.deadline_ns = next;
   start.lateness_ns = woke - next;
-  lateness_.add(start.lateness_ns);
+  figures_.add(LoopFigure::lateness, start.lateness_ns);
   ++cycles_;
+  figures_.set(LoopCount::cycles, cycles_);
   work_started_ns_ = work_.now_ns();
   return start;
 }
 
 inline void PeriodicLoop::done() {
   last_compute_ns_ = work_.now_ns() - work_started_ns_;
-  compute_.add(last_compute_ns_);
+  figures_.add(LoopFigure::compute, last_compute_ns_);
 }
 
 }  // namespace rgbt::rt

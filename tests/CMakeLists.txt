@@ -16,23 +16,23 @@ endfunction()
 
 # The libraries without devices (rt, calibration, SGT): built for every target, the boards
 # included. Reading real images needs OpenCV's codecs, which a board's core build may lack.
-set(core_test_sources unit/alignment_estimator_test.cpp unit/calibration_test.cpp unit/rt_test.cpp
-                      unit/thermal_registration_test.cpp
-                      unit/rendered_scene.cpp unit/scale_filter_test.cpp unit/sgt_core_test.cpp
-                      unit/sgt_exactness_test.cpp unit/sgt_weights_test.cpp
-                      unit/test_data.cpp)
-set(core_test_libraries rgbt_rt rgbt_calibration rgbt_sgt opencv_imgproc)
+set(core_test_sources unit/calibration/alignment_estimator_test.cpp unit/calibration/calibration_test.cpp unit/rt/rt_test.cpp
+                      unit/calibration/thermal_registration_test.cpp
+                      unit/tracker/rendered_scene.cpp unit/tracker/scale_filter_test.cpp unit/tracker/sgt_core_test.cpp
+                      unit/tracker/sgt_exactness_test.cpp unit/tracker/sgt_weights_test.cpp
+                      unit/drivers/servo_test.cpp unit/drivers/turntable_test.cpp unit/test_data.cpp)
+set(core_test_libraries rgbt_rt rgbt_calibration rgbt_sgt rgbt_control opencv_imgproc)
 if(TARGET opencv_imgcodecs)
-  list(APPEND core_test_sources unit/alignment_roadscene_test.cpp)
+  list(APPEND core_test_sources unit/calibration/alignment_roadscene_test.cpp)
   list(APPEND core_test_libraries opencv_imgcodecs)
 endif()
 # Its plain forms must round as the tracker does, unfused, on the boards too (tracker/sgt).
-set_source_files_properties(unit/sgt_exactness_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(unit/tracker/sgt_exactness_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 rgbt_test_program(rgbt_core_tests GTest::gtest_main "${core_test_libraries}" ${core_test_sources})
 gtest_discover_tests(rgbt_core_tests DISCOVERY_TIMEOUT 120)
 
 # SGT's per-frame workload, whose instructions scripts/instructions-per-frame.sh counts on each ISA.
-add_executable(rgbt_sgt_frames bench/sgt_frames.cpp unit/rendered_scene.cpp)
+add_executable(rgbt_sgt_frames bench/sgt_frames.cpp unit/tracker/rendered_scene.cpp)
 target_include_directories(rgbt_sgt_frames PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rgbt_sgt_frames PRIVATE rgbt_sgt)
 rgbt_target_defaults(rgbt_sgt_frames)
@@ -42,29 +42,27 @@ if(NOT RGBT_BUILD_RIG)
 endif()
 
 rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB"
-  unit/base_test.cpp
-  unit/console_test.cpp
-  unit/box_file_test.cpp
-  unit/camera_profiles_test.cpp
-  unit/closed_loop_test.cpp
-  unit/frame_conversion_test.cpp
-  unit/frame_pairing_test.cpp
-  unit/gpio_test.cpp
-  unit/input_validation_test.cpp
-  unit/file_camera_test.cpp
-  unit/raw_container_test.cpp
-  unit/metrics_test.cpp
-  unit/reference_scores_test.cpp
-  unit/reset_metrics_test.cpp
-  unit/rig_loop_test.cpp
-  unit/servo_test.cpp
-  unit/session_folder_test.cpp
-  unit/sgt_test.cpp
-  unit/sim_camera_test.cpp
-  unit/thermal_reuse_test.cpp
-  unit/tracking_test.cpp
-  unit/turntable_test.cpp
-  unit/v4l2_camera_test.cpp
+  unit/base/base_test.cpp
+  unit/operator/console_test.cpp
+  unit/eval/box_file_test.cpp
+  unit/app/camera_profiles_test.cpp
+  unit/rig/closed_loop_test.cpp
+  unit/drivers/frame_conversion_test.cpp
+  unit/drivers/frame_pairing_test.cpp
+  unit/drivers/gpio_test.cpp
+  unit/app/input_validation_test.cpp
+  unit/drivers/file_camera_test.cpp
+  unit/drivers/raw_container_test.cpp
+  unit/eval/metrics_test.cpp
+  unit/eval/reference_scores_test.cpp
+  unit/eval/reset_metrics_test.cpp
+  unit/rig/rig_loop_test.cpp
+  unit/rig/session_folder_test.cpp
+  unit/tracker/sgt_test.cpp
+  unit/drivers/sim_camera_test.cpp
+  unit/rig/thermal_reuse_test.cpp
+  unit/app/tracking_test.cpp
+  unit/drivers/v4l2_camera_test.cpp
   unit/test_data.cpp
 )
 # ctest runs the tests on the real clock alone (RUN_SERIAL), the rest two at a time: a loaded
@@ -77,7 +75,7 @@ gtest_discover_tests(rgbt_unit_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${real_ti
 
 # The annotation model and its workbench: a small program, so a change there builds two test files.
 rgbt_test_program(rgbt_annotation_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB"
-                  unit/annotation_test.cpp unit/workbench_test.cpp unit/test_data.cpp)
+                  unit/operator/annotation_test.cpp unit/operator/workbench_test.cpp unit/test_data.cpp)
 # Its workbench serves HTTP and its saves are killed mid-write on the real clock: alone.
 gtest_discover_tests(rgbt_annotation_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
@@ -86,7 +84,7 @@ add_subdirectory(fuzz)
 # Its own process: it replaces the global allocator to count every allocation. Sanitizers
 # bring allocators of their own, so the asan preset leaves it out (RGBT_COUNT_ALLOCATIONS=OFF).
 if(RGBT_COUNT_ALLOCATIONS)
-  rgbt_test_program(rgbt_allocation_test GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB" unit/allocation_test.cpp
+  rgbt_test_program(rgbt_allocation_test GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB" unit/rig/allocation_test.cpp
                     unit/test_data.cpp)
   set(real_time_allocation_tests "RigLoopAllocations.*Console*")
   gtest_discover_tests(rgbt_allocation_test DISCOVERY_TIMEOUT 60

@@ -13,7 +13,7 @@ declare -A allowed=(
   [operator/http]="tracker rt base"
   [operator/console]="operator/http rig/cycle_topic.h rig/loop_command.h rig/rig_controls.h eval tracker rt base"
   [operator/annotation]="operator/http rig/session_folder.h eval tracker rt base"
-  [eval]="tracker base"
+  [eval]="tracker rt base"
   [tracker]="tracker/sgt tracker/baselines base"
   [tracker/sgt]="tracker/tracker.h tracker/box.h base"
   [tracker/baselines]="tracker/tracker.h tracker/box.h base"
@@ -25,6 +25,11 @@ declare -A allowed=(
   [rt]=""
   [base]=""
 )
+
+# The drivers' backends: only drivers/ itself includes them (the tests aside); every other room
+# opens cameras and lines through drivers/camera/open_camera.h and drivers/gpio/open_gpio.h.
+internal_headers="drivers/camera/v4l2_camera.h drivers/camera/v4l2_io.h drivers/camera/fake_v4l2_io.h
+  drivers/camera/v4l2_devices.h drivers/gpio/libgpiod_lines.h"
 
 # The room a path (a file's, or an included header's) belongs to; empty when none.
 room_of() {
@@ -56,6 +61,11 @@ check_tree() {
     header=$(sed -E 's/.*#[[:space:]]*include[[:space:]]*"([^"]+)".*/\1/' <<<"$hit")
     from=$(room_of "$file")
     to=$(room_of "$header")
+    if [[ " $(echo $internal_headers) " == *" $header "* && "$from" != drivers* ]]; then
+      echo "${hit%%:#*}: $from/ may not include $header: a driver backend (open it through drivers/*/open_*.h)"
+      status=1
+      continue
+    fi
     [ -z "$from" ] || [ -z "$to" ] || [ "$from" = "$to" ] && continue
     if ! may_include "$from" "$to" "$header"; then
       echo "${hit%%:#*}: $from/ may not include $header (it may include: ${allowed[$from]:-nothing})"
@@ -82,6 +92,7 @@ self_test() {
     [operator/annotation/planted.cpp]='#include "operator/console/console.h"'  # a sibling
     [operator/console/planted.cpp]='#include "rig/rig_loop.h"'              # beyond the topic
     [drivers/gpio/planted.cpp]='#include "drivers/turntable/turntable.h"'   # a sub-folder up
+    [app/planted.cpp]='#include "drivers/camera/v4l2_camera.h"'             # a driver backend
   )
   for file in "${!planted[@]}"; do
     echo "${planted[$file]}" >"$copy/$file"

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "base/image_header.h"
 #include "drivers/camera/pixel_format.h"
@@ -92,6 +93,9 @@ class Camera {
   // Which camera this is, as a calibration records it: a V4L2 device's card and bus, a
   // recording's path, a simulated band. Valid after configure().
   virtual std::string identity() const = 0;
+  // What the camera's driver leaves out that an operator should know (sequence numbers that
+  // never count, timestamps not on CLOCK_MONOTONIC), once it has streamed; none by default.
+  virtual std::vector<std::string> notes() const { return {}; }
 };
 
 }  // namespace rgbt::drivers

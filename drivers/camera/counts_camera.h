@@ -3,6 +3,8 @@
 // of the band's size, so registration, mapping and recording read it as any Y16 camera.
 #pragma once
 
+#include <memory>
+
 #include "drivers/camera/camera.h"
 
 namespace rgbt::drivers {
@@ -14,6 +16,9 @@ CameraConfig device_frames(const CameraConfig& band);
 class CountsBelowPictureCamera final : public Camera {
  public:
   explicit CountsBelowPictureCamera(Camera& device) : device_(device) {}
+  // Owning the device it cuts the counts from (open_camera's).
+  explicit CountsBelowPictureCamera(std::unique_ptr<Camera> device)
+      : owned_(std::move(device)), device_(*owned_) {}
 
   // `config` is the band's: width × height of Y16 counts. The device is asked for YUYV frames of
   // width × 2·height; std::runtime_error, naming the device, for a format other than Y16 or a
@@ -27,10 +32,12 @@ class CountsBelowPictureCamera final : public Camera {
   void stop() override { device_.stop(); }
   const CameraCounters& counters() const override { return device_.counters(); }
   std::string identity() const override { return device_.identity(); }
+  std::vector<std::string> notes() const override { return device_.notes(); }
 
  private:
   std::uint32_t picture_bytes(const CameraFrame& counts) const;
 
+  std::unique_ptr<Camera> owned_;  // null when the caller owns the device
   Camera& device_;
   CameraConfig granted_;
 };

@@ -53,6 +53,17 @@ std::string misfit(const v4l2_pix_format& pix, PixelFormat format) {
 
 V4l2Camera::V4l2Camera(V4l2Io& io) : io_(io) {}
 
+V4l2Camera::V4l2Camera(std::unique_ptr<V4l2Io> io) : owned_io_(std::move(io)), io_(*owned_io_) {}
+
+std::vector<std::string> V4l2Camera::notes() const {
+  std::vector<std::string> notes;
+  if (sequence_unreliable_)
+    notes.push_back("the driver never sets sequence numbers: drops are not countable");
+  if (stamped_at_dequeue_)
+    notes.push_back("timestamps are not CLOCK_MONOTONIC: stamped at dequeue");
+  return notes;
+}
+
 V4l2Camera::~V4l2Camera() { close_device(); }
 
 int V4l2Camera::xioctl(unsigned long request, void* argument) {

@@ -3,6 +3,9 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "drivers/camera/camera.h"
 #include "drivers/camera/v4l2_io.h"
@@ -14,6 +17,8 @@ class V4l2Camera final : public Camera {
   static constexpr int max_buffers = 16;
 
   explicit V4l2Camera(V4l2Io& io);
+  // Owning the seam it talks through (open_camera's).
+  explicit V4l2Camera(std::unique_ptr<V4l2Io> io);
   ~V4l2Camera() override;
   V4l2Camera(const V4l2Camera&) = delete;
   V4l2Camera& operator=(const V4l2Camera&) = delete;
@@ -31,6 +36,7 @@ class V4l2Camera final : public Camera {
   std::uint32_t bytes_per_line() const { return bytes_per_line_; }
   std::uint32_t image_size() const { return image_size_; }
   // Set when the driver never fills in sequence numbers: drops are then not countable.
+  std::vector<std::string> notes() const override;
   bool sequence_unreliable() const { return sequence_unreliable_; }
   // Set when buffers lack V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC: frames are stamped at dequeue.
   bool stamped_at_dequeue() const { return stamped_at_dequeue_; }
@@ -50,6 +56,7 @@ class V4l2Camera final : public Camera {
   NextStatus lose_device(std::int64_t now_ns);
   void account(std::uint32_t sequence);
 
+  std::unique_ptr<V4l2Io> owned_io_;  // null when the caller owns the seam
   V4l2Io& io_;
   CameraConfig requested_;
   CameraConfig granted_;

@@ -52,7 +52,7 @@ struct SceneConfig {
   std::string pairs_folder;        // visible/ and infrared/ aligned pairs, instead of procedural
   std::vector<SimTarget> targets;
   std::vector<SimOccluder> occluders;
-  SimCollimator collimator;  // in view only while the rig shows it (SimRig::show_collimator)
+  SimCollimator collimator;  // in view only while the rig shows it (Simulator::show_collimator)
 };
 
 class Scene {

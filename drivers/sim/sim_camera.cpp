@@ -17,7 +17,7 @@ constexpr std::size_t noise_texture = 1 << 16;
 
 }  // namespace
 
-SimCamera::SimCamera(SimRig& rig, const SimCameraConfig& config) : rig_(rig), c_(config) {}
+SimCamera::SimCamera(Simulator& rig, const SimCameraConfig& config) : rig_(rig), c_(config) {}
 
 void SimCamera::configure(const CameraConfig& config) {
   const int height = c_.height > 0 ? c_.height : rig_.scene().config().height;

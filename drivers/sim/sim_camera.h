@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "drivers/camera/camera.h"
-#include "drivers/sim/sim_rig.h"
+#include "drivers/sim/simulator.h"
 #include "rt/seeded_random.h"
 
 namespace rgbt::drivers::sim {
@@ -48,7 +48,7 @@ struct TruthBox {
 
 class SimCamera final : public Camera {
  public:
-  SimCamera(SimRig& rig, const SimCameraConfig& config);
+  SimCamera(Simulator& rig, const SimCameraConfig& config);
 
   // Width and fps come from `config`, the height is the scene's unless SimCameraConfig gives one;
   // visible frames are BGR24, thermal Y16.
@@ -92,7 +92,7 @@ class SimCamera final : public Camera {
   void render(std::int64_t exposure_ns, double pointing_deg, std::uint8_t* out);
   TruthBox truth_at(double t_s, double pointing_deg) const;
 
-  SimRig& rig_;
+  Simulator& rig_;
   SimCameraConfig c_;
   CameraConfig granted_;
   double focal_px_ = 0.0;

@@ -39,9 +39,9 @@ class Console {
   // The sessions /api/record/start and stop control; without one they are refused.
   void record_with(rig::RecordingControl* recording) { recording_ = recording; }
   // The drain thread, once a record.
-  void observe(const rig::CycleRecord& record, const LoopCounters& counters) {
-    status_.observe(record, counters);
-  }
+  void observe(const rig::CycleRecord& record) { status_.observe(record); }
+  // Before the first record: the running loop's figures, which the status reads.
+  void figures_from(const rt::LoopRegistry* figures) { status_.figures_from(figures); }
 
   int port() const { return server_.port(); }
   std::string url() const { return server_.url(); }

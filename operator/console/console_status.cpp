@@ -1,8 +1,7 @@
 // The console's view of the loop's records: a window of them and its percentiles, as JSON.
 #include "operator/console/console_status.h"
 
-#include <algorithm>
-#include <vector>
+#include <utility>
 
 namespace rgbt::op {
 
@@ -10,20 +9,10 @@ using rig::CycleRecord;
 
 namespace {
 
-// {"p50","p99"} of one of the records' timings, in microseconds.
-nlohmann::json percentiles_us(const std::deque<CycleRecord>& records,
-                              std::int64_t CycleRecord::*timing) {
-  std::vector<std::int64_t> values;
-  values.reserve(records.size());
-  for (const CycleRecord& r : records) values.push_back(r.*timing);
-  if (values.empty()) return {{"p50", nullptr}, {"p99", nullptr}};
-  std::sort(values.begin(), values.end());
-  const auto at = [&values](double p) {
-    return static_cast<double>(
-               values[static_cast<std::size_t>(p * static_cast<double>(values.size() - 1))]) /
-           1000.0;
-  };
-  return {{"p50", at(0.5)}, {"p99", at(0.99)}};
+// {"p50","p99"} of a timing in the window, in microseconds.
+nlohmann::json percentiles_us(const rt::HistogramCounts& window) {
+  if (window.count == 0) return {{"p50", nullptr}, {"p99", nullptr}};
+  return {{"p50", window.percentile_us(0.5)}, {"p99", window.percentile_us(0.99)}};
 }
 
 // The box the tracker started on and, on the simulated rig, how well it covered the true target
@@ -49,33 +38,52 @@ nlohmann::json tracker_json(const CycleRecord& r, const CycleRecord& started) {
 
 }  // namespace
 
-void ConsoleStatus::observe(const CycleRecord& record, const LoopCounters& counters) {
+ConsoleStatus::Reading ConsoleStatus::read(std::int64_t at_ns) const {
+  Reading r;
+  r.at_ns = at_ns;
+  r.records = records_;
+  if (figures_ == nullptr) return r;
+  r.lateness = figures_->figure(rt::LoopFigure::lateness).read();
+  r.compute = figures_->figure(rt::LoopFigure::compute).read();
+  return r;
+}
+
+void ConsoleStatus::observe(const CycleRecord& record) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  recent_.push_back(record);
+  ++records_;
+  // The window opens at the first record, counted: the rate is of the records since then.
+  if (!seen_) older_ = newer_ = read(record.deadline_ns);
+  seen_ = true;
+  latest_ = record;
   if (record.tracked || (record.idle && record.paired)) tracker_ = record;
   if (record.started) started_ = record;
-  while (record.deadline_ns - recent_.front().deadline_ns > window_ns) recent_.pop_front();
-  counters_ = counters;
+  if (record.deadline_ns - newer_.at_ns >= window_ns) {
+    older_ = std::move(newer_);
+    newer_ = read(record.deadline_ns);
+  }
 }
 
 nlohmann::json ConsoleStatus::json() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (recent_.empty()) return {{"cycle", 0}};
-  const CycleRecord& latest = recent_.back();
-  const double span_s = static_cast<double>(latest.deadline_ns - recent_.front().deadline_ns) / 1e9;
-  const calibration::DriftState& d = latest.drift;
+  if (!seen_) return {{"cycle", 0}};
+  const Reading now = read(latest_.deadline_ns);
+  const double span_s = static_cast<double>(now.at_ns - older_.at_ns) / 1e9;
+  const calibration::DriftState& d = latest_.drift;
+  const auto count = [this](rt::LoopCount c) {
+    return figures_ != nullptr ? figures_->count(c) : 0;
+  };
   return {
-      {"cycle", latest.cycle},
-      {"loop_hz", span_s > 0 ? static_cast<double>(recent_.size() - 1) / span_s : 0.0},
-      {"lateness_us", percentiles_us(recent_, &CycleRecord::lateness_ns)},
-      {"compute_us", percentiles_us(recent_, &CycleRecord::compute_ns)},
-      {"misses", counters_.misses},
-      {"drops", counters_.drops},
-      {"unpaired", counters_.unpaired},
+      {"cycle", latest_.cycle},
+      {"loop_hz", span_s > 0 ? static_cast<double>(now.records - older_.records) / span_s : 0.0},
+      {"lateness_us", percentiles_us(now.lateness.since(older_.lateness))},
+      {"compute_us", percentiles_us(now.compute.since(older_.compute))},
+      {"misses", count(rt::LoopCount::misses)},
+      {"drops", count(rt::LoopCount::camera_drops) + count(rt::LoopCount::records_dropped)},
+      {"unpaired", count(rt::LoopCount::unpaired)},
       {"tracker", tracker_json(tracker_, started_)},
       {"alignment",
        {{"known", d.known}, {"dx_px", d.dx}, {"dy_px", d.dy}, {"drifted", d.exceeded}}},
-      {"hold", latest.safety},
+      {"hold", latest_.safety},
   };
 }
 

@@ -108,7 +108,7 @@ void BM_RigLoopWithConsoleViewers(benchmark::State& state) {
   sim.ccd().start();
   sim.thermal().start();
   sim.home();
-  RigLoop loop(sim.rig(), visible, thermal, *tracker, sim.table(), servo, config.loop);
+  RigLoop loop(sim.simulator(), visible, thermal, *tracker, sim.table(), servo, config.loop);
   ConsoleSettings settings = config.console;
   settings.port = ConsoleSettings::any_free_port;
   settings.token = viewer_token;
@@ -125,7 +125,8 @@ void BM_RigLoopWithConsoleViewers(benchmark::State& state) {
         std::make_unique<Viewer>(console.port(), viewer_streams[k], config.console.cpu));
   LoopFigures figures;
   for (auto _ : state) {
-    const LoopReport report = drive_loop(loop, visible, thermal, sim.table(), sim.rig(), drive);
+    const LoopReport report =
+        drive_loop(loop, visible, thermal, sim.table(), sim.simulator(), drive);
     figures = report.figures(loop);
   }
   std::size_t bytes = 0;

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "tests/unit/rendered_scene.h"
+#include "tests/unit/tracker/rendered_scene.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace {

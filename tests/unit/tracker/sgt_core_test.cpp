@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "tests/unit/rendered_scene.h"
+#include "tests/unit/tracker/rendered_scene.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::sgt {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/unit/rig_bench.h"
+#include "tests/unit/rig/rig_bench.h"
 
 namespace rgbt::app {
 
@@ -22,7 +22,7 @@ TEST(RigLoop, TracksEveryPairAndEnablesTheTableWhileHealthy) {
   for (const CycleRecord& r : records) tracked += r.tracked && r.paired ? 1 : 0;
   EXPECT_EQ(tracked, 30);
   EXPECT_STREQ(records.back().safety, "");
-  EXPECT_TRUE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_TRUE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
   EXPECT_EQ(b.loop->timing().misses(), 0u);
 }
 
@@ -39,7 +39,8 @@ TEST(RigLoop, PairsFreeRunningCamerasWhateverTheirPhase) {
       int paired = 0;
       for (const CycleRecord& r : records) paired += r.tracked && r.paired ? 1 : 0;
       EXPECT_GE(paired, 29) << "thermal " << lag_ms << " ms behind, loop " << wake_ms << " ms in";
-      EXPECT_EQ(b.loop->unpaired(), records.size() - static_cast<std::size_t>(paired));
+      EXPECT_EQ(b.loop->figures().count(rt::LoopCount::unpaired),
+                records.size() - static_cast<std::size_t>(paired));
     }
   }
 }
@@ -66,12 +67,12 @@ TEST(RigLoop, AStalledCameraDisablesTheTableUntilFramesReturn) {
   const std::vector<CycleRecord> records = b.cycles(45);  // 1.5 s
   EXPECT_STREQ(records.back().safety, "thermal camera stalled");
   b.cycles(2);
-  EXPECT_FALSE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_FALSE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
   b.sim.thermal().start();
   const std::vector<CycleRecord> after = b.cycles(5);
   EXPECT_STREQ(after.back().safety, "");
   b.cycles(1);
-  EXPECT_TRUE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_TRUE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
 }
 
 // The e-stop latches in the step thread; the loop, which would enable the table, says why it
@@ -79,12 +80,12 @@ TEST(RigLoop, AStalledCameraDisablesTheTableUntilFramesReturn) {
 TEST(RigLoop, ALatchedEStopHoldsTheTableAndSaysWhy) {
   Bench b;
   b.cycles(5);
-  b.sim.rig().gpio().drive_input(drivers::GpioLine::estop, true);
+  b.sim.simulator().gpio().drive_input(drivers::GpioLine::estop, true);
   b.cycles(2);
-  b.sim.rig().gpio().drive_input(drivers::GpioLine::estop, false);  // released, not reset
+  b.sim.simulator().gpio().drive_input(drivers::GpioLine::estop, false);  // released, not reset
   const std::vector<CycleRecord> records = b.cycles(3);
   EXPECT_STREQ(records.back().safety, "e-stop input");
-  EXPECT_FALSE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_FALSE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
   EXPECT_EQ(b.sim.table().state(), drivers::TurntableState::fault);
 }
 
@@ -100,7 +101,7 @@ TEST(RigLoop, OverrunsDegradeTrackingThenStopTheTable) {
   EXPECT_GT(skipped, 5);
   EXPECT_STREQ(records.back().safety, "deadlines missed");
   b.cycles(1);
-  EXPECT_FALSE(b.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_FALSE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
   b.tracker.cost_ns = 0;
   b.cycles(30);  // a clear second
   EXPECT_STREQ(b.cycles(1).back().safety, "");

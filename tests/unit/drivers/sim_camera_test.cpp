@@ -57,7 +57,7 @@ struct Bench {
     return image_of(f).clone();
   }
   rt::VirtualClock clock{5'000'000'000};
-  SimRig rig;
+  Simulator rig;
   SimCamera camera;
 };
 
@@ -200,7 +200,7 @@ TEST(SimCamera, BlursWithTheTablesTurnDuringTheExposure) {
 // when it was exposed, for that is the angle the servo pairs the frame with.
 TEST(SimCamera, AFrameRenderedLateShowsWhereTheTablePointedAtExposure) {
   rt::Clock& clock = rt::monotonic_clock();
-  SimRig rig(clock, one_target(0.0), plant());
+  Simulator rig(clock, one_target(0.0), plant());
   SimCamera camera(rig, quiet(Band::visible));
   CameraConfig size;
   size.width = 320;
@@ -230,7 +230,7 @@ TEST(SimCamera, AFrameRenderedLateShowsWhereTheTablePointedAtExposure) {
 // cameras' three slots hold the last 600 ms, in which the table speeds up and stops.
 TEST(SimCamera, AFrameRenderedLateIsBlurredByTheTurnDuringItsExposure) {
   rt::VirtualClock clock{5'000'000'000};
-  SimRig rig(clock, one_target(0.0), plant());
+  Simulator rig(clock, one_target(0.0), plant());
   SimCameraConfig exposed = quiet(Band::visible);
   exposed.exposure_s = 0.02;
   SimCameraConfig instant = exposed;

@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "tests/unit/rendered_scene.h"
+#include "tests/unit/tracker/rendered_scene.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::sgt {
@@ -145,7 +145,8 @@ TEST(SgtWeights, PatchWeightsMoveWithTheBackgroundInsideTheBox) {
   }
 }
 
-// The rendered striped target walking right over the checkerboard (tests/unit/rendered_scene.h).
+// The rendered striped target walking right over the checkerboard
+// (tests/unit/tracker/rendered_scene.h).
 Box walker_at(int k) { return {60.0 + 3.0 * k, 80.0 + 0.5 * k, 40.0, 60.0}; }
 
 using Degrade = void (*)(FrameSet&, int k);

@@ -1,5 +1,5 @@
 // Renders the striped target scene of rendered_scene.h, pixel by pixel.
-#include "tests/unit/rendered_scene.h"
+#include "tests/unit/tracker/rendered_scene.h"
 
 #include "rt/seeded_random.h"
 

@@ -12,7 +12,7 @@
 #include "calibration/turn_compensation.h"
 #include "rig/rig_loop.h"
 #include "rig/simulated_rig.h"
-#include "tests/unit/rig_bench.h"
+#include "tests/unit/rig/rig_bench.h"
 #include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::app {
@@ -159,7 +159,7 @@ TEST(ThermalReuse, AThermalFrameTooOldGivesTheThermalBandNoWeight) {
   drivers::AxisServo servo(servo_config);
   sim.ccd().start();
   sim.thermal().start();
-  RigLoop loop(sim.rig(), visible, thermal, tracker, sim.table(), servo, {});
+  RigLoop loop(sim.simulator(), visible, thermal, tracker, sim.table(), servo, {});
   loop.pump_cameras_in_loop(true);
   const auto run = [&](int n) {
     std::vector<CycleRecord> out;
@@ -198,7 +198,7 @@ TEST(ThermalReuse, AFrameFromBeforeTheAngleHistoryIsNotUsed) {
   sim.table().set_rate(60.0);
   const std::int64_t start_ns = clock.now_ns();
   const double start_deg = sim.table().angle_deg();
-  sim.rig().advance_to(start_ns + 2'500'000'000);  // 150°, 6,660 steps
+  sim.simulator().advance_to(start_ns + 2'500'000'000);  // 150°, 6,660 steps
   ASSERT_GT(sim.table().angle_deg() - start_deg, 100.0);
   CapturedFrame ccd;
   ccd.timestamp_ns = clock.now_ns();

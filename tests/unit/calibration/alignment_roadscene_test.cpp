@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "rt/seeded_random.h"
-#include "tests/unit/alignment_test_support.h"
+#include "tests/unit/calibration/alignment_test_support.h"
 #include "tests/unit/test_data.h"
 
 namespace rgbt::calibration {

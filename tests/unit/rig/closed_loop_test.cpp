@@ -48,7 +48,7 @@ LoopRecord run_loop(const SceneConfig& scene, TurntableMechanics m, double secon
   PlantConfig plant;
   plant.steps_per_degree = m.steps_per_degree();
   plant.start_angle_deg = 0.0;
-  SimRig rig(clock, scene, plant);
+  Simulator rig(clock, scene, plant);
   Turntable table(m, rig.gpio());
   rig.attach(&table);
   table.enable();

@@ -1,6 +1,7 @@
-// The simulated rig: the scene, the stepper plant behind the fake GPIO, and the passage of
-// time. On a virtual clock it runs the turntable's step events itself as time advances, so a
-// closed-loop run is deterministic; on the real clock the turntable steps on its own thread.
+// The simulator beneath the simulated rig (rig/simulated_rig.h) and a replay: the scene, the
+// stepper plant behind the fake GPIO, and the passage of time. On a virtual clock it runs the
+// turntable's step events itself as time advances, so a closed-loop run is deterministic; on the
+// real clock the turntable steps on its own thread.
 #pragma once
 
 #include <algorithm>
@@ -14,11 +15,11 @@
 
 namespace rgbt::drivers::sim {
 
-// The rig is also the clock its loop should run on: sleeping on it advances simulated time
+// The simulator is also the clock the loop should run on: sleeping on it advances simulated time
 // through the turntable's step events, so nothing skips past them.
-class SimRig final : public rt::Clock {
+class Simulator final : public rt::Clock {
  public:
-  SimRig(rt::Clock& clock, const SceneConfig& scene, const PlantConfig& plant);
+  Simulator(rt::Clock& clock, const SceneConfig& scene, const PlantConfig& plant);
 
   std::int64_t now_ns() const override { return clock_.now_ns(); }
   void sleep_until_ns(std::int64_t at_ns) override { advance_to(at_ns); }

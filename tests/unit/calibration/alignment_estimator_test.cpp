@@ -16,7 +16,7 @@
 
 #include "calibration/drift_monitor.h"
 #include "rt/seeded_random.h"
-#include "tests/unit/alignment_test_support.h"
+#include "tests/unit/calibration/alignment_test_support.h"
 
 namespace rgbt::calibration {
 namespace {

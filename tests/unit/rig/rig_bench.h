@@ -36,12 +36,12 @@ struct Bench {
       : sim(clock, config),
         visible(sim.ccd(), CaptureBand::visible),
         thermal(sim.thermal(), CaptureBand::thermal),
-        tracker(sim.rig()),
+        tracker(sim.simulator()),
         servo(servo_for(sim)) {
     sim.home();
     sim.ccd().start();
     sim.thermal().start();
-    loop = std::make_unique<RigLoop>(sim.rig(), visible, thermal, tracker, sim.table(), servo,
+    loop = std::make_unique<RigLoop>(sim.simulator(), visible, thermal, tracker, sim.table(), servo,
                                      loop_config);
     loop->pump_cameras_in_loop(true);
   }

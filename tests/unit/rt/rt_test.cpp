@@ -23,7 +23,8 @@ constexpr std::int64_t ms = 1'000'000;
 
 TEST(PeriodicLoop, WakesOnAbsoluteDeadlines) {
   VirtualClock clock(1000 * ms);
-  PeriodicLoop loop(clock, 10 * ms, 10 * ms, clock);
+  LoopRegistry figures;
+  PeriodicLoop loop(clock, 10 * ms, 10 * ms, figures, clock);
   for (int k = 1; k <= 5; ++k) {
     const CycleStart start = loop.wait();
     EXPECT_EQ(start.deadline_ns, 1000 * ms + k * 10 * ms);
@@ -32,12 +33,14 @@ TEST(PeriodicLoop, WakesOnAbsoluteDeadlines) {
     loop.done();
   }
   EXPECT_EQ(loop.misses(), 0u);
-  EXPECT_EQ(loop.compute().percentile_us(0.5), 3000.0);
+  EXPECT_EQ(figures.figure(LoopFigure::compute).percentile_us(0.5), 3000.0);
+  EXPECT_EQ(figures.count(LoopCount::cycles), 5u);
 }
 
 TEST(PeriodicLoop, CountsMissesAndSkipsAheadInsteadOfBursting) {
   VirtualClock clock(0);
-  PeriodicLoop loop(clock, 10 * ms, 10 * ms, clock);
+  LoopRegistry figures;
+  PeriodicLoop loop(clock, 10 * ms, 10 * ms, figures, clock);
   loop.wait();                // deadline 10 ms
   clock.advance_ns(25 * ms);  // overran the deadlines at 20 and 30 ms
   loop.done();
@@ -55,7 +58,8 @@ TEST(PeriodicLoop, CountsMissesAndSkipsAheadInsteadOfBursting) {
 
 TEST(PeriodicLoop, CountsNoLatenessForTheSetUpBeforeTheFirstCycle) {
   VirtualClock clock(0);
-  PeriodicLoop loop(clock, 10 * ms, 4 * ms, clock);
+  LoopRegistry figures;
+  PeriodicLoop loop(clock, 10 * ms, 4 * ms, figures, clock);
   clock.advance_ns(70 * ms);  // locking memory, starting the capture threads
   const CycleStart first = loop.wait();
   EXPECT_EQ(first.deadline_ns, 74 * ms);
@@ -77,12 +81,13 @@ class OversleepingClock final : public Clock {
 
 TEST(PeriodicLoop, MeasuresWakeUpLateness) {
   OversleepingClock clock;
-  PeriodicLoop loop(clock, 10 * ms, 10 * ms, clock);
+  LoopRegistry figures;
+  PeriodicLoop loop(clock, 10 * ms, 10 * ms, figures, clock);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(loop.wait().lateness_ns, 300'000);
     loop.done();
   }
-  EXPECT_EQ(loop.lateness().max_ns(), 300'000);
+  EXPECT_EQ(figures.figure(LoopFigure::lateness).max_ns(), 300'000);
   EXPECT_EQ(loop.misses(), 0u);
 }
 
@@ -94,6 +99,32 @@ TEST(LatencyHistogram, QuotesPercentilesFromItsBuckets) {
   EXPECT_EQ(h.percentile_us(1.0), 10'000.0);
   EXPECT_EQ(h.count(), 100u);
   EXPECT_EQ(LatencyHistogram().percentile_us(0.5), 0.0);
+}
+
+// Every figure the rig reports ranks its samples one way: nearest rank, the smallest sample that
+// a share p of them do not exceed (an interpolating or floor((n-1)p) rank gives 3 ms here).
+TEST(LatencyHistogram, RanksByNearestRank) {
+  EXPECT_EQ(nearest_rank(0.9, 4), 4u);
+  EXPECT_EQ(nearest_rank(0.5, 4), 2u);
+  EXPECT_EQ(nearest_rank(0.0, 5), 1u);
+  EXPECT_EQ(nearest_rank(1.0, 5), 5u);
+  EXPECT_EQ(nearest_rank(0.5, 0), 1u);
+  LatencyHistogram h;
+  for (int k = 1; k <= 4; ++k) h.add(k * ms);
+  EXPECT_EQ(h.percentile_us(0.9), 4000.0);
+  EXPECT_EQ(h.percentile_us(0.5), 2010.0);  // the upper edge of 2 ms's 10-µs bucket
+}
+
+// A reader's window: what was added since an earlier reading, ranked on its own.
+TEST(LatencyHistogram, SinceAnEarlierReadingHoldsOnlyTheLaterSamples) {
+  LatencyHistogram h;
+  for (int k = 0; k < 100; ++k) h.add(1 * ms);
+  const HistogramCounts before = h.read();
+  for (int k = 0; k < 10; ++k) h.add(5 * ms);
+  const HistogramCounts window = h.read().since(before);
+  EXPECT_EQ(window.count, 10u);
+  EXPECT_NEAR(window.percentile_us(0.5), 5000.0, 10.0);
+  EXPECT_NEAR(h.percentile_us(0.5), 1000.0, 10.0);
 }
 
 TEST(SpscRing, HandsOverEveryValueInOrderAcrossThreads) {

@@ -16,7 +16,7 @@
 
 #include "rig/recording_switch.h"
 #include "rig/rig_controls.h"
-#include "tests/unit/rig_bench.h"
+#include "tests/unit/rig/rig_bench.h"
 #include "tests/unit/test_data.h"
 
 // Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
@@ -50,6 +50,7 @@ struct ConsoleBench {
         client("127.0.0.1", console.port()) {
     bench.loop->view(&console.view());
     bench.loop->take_commands(&console.commands());
+    console.figures_from(&bench.loop->figures());
     client.set_read_timeout(5, 0);
     // As the rig's commands do, before the first picture is encoded: OpenCV's own worker threads
     // would otherwise take the view's work, named and placed as the thread that first asked.
@@ -57,7 +58,7 @@ struct ConsoleBench {
   }
   std::vector<CycleRecord> cycles(int n) {
     std::vector<CycleRecord> records = bench.cycles(n);
-    for (const CycleRecord& r : records) console.observe(r, {});
+    for (const CycleRecord& r : records) console.observe(r);
     return records;
   }
   httplib::Result post(const std::string& path, const std::string& body = "{}",
@@ -211,7 +212,7 @@ TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
   EXPECT_EQ(status_of(b.post("/api/estop")), 200);
   const std::vector<CycleRecord> held = b.cycles(30);
   EXPECT_STREQ(held.back().safety, "e-stop command");
-  EXPECT_FALSE(b.bench.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_FALSE(b.bench.sim.simulator().gpio().level(drivers::GpioLine::enable));
   const nlohmann::json status = b.status();
   EXPECT_EQ(status["table"]["state"], "e-stop");
   EXPECT_EQ(status["hold"], "e-stop command");
@@ -221,7 +222,7 @@ TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
   EXPECT_EQ(status_of(b.post("/api/estop/clear")), 200);
   const std::vector<CycleRecord> cleared = b.cycles(3);
   EXPECT_STREQ(cleared.back().safety, "");
-  EXPECT_TRUE(b.bench.sim.rig().gpio().level(drivers::GpioLine::enable));
+  EXPECT_TRUE(b.bench.sim.simulator().gpio().level(drivers::GpioLine::enable));
   EXPECT_NE(b.status()["table"]["state"], "e-stop");
 }
 

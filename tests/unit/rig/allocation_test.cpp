@@ -11,13 +11,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
+#include "app/rig_config.h"
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/v4l2_camera.h"
 #include "eval/dataset.h"
 #include "eval/sequence_images.h"
-#include "app/rig_config.h"
 #include "operator/console/console.h"
 #include "rig/rig_controls.h"
 #include "rig/rig_loop.h"
@@ -306,7 +306,7 @@ void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = fa
   sim.thermal().start();
   RigLoopConfig loop_config;
   if (slow_thermal) loop_config.thermal_max_age_ns = 80'000'000;
-  RigLoop loop(sim.rig(), visible, thermal, tracker, sim.table(), servo, loop_config);
+  RigLoop loop(sim.simulator(), visible, thermal, tracker, sim.table(), servo, loop_config);
   loop.pump_cameras_in_loop(true);
   loop.watch_alignment(&monitor);
   ConsoleSettings settings;

@@ -98,7 +98,7 @@ StepTiming summarise_timing(const std::vector<double>& step_ms) {
   std::sort(sorted.begin(), sorted.end());
   const double total = std::accumulate(sorted.begin(), sorted.end(), 0.0);
   // Nearest rank, the convention of every figure the rig reports (rt/latency_histogram.h).
-  const std::size_t rank = rt::nearest_rank(0.99, sorted.size());
+  const auto rank = static_cast<std::size_t>(rt::nearest_rank(0.99, sorted.size()));
   StepTiming timing;
   timing.mean_ms = total / static_cast<double>(sorted.size());
   timing.p99_ms = sorted[rank - 1];

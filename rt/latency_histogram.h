@@ -15,9 +15,9 @@ namespace rgbt::rt {
 
 // The one percentile convention of every figure the rig reports, live or offline: nearest rank,
 // the 1-based rank of the smallest of n samples that a share p of them do not exceed.
-inline std::size_t nearest_rank(double p, std::size_t n) {
-  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(n)));
-  return std::clamp<std::size_t>(rank, 1, std::max<std::size_t>(n, 1));
+inline std::uint64_t nearest_rank(double p, std::uint64_t n) {
+  const auto rank = static_cast<std::uint64_t>(std::ceil(p * static_cast<double>(n)));
+  return std::clamp<std::uint64_t>(rank, 1, std::max<std::uint64_t>(n, 1));
 }
 
 // A histogram's buckets as they stood when read: what a reader keeps to subtract from later.

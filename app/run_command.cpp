@@ -87,18 +87,21 @@ void run_loop(const RunOptions& options, const RigConfig& config, Rig& rig, bool
   // The hardware rig without a start box waits for the operator's target.
   if (!config.simulated && config.start_box.w > 0) loop.start_from(config.start_box);
   if (!config.simulated && config.start_box.w <= 0) loop.start_idle();
+  // A session's options with what this run is set up with: its configuration and calibration.
+  const auto in_force = [&](SessionOptions session) {
+    session.configuration = config.text;
+    session.calibration = pipeline.alignment().session_yaml;
+    session.wait_for_disk = options.virtual_clock;
+    return session;
+  };
   rig::TurntableControl table_control(rig.table());
   std::unique_ptr<RecordingSwitch> recording_switch;  // the console's sessions, when not capturing
   std::unique_ptr<Console> console;
   if (config.console.enabled()) {
     console = std::make_unique<Console>(config.console, table_control, ccd.width, ccd.height);
     if (!recording && !config.console.record_root.empty()) {
-      SessionOptions session;
-      session.configuration = config.text;
-      session.calibration = pipeline.alignment().session_yaml;
-      session.wait_for_disk = options.virtual_clock;
-      recording_switch = std::make_unique<RecordingSwitch>(pipeline.visible(), pipeline.thermal(),
-                                                           session, config.console.record_root);
+      recording_switch = std::make_unique<RecordingSwitch>(
+          pipeline.visible(), pipeline.thermal(), in_force({}), config.console.record_root);
       console->record_with(recording_switch.get());
     }
     std::cout << "console: " << console->url() << " (token: " << console->token_where() << ")"
@@ -106,11 +109,8 @@ void run_loop(const RunOptions& options, const RigConfig& config, Rig& rig, bool
   }
   std::unique_ptr<SessionRecorder> recorder;
   if (recording) {
-    SessionOptions session = options.session;
-    session.configuration = config.text;
-    session.calibration = pipeline.alignment().session_yaml;
-    session.wait_for_disk = options.virtual_clock;
-    recorder = std::make_unique<SessionRecorder>(session, pipeline.visible(), pipeline.thermal());
+    recorder = std::make_unique<SessionRecorder>(in_force(options.session), pipeline.visible(),
+                                                 pipeline.thermal());
   }
   LoopRun drive;
   drive.virtual_clock = options.virtual_clock;

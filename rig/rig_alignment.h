@@ -3,7 +3,6 @@
 // track on a rig whose stored calibration is missing, stale, for other cameras or moved.
 #pragma once
 
-#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>

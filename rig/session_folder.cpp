@@ -251,9 +251,12 @@ RecordedConfiguration recorded_configuration(const fs::path& session) {
   RecordedConfiguration recorded;
   recorded.text = last["configuration"].as<std::string>();
   recorded.where = file.string() + ": segment " + std::to_string(count) + "'s configuration";
-  for (std::size_t i = 0; i + 1 < count; ++i)
-    recorded.segments_differ = recorded.segments_differ || !segments[i]["configuration"] ||
-                               segments[i]["configuration"].as<std::string>() != recorded.text;
+  // An earlier segment without a configuration as text ran on one this cannot compare: another.
+  for (std::size_t i = 0; i + 1 < count; ++i) {
+    const YAML::Node earlier = segments[i]["configuration"];
+    if (!earlier || !earlier.IsScalar() || earlier.as<std::string>() != recorded.text)
+      recorded.segments_differ = true;
+  }
   return recorded;
 }
 

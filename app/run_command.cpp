@@ -121,7 +121,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, Rig& rig, bool
   drive.rt = config.rt;
   drive.capture_rt = config.capture_rt;
   drive.recorder = recorder.get();
-  drive.tap = recording_switch.get();
+  drive.recording = recording_switch.get();
   if (console) drive.on_record = attach_console(*console, loop);
   const LoopReport report = pipeline.drive(drive);
   if (recorder) {

@@ -27,7 +27,6 @@ endif()
 add_library(rgbt_drivers
   camera/fake_v4l2_io.cpp
   camera/frame_conversion.cpp
-  camera/frame_pairing.cpp
   camera/pixel_format.cpp
   camera/raw_container.cpp
   camera/recorded_frames.cpp

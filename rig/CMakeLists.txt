@@ -2,6 +2,7 @@
 # report, sessions recorded and read) and the rigs it runs on: hardware, simulated and replay.
 add_library(rgbt_rig STATIC
   capture_thread.cpp
+  cycle_topic.cpp
   hardware_rig.cpp
   loop_report.cpp
   loop_runner.cpp

@@ -3,6 +3,8 @@
 // the report. Everything outside the pipeline that watches the loop includes this, not the loop.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <opencv2/core.hpp>
 
@@ -70,21 +72,34 @@ struct CycleRecord {
   std::int64_t drift_ns = 0;      // the drift estimate's share of this cycle: one stage
 };
 
-// Takes each tracked pair as the loop finishes with it, without blocking (the recorder).
-class PairTap {
- public:
-  virtual ~PairTap() = default;
-  virtual void offer(const CapturedFrame& visible, const CapturedFrame& infrared,
-                     const CycleRecord& record) = 0;
+// What one cycle publishes. The frames are the loop's and last only for the call.
+struct CycleSample {
+  const CapturedFrame* visible = nullptr;   // the fresh CCD frame, or null when none came
+  const CapturedFrame* infrared = nullptr;  // the thermal frame beside it as the camera gave it
+  const CycleRecord& record;
 };
 
-// Takes the newest frames of every cycle that has them, tracked or not, without blocking (the
-// console's live view). `infrared` is null when the cycle has no thermal frame.
-class ViewTap {
+// One who takes every cycle's sample on the loop's thread: it copies what it keeps and returns
+// without blocking (the recorder, the console's live view, the records for the status line).
+class CycleSubscriber {
  public:
-  virtual ~ViewTap() = default;
-  virtual void show(const CapturedFrame& visible, const CapturedFrame* infrared,
-                    const CycleRecord& record) = 0;
+  virtual ~CycleSubscriber() = default;
+  virtual void on_cycle(const CycleSample& sample) = 0;
+};
+
+// The subscribers of a loop's cycles, in fixed storage. They are added and removed only while the
+// loop is not cycling; each is given every sample in the order it subscribed.
+class CycleTopic {
+ public:
+  static constexpr std::size_t capacity = 4;
+
+  void subscribe(CycleSubscriber& subscriber);  // std::logic_error once `capacity` are in
+  void unsubscribe(CycleSubscriber& subscriber);
+  void publish(const CycleSample& sample) const;
+
+ private:
+  std::array<CycleSubscriber*, capacity> subscribers_{};
+  std::size_t count_ = 0;
 };
 
 }  // namespace rgbt::rig

@@ -55,7 +55,8 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
   std::signal(SIGHUP, on_stop_signal);  // a closed terminal stops the rig as cleanly as SIGTERM
   std::signal(SIGXFSZ, SIG_IGN);        // a file-size limit is a failed write, not the rig's death
   loop.pump_cameras_in_loop(run.virtual_clock);
-  loop.tap(run.recorder != nullptr ? run.recorder : run.tap);
+  CycleSubscriber* recording = run.recorder != nullptr ? run.recorder : run.recording;
+  if (recording != nullptr) loop.topic().subscribe(*recording);
   if (!run.virtual_clock) {
     visible.start_thread(clock, run.capture_rt);
     infrared.start_thread(clock, run.capture_rt);
@@ -106,7 +107,7 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
   table.disable();
   visible.stop_thread();
   infrared.stop_thread();
-  loop.tap(nullptr);
+  if (recording != nullptr) loop.topic().unsubscribe(*recording);
   return report;
 }
 

@@ -19,7 +19,8 @@ struct LoopRun {
   rt::RtRequest rt;          // the loop thread
   rt::RtRequest capture_rt;  // each capture thread
   SessionRecorder* recorder = nullptr;
-  PairTap* tap = nullptr;  // without a recorder: what else takes the tracked pairs (the console's)
+  // Without a recorder: who else records the tracked pairs (the console's recording switch).
+  CycleSubscriber* recording = nullptr;
   std::function<void(const CycleRecord&)> on_record;  // off the RT thread (or after the cycle)
 };
 

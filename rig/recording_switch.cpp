@@ -26,11 +26,10 @@ RecordingSwitch::~RecordingSwitch() {
   if (std::unique_ptr<SessionRecorder> recorder = take_recorder()) recorder->finish();
 }
 
-void RecordingSwitch::offer(const CapturedFrame& visible, const CapturedFrame& infrared,
-                            const CycleRecord& record) {
-  // Counted before the pointer is read: stop() sees the offer under way, or this sees nullptr.
+void RecordingSwitch::on_cycle(const CycleSample& sample) {
+  // Counted before the pointer is read: stop() sees the hand-over under way, or this sees nullptr.
   offering_.fetch_add(1);
-  if (SessionRecorder* recorder = current_.load()) recorder->offer(visible, infrared, record);
+  if (SessionRecorder* recorder = current_.load()) recorder->on_cycle(sample);
   offering_.fetch_sub(1);
 }
 

@@ -1,6 +1,6 @@
 // The console's recording control: a capture session started and stopped while the loop runs.
-// The switch stays on the loop as its pair tap and hands each tracked pair to the session in
-// progress, if any; stopping one waits for an offer under way to end, never the loop for it.
+// The switch stays subscribed to the loop's cycles and hands each to the session in progress, if
+// any; stopping one waits for a hand-over under way to end, never the loop for it.
 #pragma once
 
 #include <atomic>
@@ -15,16 +15,15 @@
 
 namespace rgbt::rig {
 
-class RecordingSwitch final : public PairTap, public RecordingControl {
+class RecordingSwitch final : public CycleSubscriber, public RecordingControl {
  public:
   // Sessions go to `root`/NAME with `session`'s configuration and calibration text.
   RecordingSwitch(const CaptureThread& visible, const CaptureThread& infrared,
                   SessionOptions session, std::filesystem::path root);
   ~RecordingSwitch() override;
 
-  // Loop side: the pair to the session in progress; nothing when none is.
-  void offer(const CapturedFrame& visible, const CapturedFrame& infrared,
-             const CycleRecord& record) override;
+  // Loop side: the cycle to the session in progress; nothing when none is.
+  void on_cycle(const CycleSample& sample) override;
 
   // Console side (RecordingControl).
   nlohmann::json start(const std::string& name) override;

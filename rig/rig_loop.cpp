@@ -11,16 +11,6 @@
 
 namespace rgbt::rig {
 
-PatchWeightSummary summarise(const PatchWeights& weights) {
-  PatchWeightSummary summary;
-  const float largest = *std::max_element(weights.begin(), weights.end());
-  for (const float w : weights) {
-    summary.mean += w / static_cast<double>(weights.size());
-    summary.suppressed += w < 0.75f * largest ? 1 : 0;
-  }
-  return summary;
-}
-
 namespace {
 
 // A thermal camera as fast as the loop has a frame within the skew of every CCD frame: one from
@@ -48,7 +38,13 @@ RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrar
       config_(config),
       thermal_(table, servo.config().focal_px, config.skew_ns, thermal_age_limit(config, infrared),
                infrared),
-      loop_(clock, config.period_ns, config.phase_ns, figures_) {}
+      loop_(clock, config.period_ns, config.phase_ns, figures_) {
+  topic_.subscribe(records_);
+}
+
+void RigLoop::RecordQueue::on_cycle(const CycleSample& sample) {
+  if (!ring.push(sample.record)) figures.tally(rt::LoopCount::records_dropped);
+}
 
 // The turntable runs only while the loop is healthy: both cameras delivering, deadlines kept.
 const char* RigLoop::safety_check(std::int64_t now_ns) {
@@ -138,9 +134,6 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     table_.set_rate(
         servo_.update(seen, record.table_at_exposure_deg, table_.angle_deg(), clock_.now_ns()));
   }
-  // The recorder keeps the thermal frame as the camera gave it, with its own time: a replay moves
-  // it again as this cycle did.
-  if (tap_ != nullptr && record.paired) tap_->offer(v, *ir, record);
 }
 
 // A drift estimate under way runs one stage a cycle, and only then a due one starts on this pair
@@ -157,25 +150,6 @@ void RigLoop::watch_drift(const CapturedFrame& v, const CapturedFrame& ir, Cycle
   }
   if (worked) record.drift_ns = rt::monotonic_ns() - drift_from;
   record.drift = drift_->state();
-}
-
-// The cameras run free, so the frames that belong together can arrive a period apart: the pair is
-// the closest in time among the newest two of each camera, and a CCD frame is paired once only.
-RigLoop::Pair RigLoop::closest_pair(const CapturedFrame* ccd, const CapturedFrame* thermal) const {
-  Pair best{ccd, thermal};
-  if (ccd == nullptr || thermal == nullptr) return best;
-  const auto apart = [](const Pair& p) {
-    return std::abs(p.visible->timestamp_ns - p.infrared->timestamp_ns);
-  };
-  const CapturedFrame* ccd_before = visible_.previous();
-  const CapturedFrame* thermal_before = infrared_.previous();
-  for (const Pair candidate :
-       {Pair{ccd, thermal_before}, Pair{ccd_before, thermal}, Pair{ccd_before, thermal_before}}) {
-    if (candidate.visible == nullptr || candidate.infrared == nullptr) continue;
-    if (candidate.visible == ccd_before && ccd_before->sequence == paired_sequence_) continue;
-    if (apart(candidate) < apart(best)) best = candidate;
-  }
-  return best;
 }
 
 // The operator's command, at the start of a cycle. Taking the table from the tracker (stop, jog,
@@ -236,7 +210,8 @@ bool RigLoop::cycle() {
   }
   const CapturedFrame* ccd = visible_.newest();
   const bool fresh = visible_.fresh();
-  const auto [v, ir] = closest_pair(ccd, infrared_.newest());
+  const auto [v, ir] = closest_pair<CapturedFrame>(
+      {ccd, visible_.previous()}, {infrared_.newest(), infrared_.previous()}, paired_sequence_);
   if (!fresh && visible_.ended()) {
     loop_.done();
     return false;
@@ -246,10 +221,11 @@ bool RigLoop::cycle() {
   if (v != nullptr && fresh && !degraded) track(*v, ir, record);
   record.table_deg = table_.angle_deg();
   record.idle = idle_;
-  if (view_ != nullptr && v != nullptr && fresh) view_->show(*v, ir, record);
-  loop_.done();
   count(record);
-  if (!records_.push(record)) figures_.tally(rt::LoopCount::records_dropped);
+  // The thermal frame goes out as the camera gave it, with its own time: a recorded session's
+  // replay moves it again as this cycle did.
+  topic_.publish({v != nullptr && fresh ? v : nullptr, ir, record});
+  loop_.done();
   return true;
 }
 

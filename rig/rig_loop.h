@@ -15,6 +15,7 @@
 #include "drivers/turntable/visual_servo.h"
 #include "rig/capture_thread.h"
 #include "rig/cycle_topic.h"
+#include "rig/frame_pairing.h"
 #include "rig/loop_command.h"
 #include "rig/rig_settings.h"
 #include "rig/thermal_reuse.h"
@@ -41,8 +42,8 @@ class RigLoop {
   // Tracks nothing until a target command comes (the hardware rig without a start box).
   void start_idle() { idle_ = true; }
 
-  void tap(PairTap* tap) { tap_ = tap; }
-  void view(ViewTap* view) { view_ = view; }
+  // Who takes each cycle's record and frames: add and remove them only between runs.
+  CycleTopic& topic() { return topic_; }
   // The operator's commands, taken at the start of each cycle.
   void take_commands(LoopCommandQueue* commands) { commands_ = commands; }
 
@@ -56,22 +57,26 @@ class RigLoop {
   const rt::PeriodicLoop& timing() const { return loop_; }
   // What the loop counted and timed so far: every report of it reads this, on any thread.
   const rt::LoopRegistry& figures() const { return figures_; }
-  rt::SpscRing<CycleRecord, 512>& records() { return records_; }
+  // Every cycle's record, for the status line and the summary off the loop's thread.
+  rt::SpscRing<CycleRecord, 512>& records() { return records_.ring; }
   // When the last cycle began, on CLOCK_MONOTONIC whatever clock the loop runs on.
   std::int64_t heartbeat_ns() const { return heartbeat_ns_.load(std::memory_order_acquire); }
 
  private:
-  struct Pair {
-    const CapturedFrame* visible;
-    const CapturedFrame* infrared;
-  };
-  Pair closest_pair(const CapturedFrame* ccd, const CapturedFrame* thermal) const;
   void track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record);
   void hold(const CycleRecord& record);
   void watch_drift(const CapturedFrame& v, const CapturedFrame& ir, CycleRecord& record);
   const char* safety_check(std::int64_t now_ns);
   void apply(const LoopCommand& command);
   void count(const CycleRecord& record);
+
+  // The loop's own subscriber, first on its topic: the records into a ring, counted when full.
+  struct RecordQueue final : CycleSubscriber {
+    explicit RecordQueue(rt::LoopRegistry& registry) : figures(registry) {}
+    void on_cycle(const CycleSample& sample) override;
+    rt::LoopRegistry& figures;
+    rt::SpscRing<CycleRecord, 512> ring;
+  };
 
   rt::Clock& clock_;
   CaptureThread& visible_;
@@ -84,8 +89,7 @@ class RigLoop {
   rt::LoopRegistry figures_;
   rt::PeriodicLoop loop_;
   bool pump_ = false;
-  PairTap* tap_ = nullptr;
-  ViewTap* view_ = nullptr;
+  CycleTopic topic_;
   LoopCommandQueue* commands_ = nullptr;
   bool idle_ = false;
   calibration::DriftMonitor* drift_ = nullptr;
@@ -98,7 +102,7 @@ class RigLoop {
   std::uint64_t paired_sequence_ = ~std::uint64_t{0};  // the CCD frame last paired
   std::atomic<bool> stop_{false};
   std::atomic<std::int64_t> heartbeat_ns_{0};
-  rt::SpscRing<CycleRecord, 512> records_;
+  RecordQueue records_{figures_};
 };
 
 }  // namespace rgbt::rig

@@ -149,8 +149,11 @@ void SessionRecorder::continue_session() {
 
 SessionRecorder::~SessionRecorder() { finish(); }
 
-void SessionRecorder::offer(const CapturedFrame& visible, const CapturedFrame& infrared,
-                            const CycleRecord& record) {
+void SessionRecorder::on_cycle(const CycleSample& sample) {
+  const CycleRecord& record = sample.record;
+  if (!record.tracked || !record.paired) return;  // a session holds the tracked pairs only
+  const CapturedFrame& visible = *sample.visible;
+  const CapturedFrame& infrared = *sample.infrared;
   int k = -1;
   if (failed_.load(std::memory_order_acquire)) return;
   while (!free_.pop(k)) {

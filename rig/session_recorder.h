@@ -39,14 +39,14 @@ struct SessionOptions {
   std::filesystem::path folder;
   bool append = false;  // continue a session already there, numbering on, as a new segment
   int fsync_every = 30;
-  // On a virtual clock nothing is live to keep up with: offer() waits for the disk instead of
+  // On a virtual clock nothing is live to keep up with: on_cycle() waits for the disk instead of
   // dropping, so the session holds every cycle's pair whatever the machine's load.
   bool wait_for_disk = false;
   std::string configuration;  // the configuration in force, as text, kept in session.yaml
   std::string calibration;    // the `calibration:` block in force, as YAML
 };
 
-class SessionRecorder final : public PairTap {
+class SessionRecorder final : public CycleSubscriber {
  public:
   static constexpr int slots = 16;
 
@@ -59,10 +59,9 @@ class SessionRecorder final : public PairTap {
   SessionRecorder(const SessionRecorder&) = delete;
   SessionRecorder& operator=(const SessionRecorder&) = delete;
 
-  // Loop side, never blocking (unless wait_for_disk): copies the pair into a free slot, or counts
-  // a drop.
-  void offer(const CapturedFrame& visible, const CapturedFrame& infrared,
-             const CycleRecord& record) override;
+  // Loop side, never blocking (unless wait_for_disk): copies a tracked pair into a free slot, or
+  // counts a drop.
+  void on_cycle(const CycleSample& sample) override;
   void finish();
 
   std::uint64_t written() const { return written_.load(std::memory_order_acquire); }

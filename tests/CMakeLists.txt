@@ -48,7 +48,6 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/app/camera_profiles_test.cpp
   unit/rig/closed_loop_test.cpp
   unit/drivers/frame_conversion_test.cpp
-  unit/drivers/frame_pairing_test.cpp
   unit/drivers/gpio_test.cpp
   unit/app/input_validation_test.cpp
   unit/drivers/file_camera_test.cpp
@@ -56,6 +55,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/eval/metrics_test.cpp
   unit/eval/reference_scores_test.cpp
   unit/eval/reset_metrics_test.cpp
+  unit/rig/frame_pairing_test.cpp
   unit/rig/rig_loop_test.cpp
   unit/rig/session_folder_test.cpp
   unit/tracker/sgt_test.cpp

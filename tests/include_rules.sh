@@ -31,6 +31,12 @@ declare -A allowed=(
 internal_headers="drivers/camera/v4l2_camera.h drivers/camera/v4l2_io.h drivers/camera/fake_v4l2_io.h
   drivers/camera/v4l2_devices.h drivers/gpio/libgpiod_lines.h"
 
+# The kernel's and libgpiod's own headers: only the backends' sources include them, so the rig's
+# vocabulary (pixel formats, lines) stays apart from V4L2's and libgpiod's.
+system_headers="linux/videodev2.h gpiod.h"
+backend_sources="drivers/camera/v4l2_camera.cpp drivers/camera/v4l2_devices.cpp
+  drivers/camera/fake_v4l2_io.cpp drivers/gpio/libgpiod_v1_lines.cpp drivers/gpio/libgpiod_v2_lines.cpp"
+
 # The room a path (a file's, or an included header's) belongs to; empty when none.
 room_of() {
   local path=$1 room="" key
@@ -73,6 +79,17 @@ check_tree() {
     fi
   done < <(grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"[^/"]+/' $tops \
              --include='*.cpp' --include='*.h' || true)
+  # file:line:#include <linux/videodev2.h> and the like, outside the backends.
+  local system
+  for system in $system_headers; do
+    while IFS= read -r hit; do
+      file=${hit%%:*}
+      [[ " $(echo $backend_sources) " == *" $file "* ]] && continue
+      echo "${hit%%:#*}: only a driver backend includes <$system> ($(echo $backend_sources))"
+      status=1
+    done < <(grep -rnE "^[[:space:]]*#[[:space:]]*include[[:space:]]*<$system>" $tops \
+               --include='*.cpp' --include='*.h' || true)
+  done
   [ $status -eq 0 ] && echo "include rules: every room includes only what docs/architecture.md allows"
   return $status
 }
@@ -93,6 +110,7 @@ self_test() {
     [operator/console/planted.cpp]='#include "rig/rig_loop.h"'              # beyond the topic
     [drivers/gpio/planted.cpp]='#include "drivers/turntable/turntable.h"'   # a sub-folder up
     [app/planted.cpp]='#include "drivers/camera/v4l2_camera.h"'             # a driver backend
+    [drivers/camera/planted.cpp]='#include <linux/videodev2.h>'            # the kernel's header
   )
   for file in "${!planted[@]}"; do
     echo "${planted[$file]}" >"$copy/$file"

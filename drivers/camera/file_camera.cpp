@@ -77,9 +77,15 @@ void FileCamera::configure(const CameraConfig& config) {
   by_timestamps_ = options_.pacing == Pacing::recorded && r.has_timestamps();
   const std::size_t n = r.frames();
   if (by_timestamps_) {
+    // A lap is the span plus one mean interval. Frames less than a microsecond apart on average
+    // are no camera's (the fastest sensors run a few thousand frames a second): there the lap
+    // closes with the nominal period, so that looped time still moves on to a deadline.
     const std::int64_t span = r.timestamp_ns(n - 1) - r.timestamp_ns(0);
-    lap_ns_ = span + (n > 1 ? span / static_cast<std::int64_t>(n - 1)
-                            : static_cast<std::int64_t>(1e9 / fps_));
+    const std::int64_t mean_interval = n > 1 ? span / static_cast<std::int64_t>(n - 1) : 0;
+    constexpr std::int64_t closest_exposures_ns = 1000;
+    lap_ns_ =
+        span + (mean_interval >= closest_exposures_ns ? mean_interval
+                                                      : static_cast<std::int64_t>(1e9 / fps_));
   }
   granted_ = config;
   granted_.width = layout.width;

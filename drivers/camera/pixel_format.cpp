@@ -1,12 +1,8 @@
-// V4L2 codes and sizes of the pixel formats.
+// The pixel formats' codes as text and their sizes.
 #include "drivers/camera/pixel_format.h"
-
-#include <linux/videodev2.h>
 
 #include <array>
 #include <stdexcept>
-
-#include "drivers/camera/v4l2_io.h"
 
 namespace rgbt::drivers {
 namespace {
@@ -17,31 +13,21 @@ constexpr std::array<PixelFormat, 7> all_formats = {
 
 }  // namespace
 
-std::uint32_t fourcc_of(PixelFormat format) {
-  switch (format) {
-    case PixelFormat::yuyv:
-      return V4L2_PIX_FMT_YUYV;
-    case PixelFormat::uyvy:
-      return V4L2_PIX_FMT_UYVY;
-    case PixelFormat::mjpeg:
-      return V4L2_PIX_FMT_MJPEG;
-    case PixelFormat::grey:
-      return V4L2_PIX_FMT_GREY;
-    case PixelFormat::y16:
-      return V4L2_PIX_FMT_Y16;
-    case PixelFormat::rgb24:
-      return V4L2_PIX_FMT_RGB24;
-    case PixelFormat::bgr24:
-      return V4L2_PIX_FMT_BGR24;
-  }
-  return 0;
-}
-
 std::optional<PixelFormat> pixel_format_of(std::uint32_t fourcc) {
   for (const PixelFormat format : all_formats) {
     if (fourcc_of(format) == fourcc) return format;
   }
   return std::nullopt;
+}
+
+// Bit 31 is not a character: it marks the big-endian twin of a format (v4l2_fourcc_be(); vivid
+// lists Y16_BE beside Y16). Printed raw it is a stray 0xa0 byte that breaks a UTF-8 listing.
+std::string fourcc_text(std::uint32_t fourcc) {
+  constexpr std::uint32_t big_endian = 1u << 31;
+  std::string text(4, ' ');
+  for (std::size_t i = 0; i < 4; ++i)
+    text[i] = static_cast<char>(((fourcc & ~big_endian) >> (8 * i)) & 0xff);
+  return (fourcc & big_endian) != 0 ? text + "-BE" : text;
 }
 
 std::string to_string(PixelFormat format) { return fourcc_text(fourcc_of(format)); }

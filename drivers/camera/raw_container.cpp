@@ -13,7 +13,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "drivers/camera/v4l2_io.h"
+#include "drivers/camera/pixel_format.h"
 
 namespace rgbt::drivers {
 namespace {

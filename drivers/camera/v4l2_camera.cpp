@@ -10,10 +10,20 @@
 #include <stdexcept>
 #include <string>
 
+#include "drivers/camera/pixel_format.h"
 #include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
 namespace {
+
+// The rig's pixel formats are V4L2's, code for code: the kernel's header is read here only.
+static_assert(fourcc_of(PixelFormat::yuyv) == V4L2_PIX_FMT_YUYV);
+static_assert(fourcc_of(PixelFormat::uyvy) == V4L2_PIX_FMT_UYVY);
+static_assert(fourcc_of(PixelFormat::mjpeg) == V4L2_PIX_FMT_MJPEG);
+static_assert(fourcc_of(PixelFormat::grey) == V4L2_PIX_FMT_GREY);
+static_assert(fourcc_of(PixelFormat::y16) == V4L2_PIX_FMT_Y16);
+static_assert(fourcc_of(PixelFormat::rgb24) == V4L2_PIX_FMT_RGB24);
+static_assert(fourcc_of(PixelFormat::bgr24) == V4L2_PIX_FMT_BGR24);
 
 constexpr std::int64_t first_backoff_ns = 10'000'000;    // 10 ms, doubling…
 constexpr std::int64_t last_backoff_ns = 1'000'000'000;  // …up to 1 s

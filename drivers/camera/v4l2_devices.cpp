@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "drivers/camera/pixel_format.h"
+
 namespace rgbt::drivers {
 namespace {
 

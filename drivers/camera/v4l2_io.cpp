@@ -19,16 +19,6 @@ int ioctl_retrying(V4l2Io& io, int fd, unsigned long request, void* argument) {
   return result;
 }
 
-// Bit 31 is not a character: it marks the big-endian twin of a format (v4l2_fourcc_be(); vivid
-// lists Y16_BE beside Y16). Printed raw it is a stray 0xa0 byte that breaks a UTF-8 listing.
-std::string fourcc_text(std::uint32_t fourcc) {
-  constexpr std::uint32_t big_endian = 1u << 31;
-  std::string text(4, ' ');
-  for (std::size_t i = 0; i < 4; ++i)
-    text[i] = static_cast<char>(((fourcc & ~big_endian) >> (8 * i)) & 0xff);
-  return (fourcc & big_endian) != 0 ? text + "-BE" : text;
-}
-
 int LinuxV4l2Io::open(const char* path, int flags) { return ::open(path, flags); }
 int LinuxV4l2Io::close(int fd) { return ::close(fd); }
 int LinuxV4l2Io::ioctl(int fd, unsigned long request, void* argument) {

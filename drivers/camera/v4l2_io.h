@@ -5,7 +5,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <string>
 
 namespace rgbt::drivers {
 
@@ -25,10 +24,6 @@ class V4l2Io {
 
 // An ioctl retried while a signal interrupts it, as every V4L2 caller must.
 int ioctl_retrying(V4l2Io& io, int fd, unsigned long request, void* argument);
-
-// The four characters of a V4L2 pixel-format code ("YUYV"), "-BE" added for a big-endian one
-// ("Y16 -BE", as v4l2-ctl prints it).
-std::string fourcc_text(std::uint32_t fourcc);
 
 // The real system calls.
 class LinuxV4l2Io final : public V4l2Io {

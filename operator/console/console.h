@@ -34,7 +34,7 @@ class Console {
   Console(const Console&) = delete;
   Console& operator=(const Console&) = delete;
 
-  rig::ViewTap& view() { return frames_; }
+  rig::CycleSubscriber& view() { return frames_; }
   rig::LoopCommandQueue& commands() { return commands_; }
   // The sessions /api/record/start and stop control; without one they are refused.
   void record_with(rig::RecordingControl* recording) { recording_ = recording; }

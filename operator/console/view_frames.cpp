@@ -14,9 +14,11 @@ ViewFrames::ViewFrames(int width, int height, std::int64_t min_interval_ns)
   }
 }
 
-void ViewFrames::show(const CapturedFrame& visible, const CapturedFrame* infrared,
-                      const CycleRecord& record) {
-  if (!watching_.load(std::memory_order_acquire)) return;
+void ViewFrames::on_cycle(const rig::CycleSample& sample) {
+  if (sample.visible == nullptr || !watching_.load(std::memory_order_acquire)) return;
+  const CapturedFrame& visible = *sample.visible;
+  const CapturedFrame* infrared = sample.infrared;
+  const CycleRecord& record = sample.record;
   if (copied_ && record.deadline_ns - last_copy_ns_ < min_interval_ns_) return;
   ViewFrame& slot = slots_[static_cast<std::size_t>(writing_)];
   // Same size and type as the slot's: copyTo writes in place and allocates nothing. A frame of

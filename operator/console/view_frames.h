@@ -19,14 +19,14 @@ struct ViewFrame {
   rig::CycleRecord record;
 };
 
-class ViewFrames final : public rig::ViewTap {
+class ViewFrames final : public rig::CycleSubscriber {
  public:
   // Slots for frames of `width` × `height`; at most one copy per `min_interval_ns` of loop time.
   ViewFrames(int width, int height, std::int64_t min_interval_ns);
 
-  // Loop side: copies the frames when a view is due and someone watches, else returns at once.
-  void show(const rig::CapturedFrame& visible, const rig::CapturedFrame* infrared,
-            const rig::CycleRecord& record) override;
+  // Loop side: copies a cycle's frames when a view is due and someone watches, else returns at
+  // once. A cycle without a fresh CCD frame has nothing to show.
+  void on_cycle(const rig::CycleSample& sample) override;
 
   // Console side.
   void watch(bool watching) { watching_.store(watching, std::memory_order_release); }

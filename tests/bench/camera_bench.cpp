@@ -2,6 +2,7 @@
 // pairing: from two V4L2 streams (in-memory device), and replayed from two raw containers.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <filesystem>
 #include <limits>
 #include <vector>
@@ -9,8 +10,8 @@
 #include "drivers/camera/fake_v4l2_io.h"
 #include "drivers/camera/file_camera.h"
 #include "drivers/camera/frame_conversion.h"
-#include "drivers/camera/frame_pairing.h"
 #include "drivers/camera/v4l2_camera.h"
+#include "rig/frame_pairing.h"
 #include "rt/monotonic_clock.h"
 
 namespace rgbt::drivers {
@@ -25,13 +26,22 @@ CameraConfig camera_config(const char* device, PixelFormat format) {
   return config;
 }
 
-// Per iteration: one frame from each camera, paired and converted. `deadline` bounds each wait.
+struct Stamp {
+  std::int64_t timestamp_ns = 0;
+  std::uint64_t sequence = 0;
+};
+
+// Per iteration: one frame from each camera, paired as the rig's loop pairs (the closest of each
+// camera's newest two) and converted. `deadline` bounds each wait.
 void pair_and_convert(benchmark::State& state, Camera& visible, Camera& thermal,
                       std::int64_t (*deadline)()) {
   cv::Mat bgr(480, 640, CV_8UC3);
   cv::Mat grey(480, 640, CV_8UC1);
   ThermalConverter converter;
-  FramePairer pairer(20'000'000);
+  std::array<Stamp, 2> ccd_stamps{};
+  std::array<Stamp, 2> thermal_stamps{};
+  std::uint64_t paired_ccd = ~std::uint64_t{0};
+  bool second = false;  // each camera has a previous frame
   visible.start();
   thermal.start();
   CameraFrame v;
@@ -42,11 +52,16 @@ void pair_and_convert(benchmark::State& state, Camera& visible, Camera& thermal,
       state.SkipWithError("a stream stopped");
       break;
     }
-    pairer.push_visible({v.timestamp_ns, v.sequence, v.slot});
-    pairer.push_infrared({i.timestamp_ns, i.sequence, i.slot});
+    ccd_stamps = {Stamp{v.timestamp_ns, v.sequence}, ccd_stamps[0]};
+    thermal_stamps = {Stamp{i.timestamp_ns, i.sequence}, thermal_stamps[0]};
+    const rig::FramePair<Stamp> pair = rig::closest_pair<Stamp>(
+        {&ccd_stamps[0], second ? &ccd_stamps[1] : nullptr},
+        {&thermal_stamps[0], second ? &thermal_stamps[1] : nullptr}, paired_ccd);
+    second = true;
+    paired_ccd = pair.visible->sequence;
+    benchmark::DoNotOptimize(pair);
     to_bgr(v, bgr);
     converter.convert(i, grey);
-    benchmark::DoNotOptimize(pairer.next(true));
     visible.release(v);
     thermal.release(i);
   }

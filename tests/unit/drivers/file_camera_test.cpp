@@ -1,5 +1,5 @@
 // The file-backed camera: serving folders and containers, pacing by rate or timestamps on a
-// virtual clock, looping, each seeded fault, 16-bit thermal, bad files, and pairing two.
+// virtual clock, looping, each seeded fault, 16-bit thermal, bad files, and two in step.
 #include "drivers/camera/file_camera.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +10,6 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
-#include "drivers/camera/frame_pairing.h"
 #include "eval/synthetic_sequence.h"
 #include "tests/unit/test_data.h"
 
@@ -115,6 +114,30 @@ TEST(FileCamera, PacesByRecordedTimestampsAndLoopsOnThem) {
   for (const CameraFrame& f : drain(camera, 6)) stamps.push_back(f.timestamp_ns / ms);
   // The lap is the recording's span plus one mean interval (110 + 110/3 ms).
   EXPECT_EQ(stamps, (std::vector<std::int64_t>{0, 40, 50, 110, 146, 186}));
+}
+
+// Frames stamped at one instant (a container may hold them) still loop forward in time: a lap
+// closes with the nominal period, so with every frame dropped the deadline comes, as it must.
+TEST(FileCamera, LoopsForwardOnFramesStampedAtOneInstant) {
+  const std::filesystem::path infrared = sequence(3) / "infrared";
+  std::ofstream(infrared / timestamps_file_name) << "1000000000\n1000000000\n1000000000\n";
+  FileCameraOptions options;
+  options.loop = true;
+  options.fps = 10.0;
+  rt::VirtualClock clock;
+  FileCamera camera(options, clock);
+  camera.configure(source(infrared));
+  camera.start();
+  std::vector<std::int64_t> stamps;
+  for (const CameraFrame& f : drain(camera, 6)) stamps.push_back(f.timestamp_ns / ms);
+  EXPECT_EQ(stamps, (std::vector<std::int64_t>{0, 0, 0, 100, 100, 100}));
+
+  options.faults.drop_every = 1;
+  FileCamera dropping(options, clock);
+  dropping.configure(source(infrared));
+  dropping.start();
+  CameraFrame frame;
+  EXPECT_EQ(dropping.next(clock.now_ns() + 10 * ms, frame), NextStatus::timeout);
 }
 
 TEST(FileCamera, DropsEveryNthAndLoops) {
@@ -354,7 +377,8 @@ TEST(FileCamera, ParsesFaultsAndNamesABadKey) {
   }
 }
 
-TEST(FileCamera, TwoOfThemPairFrameForFrame) {
+// Two cameras at one rate on one clock expose together, frame for frame, as a replay's two bands.
+TEST(FileCamera, TwoOfThemExposeFrameForFrame) {
   const std::filesystem::path seq = sequence();
   rt::VirtualClock clock;
   FileCamera visible(at_fps(200.0), clock);
@@ -363,20 +387,15 @@ TEST(FileCamera, TwoOfThemPairFrameForFrame) {
   infrared.configure(source(seq / "infrared"));
   visible.start();
   infrared.start();
-  FramePairer pairer(2 * ms);
   CameraFrame v;
   CameraFrame i;
   int pairs = 0;
   while (visible.next(far_off, v) == NextStatus::frame &&
          infrared.next(far_off, i) == NextStatus::frame) {
-    pairer.push_visible({v.timestamp_ns, v.sequence, v.slot});
-    pairer.push_infrared({i.timestamp_ns, i.sequence, i.slot});
-    while (const auto pair = pairer.next()) {
-      EXPECT_EQ(pair->visible.sequence, pair->infrared.sequence);
-      ++pairs;
-    }
+    EXPECT_EQ(v.sequence, i.sequence);
+    EXPECT_EQ(v.timestamp_ns, i.timestamp_ns);
+    ++pairs;
   }
-  while (pairer.next(true)) ++pairs;
   EXPECT_EQ(pairs, 12);
 }
 

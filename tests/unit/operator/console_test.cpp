@@ -48,7 +48,7 @@ struct ConsoleBench {
         table(bench.sim.table()),
         console(settings, table, 160, 120),
         client("127.0.0.1", console.port()) {
-    bench.loop->view(&console.view());
+    bench.loop->topic().subscribe(console.view());
     bench.loop->take_commands(&console.commands());
     console.figures_from(&bench.loop->figures());
     client.set_read_timeout(5, 0);
@@ -236,7 +236,7 @@ TEST(Console, RecordsANamedSessionUnderItsRootWhileTheLoopRuns) {
   flat_out.wait_for_disk = true;  // the virtual clock outruns any disk
   RecordingSwitch recording(b.bench.visible, b.bench.thermal, flat_out, root);
   b.console.record_with(&recording);
-  b.bench.loop->tap(&recording);
+  b.bench.loop->topic().subscribe(recording);
   for (const char* bad : {"{}", R"({"name":"../escape"})", R"({"name":".hidden"})",
                           R"({"name":"a/b"})", R"({"name":7})"}) {
     SCOPED_TRACE(bad);

@@ -320,7 +320,7 @@ void expect_no_allocations_over(int cycles, bool console, bool slow_thermal = fa
   std::thread viewer;
   if (console) {
     attached.emplace(settings, table, 320, 240);
-    loop.view(&attached->view());
+    loop.topic().subscribe(attached->view());
     loop.take_commands(&attached->commands());
     viewer = std::thread([&] {
       httplib::Client client("127.0.0.1", attached->port());

@@ -33,6 +33,7 @@ add_library(rgbt_operator STATIC
   console/view_frames.cpp
   http/band_pictures.cpp
   http/listen_settings.cpp
+  http/front_door.cpp
   http/operator_server.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/console_assets.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/workbench_assets.cpp

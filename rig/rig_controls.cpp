@@ -2,6 +2,7 @@
 #include "rig/rig_controls.h"
 
 #include "drivers/turntable/turntable.h"
+#include "rt/monotonic_clock.h"
 
 namespace rgbt::rig {
 
@@ -19,7 +20,17 @@ TableStatus TurntableControl::status() const {
   return s;
 }
 
-void TurntableControl::estop() { table_.estop(); }
+// The step thread services the table every step period, well under a millisecond at speed and a
+// few milliseconds at rest: the latch is looked for every half millisecond.
+bool TurntableControl::estop() {
+  table_.estop();
+  const std::int64_t until = rt::monotonic_ns() + std::int64_t{latch_wait_ms} * 1'000'000;
+  while (!table_.estop_latched()) {
+    if (rt::monotonic_ns() > until) return false;
+    rt::sleep_until_ns(rt::monotonic_ns() + 500'000);
+  }
+  return true;
+}
 
 void TurntableControl::clear_estop() { table_.reset_fault(); }
 

@@ -29,8 +29,11 @@ class TableControl {
  public:
   virtual ~TableControl() = default;
   virtual TableStatus status() const = 0;
-  // Latched at the step thread's next service, as the GPIO line's edge is, whatever the loop does.
-  virtual void estop() = 0;
+  // Latched at the step thread's next service, as the GPIO line's edge is, whatever the loop
+  // does; true once the latch holds, false when it did not within `latch_wait_ms` (the request
+  // stands and latches at the next service).
+  static constexpr int latch_wait_ms = 100;
+  virtual bool estop() = 0;
   // Asks the latch to clear; it clears only once the e-stop input is released too.
   virtual void clear_estop() = 0;
 };
@@ -40,7 +43,7 @@ class TurntableControl final : public TableControl {
  public:
   explicit TurntableControl(drivers::Turntable& table) : table_(table) {}
   TableStatus status() const override;
-  void estop() override;
+  bool estop() override;
   void clear_estop() override;
 
  private:

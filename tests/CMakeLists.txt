@@ -44,6 +44,7 @@ endif()
 rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB"
   unit/base/base_test.cpp
   unit/operator/console_test.cpp
+  unit/operator/front_door_test.cpp
   unit/eval/box_file_test.cpp
   unit/app/camera_profiles_test.cpp
   unit/rig/closed_loop_test.cpp

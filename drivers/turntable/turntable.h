@@ -93,6 +93,10 @@ class Turntable {
   double rate_deg_s() const;
   std::int64_t position_steps() const { return position_.load(std::memory_order_acquire); }
   TurntableState state() const { return state_.load(std::memory_order_acquire); }
+  // An e-stop asked for has been taken by a service and the table is held by it.
+  bool estop_latched() const {
+    return !estop_request_.load(std::memory_order_acquire) && state() == TurntableState::fault;
+  }
   bool homed() const { return homed_.load(std::memory_order_acquire); }
   // Why the table last stopped on its own: "", "e-stop", "limit switch CW", …
   std::string stop_reason() const;

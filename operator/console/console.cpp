@@ -183,9 +183,13 @@ void Console::table_routes() {
     send({LoopCommandKind::home, {}, 0});
     return nlohmann::json{{"table", "homing"}};
   });
-  // Straight to the turntable (TableControl::estop), whatever the loop is doing.
-  server_.post("/api/estop", [this](const nlohmann::json&) {
-    table_.estop();
+  // Straight to the turntable (TableControl::estop), whatever the loop is doing, on the front
+  // door's own thread, whatever holds the request threads; answered once the latch holds.
+  server_.urgent("/api/estop", [this](const nlohmann::json&) {
+    if (!table_.estop())
+      throw Refusal{503, "asked for, but the turntable's step thread has not latched it within " +
+                             std::to_string(rig::TableControl::latch_wait_ms) +
+                             " ms; it latches at its next service"};
     return nlohmann::json{{"estop", "latched"}};
   });
   server_.post("/api/estop/clear", [this](const nlohmann::json&) {

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include "base/json.h"
 #include "operator/http/listen_settings.h"
@@ -186,9 +187,45 @@ void answer(httplib::Response& res, int status, const nlohmann::json& body) {
   res.set_content(body.dump(), "application/json");
 }
 
+namespace {
+
+// The door on the settings' address: a refusal to bind says where, as the operator wrote it.
+FrontDoor door_at(const ListenSettings& settings, const std::string& role, DoorLimits limits) {
+  try {
+    return FrontDoor(settings.address,
+                     settings.port == ListenSettings::any_free_port ? 0 : settings.port, limits);
+  } catch (const std::runtime_error&) {
+    throw std::runtime_error(role + ": cannot listen on " + settings.address + ":" +
+                             std::to_string(settings.port) +
+                             " (in use, or not an address of this machine)");
+  }
+}
+
+// What a call answers: its JSON, or a refusal's status and reason naming the call.
+std::pair<int, nlohmann::json> outcome(const char* path, const OperatorServer::Call& act,
+                                       const httplib::Request* req) {
+  try {
+    const nlohmann::json body =
+        req == nullptr || req->body.empty() ? nlohmann::json::object() : body_of(*req);
+    return {200, act(body)};
+  } catch (const Refusal& refusal) {
+    return {refusal.status, {{"error", std::string(path) + ": " + refusal.why}}};
+  } catch (const std::invalid_argument& refused) {
+    return {400, {{"error", std::string(path) + ": " + refused.what()}}};
+  }
+}
+
+const char* const missing_token = "missing or wrong token (Authorization: Bearer …)";
+
+}  // namespace
+
 OperatorServer::OperatorServer(const ListenSettings& settings, const std::string& role,
-                               std::span<const PageAsset> assets, std::size_t threads)
-    : settings_(settings), role_(role), server_(std::make_unique<httplib::Server>()) {
+                               std::span<const PageAsset> assets, std::size_t threads,
+                               DoorLimits limits)
+    : settings_(settings),
+      role_(role),
+      door_(door_at(settings, role, limits)),
+      server_(std::make_unique<httplib::Server>()) {
   server_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server_->set_payload_max_length(max_body_bytes);
   server_->set_read_timeout(2, 0);
@@ -207,13 +244,10 @@ OperatorServer::OperatorServer(const ListenSettings& settings, const std::string
           res.set_content(asset.bytes.data(), asset.bytes.size(), std::string(asset.content_type));
         });
   }
-  const std::string where = settings.address + ":" + std::to_string(settings.port);
-  port_ = settings.port == ListenSettings::any_free_port
-              ? server_->bind_to_any_port(settings.address)
-              : (server_->bind_to_port(settings.address, settings.port) ? settings.port : -1);
-  if (port_ < 0)
-    throw std::runtime_error(role + ": cannot listen on " + where +
-                             " (in use, or not an address of this machine)");
+  port_ = door_.port();
+  pool_port_ = server_->bind_to_any_port("127.0.0.1");
+  if (pool_port_ < 0)
+    throw std::runtime_error(role + ": cannot listen on the loopback behind the front door");
   token_ = console_token(settings, port_, token_where_, role);
 }
 
@@ -222,12 +256,19 @@ OperatorServer::~OperatorServer() { stop(); }
 void OperatorServer::listen() {
   // The listener makes the request threads, which take its CPU and niceness.
   listener_ = std::thread([this] {
-    operator_thread_setup(settings_, "http", 10);  // they carry the e-stop: not the least share
+    operator_thread_setup(settings_, "http", 10);
     server_->listen_after_bind();
   });
+  const auto authentic = [this](const RequestHead& head) {
+    return same_token(std::string(head.bearer), token_) ||
+           same_token(std::string(head.query_token), token_);
+  };
+  // It carries the e-stop: the largest share of the operator's threads.
+  door_.open(pool_port_, authentic, [this] { operator_thread_setup(settings_, "door", 5); });
 }
 
 void OperatorServer::stop() {
+  door_.close();
   server_->stop();
   if (listener_.joinable()) listener_.join();
 }
@@ -246,16 +287,20 @@ bool OperatorServer::may_read(const httplib::Request& req, httplib::Response& re
 void OperatorServer::post(const char* path, const Call& act) {
   server_->Post(path, [this, path, act](const httplib::Request& req, httplib::Response& res) {
     if (!same_token(carried_token(req, false), token_))
-      return answer(res, 401, {{"error", "missing or wrong token (Authorization: Bearer …)"}});
-    try {
-      const nlohmann::json body = req.body.empty() ? nlohmann::json::object() : body_of(req);
-      answer(res, 200, act(body));
-    } catch (const Refusal& refusal) {
-      answer(res, refusal.status, {{"error", std::string(path) + ": " + refusal.why}});
-    } catch (const std::invalid_argument& refused) {
-      answer(res, 400, {{"error", std::string(path) + ": " + refused.what()}});
-    }
+      return answer(res, 401, {{"error", missing_token}});
+    const auto [status, body] = outcome(path, act, &req);
+    answer(res, status, body);
   });
+}
+
+void OperatorServer::urgent(const char* path, const Call& act) {
+  door_.urgent(
+      path,
+      [path, act] {
+        const auto [status, body] = outcome(path, act, nullptr);
+        return DoorAnswer{status, body.dump()};
+      },
+      nlohmann::json{{"error", missing_token}}.dump());
 }
 
 void OperatorServer::read(const char* path,

@@ -1,6 +1,7 @@
-// The HTTP layer the operator's console and the annotation workbench share: where it listens,
-// the token every change needs (compared in constant time, written 0600), bounded input, the
-// compiled-in files and nothing else, and JSON answers and refusals naming the field.
+// The HTTP layer the operator's console and the annotation workbench share: where it listens
+// (through the front door, which keeps strangers from holding it and answers urgent calls
+// itself), the token every change needs (compared in constant time, written 0600), bounded input,
+// the compiled-in files and nothing else, and JSON answers and refusals naming the field.
 #pragma once
 
 #include <functional>
@@ -11,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "operator/http/front_door.h"
 #include "operator/http/listen_settings.h"
 #include "operator/http/page_assets.h"
 #include "tracker/box.h"
@@ -57,9 +59,10 @@ class OperatorServer {
 
   // Binds at once, and takes its token; throws std::runtime_error "ROLE: cannot listen on
   // ADDR:PORT" when it cannot. `role` ("console", "annotate") names it to the operator and in
-  // the token file's name; `assets` are the only files it serves; `threads` its pool.
+  // the token file's name; `assets` are the only files it serves; `threads` its pool, behind
+  // the door on the loopback.
   OperatorServer(const ListenSettings& settings, const std::string& role,
-                 std::span<const PageAsset> assets, std::size_t threads);
+                 std::span<const PageAsset> assets, std::size_t threads, DoorLimits limits = {});
   ~OperatorServer();
   OperatorServer(const OperatorServer&) = delete;
   OperatorServer& operator=(const OperatorServer&) = delete;
@@ -73,6 +76,9 @@ class OperatorServer {
   // checked or changed; then `act` on the request's JSON body (none: {}). A Refusal is answered
   // with its status, a std::invalid_argument (the model naming the field) with 400.
   void post(const char* path, const Call& act);
+  // A state-changing call the front door answers on its own thread, ahead of every other
+  // request and whatever holds the pool: the e-stop. `act` must be quick.
+  void urgent(const char* path, const Call& act);
   // A JSON read at `path`, behind may_read.
   void read(const char* path, const std::function<nlohmann::json(const httplib::Request&)>& look);
   // A read (status, view, feed) needs the token unless the configuration says not; else 401.
@@ -81,6 +87,7 @@ class OperatorServer {
   httplib::Server& http() { return *server_; }
 
   int port() const { return port_; }
+  const FrontDoor& door() const { return door_; }
   std::string url() const;
   const std::string& token() const { return token_; }
   const std::string& token_where() const { return token_where_; }
@@ -88,8 +95,10 @@ class OperatorServer {
  private:
   ListenSettings settings_;
   std::string role_;
+  FrontDoor door_;
   std::unique_ptr<httplib::Server> server_;
   int port_ = 0;
+  int pool_port_ = 0;  // the server behind the door, on the loopback
   std::string token_;
   std::string token_where_;
   std::thread listener_;

@@ -1,8 +1,10 @@
 // The rig loop's timing with the operator's console streaming to four viewers against none, in
 // one run: the simulated rig in real time as `rgbt-rig run` builds it (640×480, SGT, 30 Hz),
-// the figures its summary reports as counters, for the ratio in docs/figures.md.
+// the figures its summary reports as counters, for the ratio in docs/figures.md. And the e-stop's
+// latency, from the call to its latched answer, with strangers' connections held open.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <string>
@@ -11,11 +13,15 @@
 
 #include "app/rig_config.h"
 #include "app/rig_console.h"
+#include "drivers/gpio/fake_gpio.h"
+#include "drivers/turntable/turntable.h"
 #include "operator/console/console.h"
 #include "rig/loop_runner.h"
 #include "rig/rig_controls.h"
 #include "rig/simulated_rig.h"
+#include "rt/monotonic_clock.h"
 #include "rt/rt_setup.h"
+#include "tests/unit/operator/http_peer.h"
 #include "tracker/registry.h"
 
 // Last: it brings <resolv.h>, whose `_res` macro would rewrite Eigen's parameters of that name.
@@ -144,6 +150,102 @@ BENCHMARK(BM_RigLoopWithConsoleViewers)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+
+// Strangers on the console's port: `idle` connections that send nothing and `trickling` ones
+// that send a request's head a byte a second, as the attack on the console's e-stop did. Each one
+// the console closes is opened again at once, so that as many are there all the time.
+class Strangers {
+ public:
+  Strangers(int port, int idle, int trickling) : port_(port) {
+    for (int k = 0; k < idle; ++k) idle_.push_back(std::make_unique<Peer>(port));
+    for (int k = 0; k < trickling; ++k) trickling_.push_back(std::make_unique<Peer>(port));
+    thread_ = std::thread([this] {
+      const std::string head = "POST /api/estop/clear HTTP/1.1\r\nHost: rig\r\n";
+      for (std::uint64_t tick = 0; !done_.load(); ++tick) {  // every 10 ms
+        reopen(idle_);
+        reopen(trickling_);
+        if (tick % 100 == 0)
+          for (const std::unique_ptr<Peer>& peer : trickling_)
+            peer->send(head.substr((tick / 100) % head.size(), 1));
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
+  }
+  ~Strangers() {
+    done_ = true;
+    thread_.join();
+  }
+  Strangers(const Strangers&) = delete;
+  Strangers& operator=(const Strangers&) = delete;
+  std::uint64_t reopened() const { return reopened_.load(); }
+
+ private:
+  void reopen(std::vector<std::unique_ptr<Peer>>& peers) {
+    for (std::unique_ptr<Peer>& peer : peers) {
+      if (!peer->closed_within(std::chrono::milliseconds(0))) continue;
+      peer = std::make_unique<Peer>(port_);
+      reopened_.fetch_add(1);
+    }
+  }
+
+  int port_;
+  std::vector<std::unique_ptr<Peer>> idle_;
+  std::vector<std::unique_ptr<Peer>> trickling_;
+  std::atomic<bool> done_{false};
+  std::atomic<std::uint64_t> reopened_{0};
+  std::thread thread_;
+};
+
+// The e-stop from the operator's POST on a new connection to its answer, which comes once the
+// table's step thread has latched it, with range(0) idle and range(1) trickling strangers
+// connected. The table is the real driver on the fake GPIO lines, stepped by its own thread;
+// the latch is cleared between e-stops, off the clock. Median and worst as counters, in ms.
+void BM_EStopLatencyAmongStrangers(benchmark::State& state) {
+  drivers::FakeGpioLines lines(rt::monotonic_clock());
+  drivers::Turntable turntable(drivers::TurntableMechanics{}, lines);
+  turntable.start_thread(rt::monotonic_clock());
+  turntable.enable();
+  TurntableControl table(turntable);
+  ConsoleSettings settings;
+  settings.port = ConsoleSettings::any_free_port;
+  settings.token = viewer_token;
+  Console console(settings, table, 640, 480);
+  const Strangers strangers(console.port(), static_cast<int>(state.range(0)),
+                            static_cast<int>(state.range(1)));
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // the tricklers well under way
+  const httplib::Headers with_token{{"Authorization", "Bearer " + viewer_token}};
+  std::vector<double> latencies_ms;
+  for (auto _ : state) {
+    httplib::Client client("127.0.0.1", console.port());
+    client.set_read_timeout(300, 0);
+    const std::int64_t asked = rt::monotonic_ns();
+    const httplib::Result latched = client.Post("/api/estop", with_token, "{}", "application/json");
+    const double ms = static_cast<double>(rt::monotonic_ns() - asked) / 1e6;
+    state.SetIterationTime(ms / 1e3);
+    latencies_ms.push_back(ms);
+    if (!latched || latched->status != 200 || !table.status().held) {
+      const std::string why = "the e-stop was not answered latched: " +
+                              (latched ? std::to_string(latched->status) + " " + latched->body
+                                       : httplib::to_string(latched.error()));
+      return state.SkipWithError(why.c_str());
+    }
+    client.Post("/api/estop/clear", with_token, "{}", "application/json");
+    while (table.status().held) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    turntable.enable();
+  }
+  std::sort(latencies_ms.begin(), latencies_ms.end());
+  state.counters["median_ms"] = latencies_ms[latencies_ms.size() / 2];
+  state.counters["worst_ms"] = latencies_ms.back();
+  state.counters["strangers_reopened"] = static_cast<double>(strangers.reopened());
+  turntable.stop_thread();
+}
+BENCHMARK(BM_EStopLatencyAmongStrangers)
+    ->ArgNames({"idle", "trickling"})
+    ->Args({0, 0})
+    ->Args({100, 12})
+    ->Iterations(40)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace rgbt::app

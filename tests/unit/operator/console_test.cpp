@@ -11,11 +11,14 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <thread>
 
 #include "rig/recording_switch.h"
 #include "rig/rig_controls.h"
+#include "rt/monotonic_clock.h"
+#include "tests/unit/operator/http_peer.h"
 #include "tests/unit/rig/rig_bench.h"
 #include "tests/unit/test_data.h"
 
@@ -209,7 +212,11 @@ TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
   ConsoleBench b;
   b.cycles(5);
   EXPECT_EQ(error_of(b.post("/api/estop/clear")), "/api/estop/clear: no e-stop is latched");
-  EXPECT_EQ(status_of(b.post("/api/estop")), 200);
+  // No cycle runs while it waits, so the simulated table's service never comes: the answer says
+  // it is asked for and not yet latched, and the next service latches it.
+  EXPECT_EQ(error_of(b.post("/api/estop")),
+            "/api/estop: asked for, but the turntable's step thread has not latched it within "
+            "100 ms; it latches at its next service");
   const std::vector<CycleRecord> held = b.cycles(30);
   EXPECT_STREQ(held.back().safety, "e-stop command");
   EXPECT_FALSE(b.bench.sim.simulator().gpio().level(drivers::GpioLine::enable));
@@ -224,6 +231,45 @@ TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
   EXPECT_STREQ(cleared.back().safety, "");
   EXPECT_TRUE(b.bench.sim.simulator().gpio().level(drivers::GpioLine::enable));
   EXPECT_NE(b.status()["table"]["state"], "e-stop");
+}
+
+// Before the front door, strangers' connections held the request threads: with a hundred idle
+// ones the e-stop answered after 59 s, and twelve sending a byte a second kept it off for as long
+// as they liked. Now it is answered at once, and only once latched: a clear sent straight after
+// finds it latched.
+TEST(Console, AnEStopLatchesAheadOfIdleAndTricklingStrangers) {
+  ConsoleBench b;
+  b.cycles(5);
+  std::atomic<bool> running{true};
+  std::thread loop([&] {  // the loop's cycles serve the simulated table meanwhile
+    while (running.load()) {
+      b.cycles(1);
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  std::vector<std::unique_ptr<Peer>> idle;
+  for (int k = 0; k < 100; ++k) idle.push_back(std::make_unique<Peer>(b.console.port()));
+  std::vector<std::unique_ptr<Peer>> trickling;
+  for (int k = 0; k < 12; ++k) trickling.push_back(std::make_unique<Peer>(b.console.port()));
+  std::thread trickle([&] {
+    for (const char c : std::string("POST /api/estop/clear HTTP/1.1\r\n")) {
+      for (const std::unique_ptr<Peer>& peer : trickling) peer->send(std::string(1, c));
+      std::this_thread::sleep_for(1s);
+      if (!running.load()) return;
+    }
+  });
+  std::this_thread::sleep_for(500ms);
+  const std::int64_t asked = rt::monotonic_ns();
+  const httplib::Result latched = b.post("/api/estop");
+  const double waited_ms = static_cast<double>(rt::monotonic_ns() - asked) / 1e6;
+  ASSERT_EQ(status_of(latched), 200);
+  EXPECT_EQ(nlohmann::json::parse(latched->body)["estop"], "latched");
+  EXPECT_EQ(b.bench.sim.table().state(), drivers::TurntableState::fault);
+  EXPECT_EQ(status_of(b.post("/api/estop/clear")), 200);
+  EXPECT_LT(waited_ms, 2000.0);  // the bound itself is the benchmark's (docs/console.md)
+  running.store(false);
+  trickle.join();
+  loop.join();
 }
 
 TEST(Console, RecordsANamedSessionUnderItsRootWhileTheLoopRuns) {
@@ -446,7 +492,7 @@ TEST(Console, ItsThreadsRunOnTheirOwnCpuAndGiveWayToTheLoop) {
   settings.cpu = 0;
   ConsoleBench b(settings);
   b.status();  // the request threads are up
-  const std::set<std::string> roles{"console-http", "console-view"};
+  const std::set<std::string> roles{"console-door", "console-http", "console-view"};
   std::vector<ConsoleThread> threads;
   std::set<std::string> names;
   for (int wait = 0; wait < 200 && names != roles; ++wait) {  // the threads name themselves last
@@ -456,12 +502,13 @@ TEST(Console, ItsThreadsRunOnTheirOwnCpuAndGiveWayToTheLoop) {
     for (const ConsoleThread& t : threads) names.insert(t.name);
   }
   for (const ConsoleThread& t : threads) {
-    // The encoder takes the least share; the request threads, which carry the e-stop, more.
-    EXPECT_EQ(t.nice, t.name == "console-view" ? 19 : 10) << t.name;
+    // The encoder takes the least share, the request threads more, and the front door, which
+    // answers the e-stop, the most.
+    EXPECT_EQ(t.nice, t.name == "console-view" ? 19 : t.name == "console-door" ? 5 : 10) << t.name;
     EXPECT_EQ(t.cpus, "0") << t.name;
   }
   EXPECT_EQ(names, roles);
-  EXPECT_GE(threads.size(), 3u);  // the view's encoder, the listener and its request threads
+  EXPECT_GE(threads.size(), 4u);  // the encoder, the door, the listener and its request threads
   // The thread that made the console, as the loop's does, keeps its own.
   EXPECT_EQ(stat_field("/proc/thread-self/stat", 19), 0);
 }

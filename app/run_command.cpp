@@ -7,10 +7,12 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "app/commands.h"
 #include "app/rig_config.h"
 #include "app/rig_console.h"
+#include "base/json.h"
 #include "calibration/calibration_file.h"
 #include "operator/console/console.h"
 #include "rig/hardware_rig.h"
@@ -43,6 +45,19 @@ using rig::summary_text;
 using rig::write_stats_json;
 
 namespace {
+
+// --seconds as whole cycles of the loop. A time under one cycle would round to 0, which means
+// "until stopped": it is refused rather than run for ever.
+std::uint64_t cycles_in(double seconds, const rig::RigLoopConfig& loop) {
+  const auto cycles =
+      static_cast<std::uint64_t>(seconds * 1e9 / static_cast<double>(loop.period_ns));
+  if (seconds > 0 && cycles == 0)
+    throw std::invalid_argument("--seconds " + base::json_number(seconds) +
+                                " is under one cycle of the loop (" +
+                                base::json_number(static_cast<double>(loop.period_ns) / 1e6) +
+                                " ms); 0 runs until stopped");
+  return cycles;
+}
 
 struct RunOptions {
   std::string config_file;
@@ -114,10 +129,7 @@ void run_loop(const RunOptions& options, const RigConfig& config, Rig& rig, bool
   }
   LoopRun drive;
   drive.virtual_clock = options.virtual_clock;
-  drive.cycles = options.cycles > 0
-                     ? options.cycles
-                     : static_cast<std::uint64_t>(options.seconds * 1e9 /
-                                                  static_cast<double>(config.loop.period_ns));
+  drive.cycles = options.cycles > 0 ? options.cycles : cycles_in(options.seconds, config.loop);
   drive.rt = config.rt;
   drive.capture_rt = config.capture_rt;
   drive.recorder = recorder.get();

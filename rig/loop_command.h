@@ -13,6 +13,11 @@ namespace rgbt::rig {
 
 enum class LoopCommandKind : std::uint8_t { target, stop_tracking, jog, stop_table, home };
 
+// A jog holds this long after its command, on the real clock: the console's page repeats it
+// every 100 ms while its button is held, and `ctl jog` for its duration, so a released button, a
+// closed page, a hidden tab or a dropped connection all stop the table within it.
+constexpr std::int64_t jog_hold_ns = 300'000'000;
+
 struct LoopCommand {
   LoopCommandKind kind = LoopCommandKind::stop_tracking;
   Box box;                // target: where to start tracking, 1-based, on the CCD's grid

@@ -15,38 +15,36 @@ namespace {
 std::atomic<bool> stop_signal{false};
 extern "C" void on_stop_signal(int) { stop_signal.store(true); }
 
-// Stops the turntable if the loop stops beating, and keeps systemd's watchdog fed while it beats.
-class Watchdog {
- public:
-  Watchdog(const RigLoop& loop, drivers::Turntable& table, std::int64_t period_ns)
-      : thread_([this, &loop, &table, period_ns] {
-          rt::SystemdNotifier systemd;
-          systemd.ready();
-          while (!done_.load()) {
-            const std::int64_t now = rt::monotonic_ns();
-            const bool beating =
-                loop.heartbeat_ns() == 0 || now - loop.heartbeat_ns() < 10 * period_ns;
-            if (!beating && !tripped_.exchange(true)) {
-              table.disable();
-              std::cerr << "watchdog: the loop stopped beating; turntable disabled\n";
-            }
-            if (beating) systemd.keep_alive(now);
-            rt::sleep_until_ns(now + period_ns);
-          }
-          systemd.stopping();
-        }) {}
-  ~Watchdog() {
-    done_.store(true);
-    thread_.join();
-  }
-
- private:
-  std::atomic<bool> done_{false};
-  std::atomic<bool> tripped_{false};
-  std::thread thread_;
-};
-
 }  // namespace
+
+LoopWatchdog::LoopWatchdog(const RigLoop& loop, drivers::Turntable& table)
+    : thread_([this, &loop, &table, period_ns = loop.timing().period_ns()] {
+        rt::SystemdNotifier systemd;
+        systemd.ready();
+        while (!done_.load()) {
+          const std::int64_t now = rt::monotonic_ns();
+          const bool beating =
+              loop.heartbeat_ns() == 0 || now - loop.heartbeat_ns() < silent_periods * period_ns;
+          if (!beating && !tripped_.exchange(true)) {
+            table.disable();
+            std::cerr << "watchdog: the loop stopped beating; turntable disabled\n";
+          }
+          if (beating) systemd.keep_alive(now);
+          rt::sleep_until_ns(now + period_ns);
+        }
+        systemd.stopping();
+      }) {}
+
+LoopWatchdog::~LoopWatchdog() {
+  done_.store(true);
+  thread_.join();
+}
+
+std::unique_ptr<LoopWatchdog> watch_loop(const RigLoop& loop, drivers::Turntable& table,
+                                         const LoopRun& run) {
+  if (run.virtual_clock) return nullptr;
+  return std::make_unique<LoopWatchdog>(loop, table);
+}
 
 LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infrared,
                       drivers::Turntable& table, rt::Clock& clock, const LoopRun& run) {
@@ -63,10 +61,7 @@ LoopReport drive_loop(RigLoop& loop, CaptureThread& visible, CaptureThread& infr
   }
   LoopReport report;
   {
-    // On a virtual clock nothing is live to protect, and a replay must not depend on real time.
-    std::unique_ptr<Watchdog> watchdog;
-    if (!run.virtual_clock)
-      watchdog = std::make_unique<Watchdog>(loop, table, loop.timing().period_ns());
+    const std::unique_ptr<LoopWatchdog> watchdog = watch_loop(loop, table, run);
     std::atomic<bool> loop_done{false};
     // Real time: the records go to this thread; on a virtual clock, to the loop's after each cycle.
     const auto drain = [&] {

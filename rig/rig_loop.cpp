@@ -164,7 +164,11 @@ void RigLoop::apply(const LoopCommand& command) {
   }
   if (command.kind == LoopCommandKind::stop_tracking || command.kind == LoopCommandKind::stop_table)
     table_.stop();
-  if (command.kind == LoopCommandKind::jog) table_.set_rate(command.rate_deg_s);
+  jogging_ = command.kind == LoopCommandKind::jog;
+  if (jogging_) {
+    table_.set_rate(command.rate_deg_s);
+    jog_until_ns_ = rt::monotonic_ns() + jog_hold_ns;
+  }
   if (command.kind == LoopCommandKind::home) table_.home();
 }
 
@@ -204,6 +208,10 @@ bool RigLoop::cycle() {
   record.compute_ns = loop_.last_compute_ns();
   LoopCommand command;
   while (commands_ != nullptr && commands_->receive(command)) apply(command);
+  if (jogging_ && rt::monotonic_ns() > jog_until_ns_) {  // nobody holds the jog any more
+    table_.stop();
+    jogging_ = false;
+  }
   if (pump_) {
     visible_.pump(start.deadline_ns);
     infrared_.pump(start.deadline_ns);

@@ -92,6 +92,8 @@ class RigLoop {
   CycleTopic topic_;
   LoopCommandQueue* commands_ = nullptr;
   bool idle_ = false;
+  bool jogging_ = false;
+  std::int64_t jog_until_ns_ = 0;  // CLOCK_MONOTONIC: the operator's time, whatever the loop's
   calibration::DriftMonitor* drift_ = nullptr;
   bool started_ = false;
   bool has_start_box_ = false;

@@ -21,12 +21,27 @@ case "$case_name" in
     expect_in '"target":[120,90,40,60]' "$work/target.json"
     curl -s --max-time 2 "${url}stream/visible?token=$(cat "$token_file")" -o "$work/stream.bin"
     expect_in "Content-Type: image/jpeg" "$work/stream.bin"
+    # A jog from a shell is held for its length, then the table stops; without one it is refused.
+    ctl jog right --token-file "$token_file" 2>"$work/ctl.txt" && fail "a jog of no length ran"
+    expect_in "ctl jog: needs --seconds S or --degrees D" "$work/ctl.txt"
+    ctl jog right --seconds 0 --token-file "$token_file" 2>"$work/ctl.txt" && fail "--seconds 0"
+    expect_in "ctl jog: --seconds 0 is outside (0, 600]" "$work/ctl.txt"
+    ctl jog right --degrees 3 --token-file "$token_file" >"$work/jog.json" ||
+      fail "jog: $(cat "$work/jog.json")"
+    expect_in '"jog":"right"' "$work/jog.json"
+    python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); sys.exit(j["turned_deg"] < 3)' \
+      "$work/jog.json" || fail "turned less than 3 deg: $(cat "$work/jog.json")"
+    sleep 1
+    ctl status --token-file "$token_file" >"$work/status.json" || fail "status"
+    python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["table"]["rate_deg_s"] != 0)' \
+      "$work/status.json" || fail "the table still turns after the jog: $(cat "$work/status.json")"
     ctl estop --token-file "$token_file" >/dev/null || fail "estop"
     sleep 0.5
     ctl status --token-file "$token_file" >"$work/status.json" || fail "status"
     expect_in '"state":"e-stop"' "$work/status.json"
     expect_in '"hold":"e-stop command"' "$work/status.json"
-    ctl jog left --token-file "$token_file" 2>"$work/ctl.txt" && fail "jogged while e-stopped"
+    ctl jog left --seconds 1 --token-file "$token_file" 2>"$work/ctl.txt" &&
+      fail "jogged while e-stopped"
     expect_in "the table is held: e-stop command" "$work/ctl.txt"
     ctl record-start walk-01 --token-file "$token_file" 2>"$work/ctl.txt" &&
       fail "recorded with no console.record_root"

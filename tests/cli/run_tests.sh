@@ -121,6 +121,8 @@ PY
       expect_in "$expected" "$work/err.txt"
     }
     check_refused '--seconds: -1 is outside [0, 2678400]' --seconds -1
+    # Under one cycle it would round to 0 cycles, which means until stopped.
+    check_refused '--seconds 0.03 is under one cycle of the loop (33.333333 ms); 0 runs until stopped' --seconds 0.03
     check_refused '--cycles: 0 is outside [1, 1e+12] (at least one cycle)' --cycles 0
     check_refused '--width: 0 is outside [32, 4096]' --width 0 --cycles 5
     check_refused '--width: -640 is outside [32, 4096]' --width -640 --cycles 5

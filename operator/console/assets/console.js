@@ -77,9 +77,32 @@ document.getElementById("record-start").addEventListener("click",
 document.getElementById("record-stop").addEventListener("click", () => call("/api/record/stop"));
 const buttons = {
   "estop": ["/api/estop"], "estop-clear": ["/api/estop/clear"], "track-stop": ["/api/track/stop"],
-  "jog-left": ["/api/table/jog", { direction: "left" }], "jog-right": ["/api/table/jog", { direction: "right" }],
   "table-stop": ["/api/table/stop"], "home": ["/api/table/home"],
 };
 for (const [id, [path, body]] of Object.entries(buttons))
   document.getElementById(id).addEventListener("click", () => call(path, body));
+
+// Jog is hold-to-move: the jog is sent again every 100 ms while the button is held, and the loop
+// stops the table 300 ms after the last one, so a page that closes, hides or loses its
+// connection stops it too. Letting go stops it at once.
+let jogging = null;
+function release() {
+  if (jogging === null) return;
+  clearInterval(jogging);
+  jogging = null;
+  call("/api/table/stop");
+}
+function hold(direction) {
+  if (jogging !== null) return;
+  const jog = () => call("/api/table/jog", { direction }).then(answer => { if (!answer) release(); });
+  jog();
+  jogging = setInterval(jog, 100);
+}
+for (const [id, direction] of [["jog-left", "left"], ["jog-right", "right"]]) {
+  const button = document.getElementById(id);
+  button.addEventListener("pointerdown", e => { e.preventDefault(); hold(direction); });
+  for (const end of ["pointerup", "pointerleave", "pointercancel"]) button.addEventListener(end, release);
+}
+window.addEventListener("blur", release);
+document.addEventListener("visibilitychange", () => { if (document.hidden) release(); });
 follow();

@@ -208,6 +208,31 @@ TEST(Console, AJogPastASoftLimitIsRefused) {
   EXPECT_NEAR(b.bench.sim.table().rate_deg_s(), 0.0, 1e-9);
 }
 
+// A jog holds only while it is repeated, as the page does every 100 ms while its button is held:
+// 300 ms after the last one the loop stops the table (a page closed with the button down, a
+// dropped connection, a hidden tab).
+TEST(Console, AJogStopsOnceNobodyRepeatsIt) {
+  ConsoleBench b;
+  b.cycles(5);
+  const auto jog = [&b] { return status_of(b.post("/api/table/jog", R"({"direction":"right"})")); };
+  ASSERT_EQ(jog(), 200);
+  for (int k = 0; k < 6; ++k) {  // held for 600 ms: longer than the hold, so the repeats count
+    b.cycles(3);
+    std::this_thread::sleep_for(100ms);
+    ASSERT_EQ(jog(), 200);
+  }
+  b.cycles(3);
+  EXPECT_GT(b.bench.sim.table().rate_deg_s(), 0.0);
+  const double turning_at = b.bench.sim.table().angle_deg();
+  std::this_thread::sleep_for(400ms);  // let go: nothing more comes
+  b.cycles(60);
+  EXPECT_EQ(b.bench.sim.table().rate_deg_s(), 0.0);
+  const double stopped_at = b.bench.sim.table().angle_deg();
+  b.cycles(30);
+  EXPECT_EQ(b.bench.sim.table().angle_deg(), stopped_at);
+  EXPECT_GT(stopped_at, turning_at);  // it ramped down from where it was, not jumped back
+}
+
 TEST(Console, AnEStopLatchesLikeTheGpioLineUntilCleared) {
   ConsoleBench b;
   b.cycles(5);
@@ -262,8 +287,10 @@ TEST(Console, AnEStopLatchesAheadOfIdleAndTricklingStrangers) {
   const std::int64_t asked = rt::monotonic_ns();
   const httplib::Result latched = b.post("/api/estop");
   const double waited_ms = static_cast<double>(rt::monotonic_ns() - asked) / 1e6;
-  ASSERT_EQ(status_of(latched), 200);
-  EXPECT_EQ(nlohmann::json::parse(latched->body)["estop"], "latched");
+  EXPECT_EQ(status_of(latched), 200);  // before the door: no answer within the client's 5 s
+  if (latched) {
+    EXPECT_EQ(nlohmann::json::parse(latched->body)["estop"], "latched");
+  }
   EXPECT_EQ(b.bench.sim.table().state(), drivers::TurntableState::fault);
   EXPECT_EQ(status_of(b.post("/api/estop/clear")), 200);
   EXPECT_LT(waited_ms, 2000.0);  // the bound itself is the benchmark's (docs/console.md)

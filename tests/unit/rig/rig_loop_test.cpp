@@ -1,11 +1,15 @@
 // The rig loop's safety rules on the simulated rig, in virtual time: the turntable is enabled
 // only while both cameras deliver, deadlines are kept and no e-stop is latched (which it names);
 // overruns degrade tracking to every other cycle and then stop the table; records reach a
-// consumer that drains them.
+// consumer that drains them; a loop that stops beating has its table disabled by the watchdog.
 #include "rig/rig_loop.h"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
+#include "rig/loop_runner.h"
 #include "tests/unit/rig/rig_bench.h"
 
 namespace rgbt::app {
@@ -125,6 +129,32 @@ TEST(RigLoop, StartedIdleItTracksNothingUntilATargetComes) {
   EXPECT_FALSE(next.idle);
   EXPECT_EQ(next.box.x, 30.0);
   EXPECT_EQ(next.box.h, 40.0);
+}
+
+// drive_loop's watchdog in real time: while the loop beats the table stays enabled; once no cycle
+// has begun for 10 periods (330 ms) the table is disabled, whatever the loop's own clock says.
+TEST(LoopWatchdog, DisablesTheTableOnceTheLoopStopsBeating) {
+  Bench b;
+  b.cycles(3);
+  ASSERT_TRUE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
+  LoopRun virtual_time;
+  virtual_time.virtual_clock = true;
+  EXPECT_EQ(watch_loop(*b.loop, b.sim.table(), virtual_time), nullptr);
+  const LoopRun real_time;
+  const std::unique_ptr<LoopWatchdog> watchdog = watch_loop(*b.loop, b.sim.table(), real_time);
+  ASSERT_NE(watchdog, nullptr);
+  for (int k = 0; k < 25; ++k) {  // half a second of cycles every 20 ms: beating
+    b.cycles(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_FALSE(watchdog->tripped());
+  EXPECT_TRUE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
+  b.sim.table().service(b.clock.now_ns());  // the step thread runs on while the loop stalls
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // stalled: no cycle begins
+  EXPECT_TRUE(watchdog->tripped());
+  b.sim.table().service(b.clock.now_ns());  // the step thread's next service takes the request
+  EXPECT_FALSE(b.sim.simulator().gpio().level(drivers::GpioLine::enable));
+  EXPECT_EQ(b.sim.table().state(), drivers::TurntableState::disabled);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -29,11 +30,18 @@ constexpr std::size_t to_client_bytes = 64 * 1024;    // a view's JPEG in a few 
 constexpr std::uint64_t listener_tag = ~std::uint64_t{0};
 constexpr std::uint64_t wake_tag = listener_tag - 1;
 constexpr std::int64_t ms = 1'000'000;
+constexpr std::string_view close_header = "Connection: close\r\n";
 
 bool same_text_ignoring_case(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return (x | 0x20) == (y | 0x20);
          });
+}
+
+// RFC 9110's tchar: what a header's name is made of.
+bool is_token_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+         std::string_view("!#$%&'*+-.^_`|~").find(c) != std::string_view::npos;
 }
 
 std::string_view trimmed(std::string_view s) {
@@ -108,6 +116,7 @@ bool parse_request_head(std::string_view head, RequestHead& parsed) {
   if (question != std::string_view::npos)
     parsed.query_token = token_in(target.substr(question + 1));
   std::string_view rest = head.substr(line_end + 2);
+  bool has_length = false;
   while (!rest.empty() && rest.rfind("\r\n", 0) != 0) {
     const std::size_t end = rest.find("\r\n");
     const std::string_view field = rest.substr(0, end);
@@ -115,8 +124,13 @@ bool parse_request_head(std::string_view head, RequestHead& parsed) {
     const std::size_t colon = field.find(':');
     if (colon == std::string_view::npos || colon == 0) return false;
     const std::string_view name = field.substr(0, colon);
+    // A name of token characters only, and one length: the server behind must read the request
+    // as the door does, or a body could carry a request the door never saw.
+    if (!std::all_of(name.begin(), name.end(), is_token_char)) return false;
     const std::string_view value = trimmed(field.substr(colon + 1));
     if (same_text_ignoring_case(name, "Content-Length")) {
+      if (has_length) return false;
+      has_length = true;
       const auto [end_of_number, error] =
           std::from_chars(value.data(), value.data() + value.size(), parsed.content_length);
       if (error != std::errc() || end_of_number != value.data() + value.size()) return false;
@@ -159,6 +173,13 @@ struct FrontDoor::Link {
   bool authenticated = false;
   bool closing = false;  // answered, or its server went: what is pending goes, then it closes
   bool in_body = false;
+  bool awaiting_body = false;  // a stranger's whole head, read on until its body is all there too
+  // The client shut its sending side: the answers to what it sent still go. The server is not
+  // told (cpp-httplib takes a half-closed peer for gone and would not answer); it closes the
+  // connection at its keep-alive timeout, and the door the client's with it.
+  bool client_done = false;
+  std::uint32_t client_events = 0;  // the interest registered for each side; 0: not registered
+  std::uint32_t upstream_events = 0;
   std::size_t body_left = 0;
   std::int64_t heard_ns = 0;          // when the client last sent bytes, or connected
   std::int64_t request_from_ns = -1;  // the first byte of the request under way; -1: none
@@ -224,9 +245,8 @@ void FrontDoor::open(int upstream_port, Authentic authentic, std::function<void(
   wake_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (epoll_ < 0 || wake_ < 0)
     throw std::runtime_error(std::string("the front door: ") + std::strerror(errno));
-  epoll_event listening = event_of(EPOLLIN, listener_tag);
+  interest(listener_, listener_events_, EPOLLIN, listener_tag);
   epoll_event waking = event_of(EPOLLIN, wake_tag);
-  ::epoll_ctl(epoll_, EPOLL_CTL_ADD, listener_, &listening);
   ::epoll_ctl(epoll_, EPOLL_CTL_ADD, wake_, &waking);
   thread_ = std::thread([this, setup = std::move(thread_setup)] {
     if (setup) setup();
@@ -266,15 +286,23 @@ void FrontDoor::run() {
   }
 }
 
-// The stranger to close when there are too many: the one heard from least lately (an idle one
-// before a trickling one), never `spared`.
+// The stranger to close when there are too many: the one quiet the longest either way (an idle
+// one before a trickling one or a tokenless viewer's stream), never `spared`.
 FrontDoor::Link* FrontDoor::quietest_stranger(const Link* spared) {
+  const auto last_heard = [](const Link& l) { return std::max(l.heard_ns, l.active_ns); };
   Link* quietest = nullptr;
   for (const std::unique_ptr<Link>& link : links_)
     if (link->in_use && !link->authenticated && link.get() != spared &&
-        (quietest == nullptr || link->heard_ns < quietest->heard_ns))
+        (quietest == nullptr || last_heard(*link) < last_heard(*quietest)))
       quietest = link.get();
   return quietest;
+}
+
+std::size_t FrontDoor::strangers_relayed() const {
+  return static_cast<std::size_t>(
+      std::count_if(links_.begin(), links_.end(), [](const std::unique_ptr<Link>& l) {
+        return l->in_use && !l->authenticated && l->upstream >= 0;
+      }));
 }
 
 // A client sends its request as soon as it is connected, so it is usually there at accept: read
@@ -283,7 +311,14 @@ FrontDoor::Link* FrontDoor::quietest_stranger(const Link* spared) {
 void FrontDoor::accept_all(std::int64_t now_ns) {
   while (true) {
     const int fd = ::accept4(listener_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-    if (fd < 0) return;  // EAGAIN: none left; anything else: the next event tries again
+    if (fd < 0) {
+      // Out of descriptors the listener stays readable: it rests a moment rather than spin.
+      if (errno == EMFILE || errno == ENFILE) {
+        interest(listener_, listener_events_, 0, listener_tag);
+        listener_rests_until_ns_ = now_ns + 10 * ms;
+      }
+      return;  // EAGAIN: none left
+    }
     if (open_.load() >= limits_.connections) {
       if (Link* quietest = quietest_stranger(nullptr)) shut(*quietest);
     }
@@ -305,8 +340,7 @@ void FrontDoor::accept_all(std::int64_t now_ns) {
     link.to_upstream.bytes.resize(to_upstream_bytes);
     link.to_client.bytes.resize(to_client_bytes);
     set_nodelay(fd);
-    epoll_event event = event_of(EPOLLIN, link.slot << 1);
-    ::epoll_ctl(epoll_, EPOLL_CTL_ADD, fd, &event);
+    interest(fd, link.client_events, EPOLLIN, link.slot << 1);
     open_.fetch_add(1);
     unauthenticated_.fetch_add(1);
     pump(link, now_ns);
@@ -327,14 +361,14 @@ void FrontDoor::pump(Link& link, std::int64_t now_ns) {
 }
 
 bool FrontDoor::read_client(Link& link, std::int64_t now_ns) {
-  if (link.closing) return false;
+  if (link.closing || link.client_done) return false;
   if (link.in_body) {
     take_body(link, now_ns);
     if (link.in_body && link.head_len == 0 && link.to_upstream.room() > 0) {
       const std::size_t want = std::min(link.to_upstream.room(), link.body_left);
       const ssize_t got =
           ::recv(link.client, link.to_upstream.bytes.data() + link.to_upstream.end, want, 0);
-      if (got == 0 || (got < 0 && errno != EAGAIN && errno != EINTR)) {
+      if (got == 0 || (got < 0 && errno != EAGAIN && errno != EINTR)) {  // a body cut short
         shut(link);
         return false;
       }
@@ -347,7 +381,8 @@ bool FrontDoor::read_client(Link& link, std::int64_t now_ns) {
     }
     return false;
   }
-  if (link.has_whole_head()) return take_head(link, now_ns);
+  if (link.has_whole_head() && take_head(link, now_ns)) return true;
+  if (!link.in_use || link.closing || (link.has_whole_head() && !link.awaiting_body)) return false;
   if (link.head_len == link.head.size()) {
     answer(link, {431, R"({"error":"a request head over )" + std::to_string(link.head.size()) +
                            R"( bytes"})"});
@@ -355,6 +390,10 @@ bool FrontDoor::read_client(Link& link, std::int64_t now_ns) {
   }
   const ssize_t got =
       ::recv(link.client, link.head.data() + link.head_len, link.head.size() - link.head_len, 0);
+  if (got == 0 && link.head_len == 0 && link.upstream >= 0) {
+    link.client_done = true;  // it shut its side after its requests: their answers still go
+    return true;
+  }
   if (got == 0 || (got < 0 && errno != EAGAIN && errno != EINTR)) {
     shut(link);
     return false;
@@ -388,7 +427,28 @@ bool FrontDoor::take_head(Link& link, std::int64_t now_ns) {
     return true;
   }
   const bool authentic = authentic_(head);
-  if (link.to_upstream.room() < head_end) return false;  // the previous body is still going out
+  const bool stranger = !link.authenticated && !authentic;
+  link.awaiting_body = false;
+  if (stranger) {
+    // A stranger's request goes across whole or not at all, and alone on its connection to the
+    // server (Connection: close): so no stranger holds a request thread for longer than the
+    // server takes to answer it.
+    if (head_end + head.content_length > link.head.size()) {
+      answer(link, {413, R"({"error":"a request without the token over )" +
+                             std::to_string(link.head.size()) + R"( bytes"})"});
+      return true;
+    }
+    if (link.head_len < head_end + head.content_length) {
+      link.awaiting_body = true;
+      return false;
+    }
+    if (link.upstream < 0 && strangers_relayed() >= limits_.strangers_relayed) {
+      answer(link, {503, R"({"error":"busy with other requests without the token; try again"})"});
+      return true;
+    }
+  }
+  const std::size_t relayed = head_end + (stranger ? close_header.size() : 0);
+  if (link.to_upstream.room() < relayed) return false;  // the previous body is still going out
   if (link.upstream < 0 && !connect_upstream(link)) {
     answer(link, {502, R"({"error":"the server behind the door does not answer"})"});
     return true;
@@ -397,7 +457,14 @@ bool FrontDoor::take_head(Link& link, std::int64_t now_ns) {
     link.authenticated = true;
     unauthenticated_.fetch_sub(1);
   }
-  link.to_upstream.append(link.head.data(), head_end);
+  if (stranger) {  // after the request line, ahead of any Connection header of its own
+    const std::size_t line_end = bytes.find("\r\n") + 2;
+    link.to_upstream.append(link.head.data(), line_end);
+    link.to_upstream.append(close_header.data(), close_header.size());
+    link.to_upstream.append(link.head.data() + line_end, head_end - line_end);
+  } else {
+    link.to_upstream.append(link.head.data(), head_end);
+  }
   std::memmove(link.head.data(), link.head.data() + head_end, link.head_len - head_end);
   link.head_len -= head_end;
   link.body_left = head.content_length;
@@ -436,8 +503,7 @@ bool FrontDoor::connect_upstream(Link& link) {
   set_nodelay(fd);
   link.upstream = fd;
   link.connecting = true;
-  epoll_event event = event_of(EPOLLOUT, (link.slot << 1) | 1);
-  ::epoll_ctl(epoll_, EPOLL_CTL_ADD, fd, &event);
+  interest(fd, link.upstream_events, EPOLLOUT, (link.slot << 1) | 1);
   return true;
 }
 
@@ -460,7 +526,14 @@ bool FrontDoor::relay_upstream(Link& link, std::int64_t now_ns) {
     const ssize_t sent =
         ::send(link.upstream, link.to_upstream.bytes.data() + link.to_upstream.begin,
                link.to_upstream.pending(), MSG_NOSIGNAL);
-    if (sent <= 0) break;
+    if (sent < 0 && (errno == EAGAIN || errno == EINTR)) break;
+    if (sent <= 0) {  // the server went: what it said goes out, then the client's side closes
+      ::close(link.upstream);
+      link.upstream = -1;
+      link.upstream_events = 0;
+      link.closing = true;
+      break;
+    }
     link.to_upstream.begin += static_cast<std::size_t>(sent);
     progress = true;
   }
@@ -471,6 +544,7 @@ bool FrontDoor::relay_upstream(Link& link, std::int64_t now_ns) {
     if (got <= 0) {  // the server closed: what it said goes out, then the client's side closes
       ::close(link.upstream);
       link.upstream = -1;
+      link.upstream_events = 0;
       link.closing = true;
       break;
     }
@@ -506,6 +580,7 @@ void FrontDoor::answer(Link& link, const DoorAnswer& answer) {
   if (link.upstream >= 0) {
     ::close(link.upstream);
     link.upstream = -1;
+    link.upstream_events = 0;
   }
   link.to_client.begin = link.to_client.end = 0;  // nothing else of this connection goes out
   link.to_client.append(response.data(), std::min(response.size(), link.to_client.bytes.size()));
@@ -513,17 +588,27 @@ void FrontDoor::answer(Link& link, const DoorAnswer& answer) {
   link.active_ns = rt::monotonic_ns();  // from now it has request_ms to take the answer
 }
 
+// Level-triggered interest in exactly what the link can use now. A side with nothing to do is
+// taken off the set: epoll reports a reset or hang-up whatever the interest, and a side the door
+// would not then read or write would wake it for ever.
+void FrontDoor::interest(int fd, std::uint32_t& current, std::uint32_t wanted, std::uint64_t tag) {
+  if (wanted == current) return;
+  epoll_event event = event_of(wanted, tag);
+  const int op = current == 0 ? EPOLL_CTL_ADD : wanted == 0 ? EPOLL_CTL_DEL : EPOLL_CTL_MOD;
+  ::epoll_ctl(epoll_, op, fd, &event);
+  current = wanted;
+}
+
 void FrontDoor::watch(Link& link) {
   std::uint32_t client = link.to_client.pending() > 0 ? std::uint32_t{EPOLLOUT} : 0;
-  if (!link.closing && (link.in_body ? link.to_upstream.room() > 0 : !link.has_whole_head()))
-    client |= EPOLLIN;
-  epoll_event c = event_of(client, link.slot << 1);
-  ::epoll_ctl(epoll_, EPOLL_CTL_MOD, link.client, &c);
+  const bool reading =
+      link.in_body ? link.to_upstream.room() > 0 : !link.has_whole_head() || link.awaiting_body;
+  if (!link.closing && !link.client_done && reading) client |= EPOLLIN;
+  interest(link.client, link.client_events, client, link.slot << 1);
   if (link.upstream < 0) return;
   std::uint32_t upstream = link.to_client.room() > 0 ? std::uint32_t{EPOLLIN} : 0;
   if (link.connecting || link.to_upstream.pending() > 0) upstream |= EPOLLOUT;
-  epoll_event u = event_of(upstream, (link.slot << 1) | 1);
-  ::epoll_ctl(epoll_, EPOLL_CTL_MOD, link.upstream, &u);
+  interest(link.upstream, link.upstream_events, upstream, (link.slot << 1) | 1);
 }
 
 void FrontDoor::shut(Link& link) {
@@ -540,6 +625,8 @@ void FrontDoor::shut(Link& link) {
 // A connection without the token has `request_ms` for each request and `idle_ms` with nothing
 // in flight; one the door answered has `request_ms` to take its answer. Token holders have none.
 void FrontDoor::sweep(std::int64_t now_ns) {
+  if (listener_events_ == 0 && now_ns > listener_rests_until_ns_)
+    interest(listener_, listener_events_, EPOLLIN, listener_tag);
   for (const std::unique_ptr<Link>& l : links_) {
     Link& link = *l;
     if (!link.in_use || (link.authenticated && !link.closing)) continue;

@@ -19,11 +19,12 @@
 namespace rgbt::op {
 
 struct DoorLimits {
-  std::size_t unauthenticated = 32;  // without a valid token; the one heard from least gives way
-  std::size_t connections = 256;     // all of them; beyond, a new one is closed at once
-  std::int64_t request_ms = 2000;    // an unauthenticated request, from its first byte to its end
-  std::int64_t idle_ms = 5000;       // an unauthenticated connection with nothing in flight
-  std::size_t head_bytes = 8192;     // a request's line and headers
+  std::size_t unauthenticated = 32;   // without a valid token; the one heard from least gives way
+  std::size_t connections = 256;      // all of them; beyond, a new one is closed at once
+  std::int64_t request_ms = 2000;     // an unauthenticated request, from its first byte to its end
+  std::int64_t idle_ms = 5000;        // an unauthenticated connection with nothing in flight
+  std::size_t head_bytes = 8192;      // a request's line and headers
+  std::size_t strangers_relayed = 4;  // strangers' requests at the server at once; beyond, 503
 };
 
 // What the door reads of a request's head.
@@ -91,12 +92,16 @@ class FrontDoor {
   void answer(Link& link, const DoorAnswer& answer);
   bool connect_upstream(Link& link);
   void watch(Link& link);
+  void interest(int fd, std::uint32_t& current, std::uint32_t wanted, std::uint64_t tag);
+  std::size_t strangers_relayed() const;
   void shut(Link& link);
   void sweep(std::int64_t now_ns);
   Link* quietest_stranger(const Link* spared);
 
   DoorLimits limits_;
   int listener_ = -1;
+  std::uint32_t listener_events_ = 0;
+  std::int64_t listener_rests_until_ns_ = 0;  // out of descriptors: accepting again after it
   int port_ = 0;
   int epoll_ = -1;
   int wake_ = -1;  // an eventfd: close() wakes the thread with it

@@ -1,5 +1,6 @@
 // The rooms' front door through real sockets: request heads read, calls relayed with their bodies
-// on kept-alive connections, an urgent call answered while every request thread is busy, a
+// on kept-alive connections and after a client shuts its side, a stranger's request relayed
+// whole and alone, an urgent call answered while every request thread is busy, a
 // stranger's idle or trickling connection closed, the quietest stranger giving way at the cap, and
 // heads it will not relay refused.
 #include "operator/http/front_door.h"
@@ -26,12 +27,12 @@ const std::string token = "door-token-0123456789";
 
 // A room with a slow read, an echo and an urgent call, behind its door.
 struct Room {
-  explicit Room(DoorLimits limits = {}) {
+  explicit Room(DoorLimits limits = {}, std::size_t threads = 4) {
     ListenSettings settings;
     settings.port = ListenSettings::any_free_port;
     settings.token = token;
-    server =
-        std::make_unique<OperatorServer>(settings, "test", std::span<const PageAsset>{}, 2, limits);
+    server = std::make_unique<OperatorServer>(settings, "test", std::span<const PageAsset>{},
+                                              threads, limits);
     server->read("/api/slow", [](const httplib::Request&) {
       std::this_thread::sleep_for(1500ms);
       return nlohmann::json{{"slow", true}};
@@ -70,7 +71,9 @@ TEST(FrontDoor, ReadsARequestHead) {
   for (const char* bad :
        {"GET /\r\n\r\n", "GET / SPDY/3\r\n\r\n", "GET / HTTP/1.1\r\nNoColon\r\n\r\n",
         "GET / HTTP/1.1\r\nContent-Length: 12x\r\n\r\n",
-        "GET / HTTP/1.1\r\nContent-Length: -1\r\n\r\n"})
+        "GET / HTTP/1.1\r\nContent-Length: -1\r\n\r\n",
+        "GET / HTTP/1.1\r\nContent-Length: 1\r\nContent-Length: 2\r\n\r\n",  // which one?
+        "GET / HTTP/1.1\r\nContent\rLength: 2\r\n\r\n"})
     EXPECT_FALSE(parse_request_head(bad, head)) << bad;
 }
 
@@ -94,13 +97,27 @@ TEST(FrontDoor, RelaysCallsWithTheirBodiesOnOneKeptAliveConnection) {
   const std::string whole = peer.answer();
   EXPECT_EQ(status_in(whole), 200) << whole;
   EXPECT_EQ(whole.substr(whole.size() - 7), R"({"n":3})");
+  // A client that shuts its side after its request still gets the answer.
+  Peer scripted(room.port());
+  ASSERT_TRUE(scripted.send(request("POST /api/echo", token, R"({"n":6})")));
+  scripted.done_sending();
+  const std::string after_shut = scripted.answer();
+  EXPECT_EQ(status_in(after_shut), 200) << after_shut;
+  // A stranger's request goes across whole, its body after a pause too, alone on its own
+  // connection to the server, which then closes.
   Peer stranger(room.port());
-  ASSERT_TRUE(stranger.send(request("POST /api/echo", "", R"({"n":5})")));
-  EXPECT_EQ(status_in(stranger.answer()), 401);
+  const std::string asked = request("POST /api/echo", "", R"({"n":5})");
+  ASSERT_TRUE(stranger.send(asked.substr(0, asked.size() - 3)));
+  std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(stranger.send(asked.substr(asked.size() - 3)));
+  const std::string refused = stranger.answer();
+  EXPECT_EQ(status_in(refused), 401) << refused;
+  EXPECT_NE(refused.find("Connection: close"), std::string::npos) << refused;
+  EXPECT_TRUE(stranger.closed_within(500ms));
 }
 
 TEST(FrontDoor, AnswersAnUrgentCallWhileEveryRequestThreadIsBusy) {
-  Room room;
+  Room room({}, 2);
   std::vector<std::thread> slow;
   for (int k = 0; k < 3; ++k) {  // more than the pool's two threads
     slow.emplace_back([&room] {

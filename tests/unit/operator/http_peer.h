@@ -32,6 +32,8 @@ class Peer {
   Peer& operator=(const Peer&) = delete;
 
   bool connected() const { return connected_; }
+  // Shuts the sending side, as `nc -N` does after its request: the answer must still come.
+  void done_sending() { ::shutdown(fd_, SHUT_WR); }
   bool send(const std::string& bytes) {
     return ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) ==
            static_cast<ssize_t>(bytes.size());

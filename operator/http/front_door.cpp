@@ -430,9 +430,8 @@ bool FrontDoor::take_head(Link& link, std::int64_t now_ns) {
   const bool stranger = !link.authenticated && !authentic;
   link.awaiting_body = false;
   if (stranger) {
-    // A stranger's request goes across whole or not at all, and alone on its connection to the
-    // server (Connection: close): so no stranger holds a request thread for longer than the
-    // server takes to answer it.
+    // A stranger's request goes across whole or not at all, and only so many at once: so no
+    // stranger holds a request thread for longer than the server takes to answer it.
     if (head_end + head.content_length > link.head.size()) {
       answer(link, {413, R"({"error":"a request without the token over )" +
                              std::to_string(link.head.size()) + R"( bytes"})"});
@@ -447,7 +446,7 @@ bool FrontDoor::take_head(Link& link, std::int64_t now_ns) {
       return true;
     }
   }
-  const std::size_t relayed = head_end + (stranger ? close_header.size() : 0);
+  const std::size_t relayed = head_end + close_header.size();
   if (link.to_upstream.room() < relayed) return false;  // the previous body is still going out
   if (link.upstream < 0 && !connect_upstream(link)) {
     answer(link, {502, R"({"error":"the server behind the door does not answer"})"});
@@ -457,14 +456,14 @@ bool FrontDoor::take_head(Link& link, std::int64_t now_ns) {
     link.authenticated = true;
     unauthenticated_.fetch_sub(1);
   }
-  if (stranger) {  // after the request line, ahead of any Connection header of its own
-    const std::size_t line_end = bytes.find("\r\n") + 2;
-    link.to_upstream.append(link.head.data(), line_end);
-    link.to_upstream.append(close_header.data(), close_header.size());
-    link.to_upstream.append(link.head.data() + line_end, head_end - line_end);
-  } else {
-    link.to_upstream.append(link.head.data(), head_end);
-  }
+  // Each request alone on its connection to the server, which closes once it has answered (and
+  // the client's with it): a request thread is held while it answers or streams, never through
+  // a keep-alive wait, which with a browser's six connections took the workbench's four threads.
+  // After the request line, ahead of any Connection header of the request's own.
+  const std::size_t line_end = bytes.find("\r\n") + 2;
+  link.to_upstream.append(link.head.data(), line_end);
+  link.to_upstream.append(close_header.data(), close_header.size());
+  link.to_upstream.append(link.head.data() + line_end, head_end - line_end);
   std::memmove(link.head.data(), link.head.data() + head_end, link.head_len - head_end);
   link.head_len -= head_end;
   link.body_left = head.content_length;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -259,6 +260,11 @@ void OperatorServer::listen() {
     operator_thread_setup(settings_, "http", 10);
     server_->listen_after_bind();
   });
+  // Running before the door opens: cpp-httplib's stop() does nothing to a server not yet
+  // running, so a room closed at once (the door may answer everything itself) would wait for
+  // ever on a listener that starts after it.
+  for (int waited_ms = 0; !server_->is_running() && waited_ms < 2000; ++waited_ms)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   const auto authentic = [this](const RequestHead& head) {
     return same_token(std::string(head.bearer), token_) ||
            same_token(std::string(head.query_token), token_);

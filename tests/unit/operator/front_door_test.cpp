@@ -1,5 +1,5 @@
 // The rooms' front door through real sockets: request heads read, calls relayed with their bodies
-// on kept-alive connections and after a client shuts its side, a stranger's request relayed
+// one to a connection, in pieces and after a client shuts its side, a stranger's request relayed
 // whole and alone, an urgent call answered while every request thread is busy, a
 // stranger's idle or trickling connection closed, the quietest stranger giving way at the cap, and
 // heads it will not relay refused.
@@ -77,16 +77,21 @@ TEST(FrontDoor, ReadsARequestHead) {
     EXPECT_FALSE(parse_request_head(bad, head)) << bad;
 }
 
-TEST(FrontDoor, RelaysCallsWithTheirBodiesOnOneKeptAliveConnection) {
+// Each request goes to the server alone, with Connection: close, so no request thread waits on a
+// kept-alive connection; the answer says so and the connection closes after it.
+TEST(FrontDoor, RelaysCallsWithTheirBodiesOneToAConnection) {
   Room room;
-  Peer peer(room.port());
-  ASSERT_TRUE(peer.connected());
   for (const std::string body : {R"({"n":1})", R"({"n":22})"}) {
+    Peer peer(room.port());
+    ASSERT_TRUE(peer.connected());
     ASSERT_TRUE(peer.send(request("POST /api/echo", token, body)));
     const std::string answer = peer.answer();
     EXPECT_EQ(status_in(answer), 200) << answer;
+    EXPECT_NE(answer.find("Connection: close"), std::string::npos) << answer;
     EXPECT_EQ(answer.substr(answer.size() - body.size()), body);
+    EXPECT_TRUE(peer.closed_within(500ms));
   }
+  Peer peer(room.port());
   // A request in pieces, its head split and its body after a pause, goes across whole.
   const std::string split = request("POST /api/echo", token, R"({"n":3})");
   ASSERT_TRUE(peer.send(split.substr(0, 20)));
@@ -150,9 +155,9 @@ TEST(FrontDoor, ClosesAStrangersIdleOrTricklingConnectionButNotATokenHolders) {
   Room room(limits);
   Peer idle(room.port());
   Peer trickling(room.port());
+  // A token holder's answer that takes 1.5 s, past both limits, with nothing moving meanwhile.
   Peer holder(room.port());
-  ASSERT_TRUE(holder.send(request("POST /api/echo", token, "{}")));
-  EXPECT_EQ(status_in(holder.answer()), 200);
+  ASSERT_TRUE(holder.send(request("GET /api/slow", token)));
   std::thread trickle([&trickling] {
     for (const char c : std::string("GET /api/slow HTTP/1.1\r\n")) {
       if (!trickling.send(std::string(1, c))) return;
@@ -162,9 +167,9 @@ TEST(FrontDoor, ClosesAStrangersIdleOrTricklingConnectionButNotATokenHolders) {
   EXPECT_TRUE(trickling.closed_within(1000ms));
   EXPECT_TRUE(idle.closed_within(1000ms));
   trickle.join();
-  std::this_thread::sleep_for(700ms);  // past the idle limit: the holder's connection stays
-  ASSERT_TRUE(holder.send(request("POST /api/echo", token, R"({"again":true})")));
-  EXPECT_EQ(status_in(holder.answer()), 200);
+  const std::string slow = holder.answer(3000ms);
+  EXPECT_EQ(status_in(slow), 200) << slow;
+  EXPECT_NE(slow.find(R"({"slow":true})"), std::string::npos) << slow;
 }
 
 TEST(FrontDoor, TheQuietestStrangerGivesWayAtTheCap) {

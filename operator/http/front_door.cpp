@@ -506,6 +506,14 @@ bool FrontDoor::connect_upstream(Link& link) {
   return true;
 }
 
+// The link's connection to the server closed, and out of the epoll set with it.
+void FrontDoor::drop_upstream(Link& link) {
+  if (link.upstream < 0) return;
+  ::close(link.upstream);
+  link.upstream = -1;
+  link.upstream_events = 0;
+}
+
 // Both ways across the door: the request's bytes to the server, its answer's to the client.
 bool FrontDoor::relay_upstream(Link& link, std::int64_t now_ns) {
   bool progress = false;
@@ -527,9 +535,7 @@ bool FrontDoor::relay_upstream(Link& link, std::int64_t now_ns) {
                link.to_upstream.pending(), MSG_NOSIGNAL);
     if (sent < 0 && (errno == EAGAIN || errno == EINTR)) break;
     if (sent <= 0) {  // the server went: what it said goes out, then the client's side closes
-      ::close(link.upstream);
-      link.upstream = -1;
-      link.upstream_events = 0;
+      drop_upstream(link);
       link.closing = true;
       break;
     }
@@ -541,9 +547,7 @@ bool FrontDoor::relay_upstream(Link& link, std::int64_t now_ns) {
                                link.to_client.room(), 0);
     if (got < 0 && (errno == EAGAIN || errno == EINTR)) break;
     if (got <= 0) {  // the server closed: what it said goes out, then the client's side closes
-      ::close(link.upstream);
-      link.upstream = -1;
-      link.upstream_events = 0;
+      drop_upstream(link);
       link.closing = true;
       break;
     }
@@ -576,11 +580,7 @@ void FrontDoor::answer(Link& link, const DoorAnswer& answer) {
       "\r\nContent-Type: application/json\r\nCache-Control: no-store\r\n"
       "Content-Length: " +
       std::to_string(answer.json.size()) + "\r\nConnection: close\r\n\r\n" + answer.json;
-  if (link.upstream >= 0) {
-    ::close(link.upstream);
-    link.upstream = -1;
-    link.upstream_events = 0;
-  }
+  drop_upstream(link);
   link.to_client.begin = link.to_client.end = 0;  // nothing else of this connection goes out
   link.to_client.append(response.data(), std::min(response.size(), link.to_client.bytes.size()));
   link.closing = true;

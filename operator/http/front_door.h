@@ -37,8 +37,8 @@ struct RequestHead {
   bool chunked = false;  // a body the door does not relay (none of the rooms' clients sends one)
 };
 
-// The head's fields, from its request line to the blank line that ends it; std::nullopt-like
-// false when it is not an HTTP/1 request head. Views into `head`.
+// The head's fields, from its request line to the blank line that ends it; false when it is not
+// an HTTP/1 request head. Views into `head`.
 bool parse_request_head(std::string_view head, RequestHead& parsed);
 
 // An answer the door gives itself: its status and JSON body.
@@ -91,6 +91,7 @@ class FrontDoor {
   bool relay_upstream(Link& link, std::int64_t now_ns);
   void answer(Link& link, const DoorAnswer& answer);
   bool connect_upstream(Link& link);
+  void drop_upstream(Link& link);
   void watch(Link& link);
   void interest(int fd, std::uint32_t& current, std::uint32_t wanted, std::uint64_t tag);
   std::size_t strangers_relayed() const;

@@ -16,6 +16,7 @@
 #include "eval/results.h"
 #include "eval/sequence_images.h"
 #include "tracker/registry.h"
+#include "tracker/track_state.h"
 
 namespace rgbt::app {
 namespace fs = std::filesystem;
@@ -58,6 +59,17 @@ std::string modality_weights_json(const std::vector<LearnedWeights>& weights) {
   return json + "]";
 }
 
+// "confidence":[…],"state":[…], one of each per frame.
+std::string loss_awareness_json(const eval::SequenceRun& run) {
+  std::string confidence = "\"confidence\":[";
+  std::string state = "\"state\":[";
+  for (std::size_t i = 0; i < run.confidence.size(); ++i) {
+    confidence += (i > 0 ? "," : "") + base::json_number(run.confidence[i]);
+    state += (i > 0 ? ",\"" : "\"") + std::string(track_state_name(run.states[i])) + "\"";
+  }
+  return confidence + "]," + state + "]";
+}
+
 // DIR/00001w.png…: each frame's box under its patch weights.
 void write_weight_maps(const TrackOptions& options, const TrackingOutcome& outcome) {
   if (outcome.run.weights.empty())
@@ -88,9 +100,11 @@ void track_one(const TrackOptions& options) {
   // The per-frame weights go to the file only: a long sequence's would flood the terminal.
   if (!options.json.empty()) {
     const bool weighs = !outcome.run.weights.empty();
+    const std::string per_frame =
+        outcome.run.confidence.empty() ? "" : "," + loss_awareness_json(outcome.run);
     base::write_file_atomically(
-        options.json,
-        json + (weighs ? "," + modality_weights_json(outcome.run.weights) : "") + "}\n");
+        options.json, json + per_frame +
+                          (weighs ? "," + modality_weights_json(outcome.run.weights) : "") + "}\n");
   }
 }
 
@@ -154,8 +168,14 @@ void track_dataset(const TrackOptions& options) {
       std::string failure;
       try {
         const TrackingOutcome outcome = run_tracking_job(job_for(options, truth.directory, false));
-        eval::write_result_rows(fs::path(options.results) / (truth.name + ".txt"),
-                                outcome.run.rows);
+        const std::string file = truth.name + ".txt";
+        // The confidences first: the result file is what --resume takes for a finished sequence.
+        if (!outcome.run.confidence.empty()) {
+          fs::create_directories(fs::path(options.results) / "confidence");
+          eval::write_confidences(fs::path(options.results) / "confidence" / file,
+                                  outcome.run.confidence);
+        }
+        eval::write_result_rows(fs::path(options.results) / file, outcome.run.rows);
       } catch (const std::exception& error) {
         failure = error.what();
         ++failed;

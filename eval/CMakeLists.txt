@@ -4,6 +4,7 @@
 add_library(rgbt_eval
   box_file.cpp
   dataset.cpp
+  long_term.cpp
   metrics.cpp
   plots.cpp
   report.cpp

@@ -194,10 +194,52 @@ std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes,
   return boxes;
 }
 
+std::vector<Box> read_truth_boxes(const std::filesystem::path& file, std::size_t first_rows) {
+  std::vector<Box> boxes = read_boxes(file, Sizes::any, first_rows);
+  for (Box& b : boxes) {
+    if (!is_valid(b)) b = absent_target();
+  }
+  return boxes;
+}
+
+std::vector<double> read_confidences(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw base::InputError(file, 0, "cannot open file");
+  std::vector<double> values;
+  std::string line;
+  int line_number = 0;
+  int first_blank = 0;
+  while (std::getline(in, line)) {
+    if (++line_number == 1) drop_byte_order_mark(line);
+    if (is_blank(line)) {
+      if (first_blank == 0) first_blank = line_number;
+      continue;
+    }
+    if (first_blank != 0) throw base::InputError(file, first_blank, "blank row before the end");
+    const std::vector<double> n = parse_numbers(file, line_number, line);
+    if (n.size() != 1 || !(n[0] >= 0.0 && n[0] <= 1.0))
+      throw base::InputError(
+          file, line_number,
+          "expected one confidence in [0, 1], got \"" + visible_text(line) + "\"");
+    values.push_back(n[0]);
+  }
+  return values;
+}
+
+void write_confidences(const std::filesystem::path& file, const std::vector<double>& confidence) {
+  std::ostringstream text;
+  for (const double c : confidence) text << format_number(c) << '\n';
+  base::write_file_atomically(file, text.str());
+}
+
 std::vector<Box> read_corner_boxes(const std::filesystem::path& file) {
   std::vector<Box> boxes = read_boxes(file);
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     Box& b = boxes[i];
+    if (!is_finite(b) || (b.x == 0.0 && b.y == 0.0 && b.w == 0.0 && b.h == 0.0)) {
+      b = absent_target();
+      continue;
+    }
     if (b.w < b.x || b.h < b.y)
       throw base::InputError(file, static_cast<int>(i + 1),
                              "corners x1 y1 x2 y2 with x2 below x1 or y2 below y1");

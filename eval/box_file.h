@@ -36,8 +36,17 @@ std::vector<ResultRow> read_result_rows(const std::filesystem::path& file,
 std::vector<Box> read_boxes(const std::filesystem::path& file, Sizes sizes = Sizes::non_negative,
                             std::size_t first_rows = 0);
 
+// Ground truth in the x,y,w,h layout: a frame whose box has a width or height of 0 or below, or a
+// NaN, is one without the target (LasHeR's convention, so 0,0,0,0 too), held as absent_target().
+std::vector<Box> read_truth_boxes(const std::filesystem::path& file, std::size_t first_rows = 0);
+
+// A tracker's confidences, one number in [0, 1] per line, blank lines only at the end; anything
+// else is an error naming the line.
+std::vector<double> read_confidences(const std::filesystem::path& file);
+void write_confidences(const std::filesystem::path& file, const std::vector<double>& confidence);
+
 // Ground truth written as corners x1 y1 x2 y2 (GTOT): width = x2 - x1, height = y2 - y1; a
-// corner pair out of order is an error naming the line.
+// corner pair out of order is an error naming the line, a row of zeros or NaN is an absent target.
 std::vector<Box> read_corner_boxes(const std::filesystem::path& file);
 
 // A Windows editor's UTF-8 byte-order mark at the start of a text file is no part of its first

@@ -166,10 +166,10 @@ SequenceTruth load_rgbt234_sequence(const fs::path& directory, std::size_t first
   SequenceTruth truth;
   truth.name = directory.filename().string();
   truth.directory = directory;
-  truth.visible = read_boxes(directory / "visible.txt", Sizes::non_negative, first_frames);
+  truth.visible = read_truth_boxes(directory / "visible.txt", first_frames);
   const bool infrared = fs::is_regular_file(directory / "infrared.txt");
   if (infrared)
-    truth.infrared = read_boxes(directory / "infrared.txt", Sizes::non_negative, first_frames);
+    truth.infrared = read_truth_boxes(directory / "infrared.txt", first_frames);
   check_truth(truth, directory / "visible.txt", infrared ? directory / "infrared.txt" : fs::path());
   return truth;
 }

@@ -35,6 +35,29 @@ std::string json_curve(const std::vector<double>& curve) {
   return out + "]";
 }
 
+std::string long_term_json(const TrackerReport::LongTerm& lt) {
+  std::ostringstream out;
+  out << ",\"long_term\":{\"sequences\":" << lt.sequences
+      << ",\"precision\":" << base::json_number(lt.score.precision_at)
+      << ",\"recall\":" << base::json_number(lt.score.recall_at)
+      << ",\"f_score\":" << base::json_number(lt.score.f_score)
+      << ",\"threshold\":" << base::json_number(lt.score.threshold)
+      << ",\"precision_curve\":" << json_curve(lt.score.precision)
+      << ",\"recall_curve\":" << json_curve(lt.score.recall) << ",\"returns\":{";
+  for (std::size_t i = 0; i < lt.returns.size(); ++i) {
+    out << (i ? "," : "") << base::json_string(lt.returns[i].first) << ":[";
+    const std::vector<Reacquisition>& returns = lt.returns[i].second;
+    for (std::size_t k = 0; k < returns.size(); ++k) {
+      out << (k ? "," : "") << "{\"frame\":" << returns[k].returned + 1
+          << ",\"delay\":" << (returns[k].delay ? std::to_string(*returns[k].delay) : "null")
+          << "}";
+    }
+    out << "]";
+  }
+  out << "}}";
+  return out.str();
+}
+
 std::string tracker_json(Protocol protocol, const TrackerReport& r) {
   std::ostringstream out;
   out << "{\"name\":" << base::json_string(r.name) << ",\"sequences\":" << r.sequences;
@@ -65,6 +88,7 @@ std::string tracker_json(Protocol protocol, const TrackerReport& r) {
         << ",\"eao\":" << base::json_number(r.reset->eao) << ",\"eao_interval\":["
         << r.reset->interval.low << "," << r.reset->interval.high << "]";
   }
+  if (r.long_term) out << long_term_json(*r.long_term);
   if (!r.skipped.empty()) {
     out << ",\"skipped\":[";
     for (std::size_t i = 0; i < r.skipped.size(); ++i) {
@@ -75,6 +99,65 @@ std::string tracker_json(Protocol protocol, const TrackerReport& r) {
   }
   out << "}";
   return out.str();
+}
+
+// Precision, recall and F over the sequences with confidences; each return's delay at the best
+// F's threshold.
+std::optional<TrackerReport::LongTerm> score_long_term(const Dataset& dataset,
+                                                       const TrackerResults& results) {
+  std::vector<LongTermCurves> curves;
+  std::vector<const SequenceTruth*> truths;
+  for (const SequenceTruth& truth : dataset.sequences) {
+    const auto confidence = results.confidence.find(truth.name);
+    if (confidence == results.confidence.end()) continue;
+    curves.push_back(long_term_curves(truth, results.boxes.at(truth.name), confidence->second));
+    truths.push_back(&truth);
+  }
+  if (curves.empty()) return std::nullopt;
+  std::vector<const LongTermCurves*> all;
+  for (const LongTermCurves& c : curves) all.push_back(&c);
+  TrackerReport::LongTerm lt{long_term_score(all), curves.size(), {}};
+  for (const SequenceTruth* truth : truths) {
+    std::vector<Reacquisition> returns =
+        reacquisitions(*truth, results.boxes.at(truth->name), results.confidence.at(truth->name),
+                       lt.score.threshold);
+    if (!returns.empty()) lt.returns.emplace_back(truth->name, std::move(returns));
+  }
+  return lt;
+}
+
+void print_long_term(std::ostream& out, const std::vector<TrackerReport>& reports) {
+  out << "long-term, over confidence thresholds (returns: re-acquired within 30 frames / all)\n"
+      << std::left << std::setw(24) << "tracker" << std::right << std::setw(6) << "seqs"
+      << std::setw(8) << "P" << std::setw(8) << "R" << std::setw(8) << "F" << std::setw(8) << "tau"
+      << std::setw(10) << "returns"
+      << "\n";
+  for (const TrackerReport& r : reports) {
+    if (!r.long_term) continue;
+    const TrackerReport::LongTerm& lt = *r.long_term;
+    std::size_t returns = 0;
+    std::size_t quick = 0;
+    for (const auto& [sequence, list] : lt.returns) {
+      returns += list.size();
+      quick += static_cast<std::size_t>(
+          std::count_if(list.begin(), list.end(),
+                        [](const Reacquisition& x) { return x.delay && *x.delay <= 30; }));
+    }
+    out << std::left << std::setw(24) << r.name << std::right << std::setw(6) << lt.sequences
+        << std::fixed << std::setprecision(4) << std::setw(8) << lt.score.precision_at
+        << std::setw(8) << lt.score.recall_at << std::setw(8) << lt.score.f_score
+        << std::setprecision(2) << std::setw(8) << lt.score.threshold << std::setw(10)
+        << (std::to_string(quick) + "/" + std::to_string(returns)) << "\n";
+    for (const auto& [sequence, list] : lt.returns) {
+      out << "    " << sequence << ": re-acquired";
+      for (const Reacquisition& x : list) {
+        out << " " << (x.delay ? std::to_string(*x.delay) : "never") << " (frame " << x.returned + 1
+            << ")";
+      }
+      out << "\n";
+    }
+  }
+  out.unsetf(std::ios::fixed);
 }
 
 double ranking_key(const TrackerReport& r) {
@@ -128,6 +211,7 @@ TrackerReport score_tracker(const Dataset& dataset, const TrackerResults& result
     }
   }
   if (!reset_truths.empty()) report.reset = score_reset_runs(reset_truths, reset_rows);
+  report.long_term = score_long_term(dataset, results);
   return report;
 }
 
@@ -165,6 +249,9 @@ void print_table(std::ostream& out, Protocol protocol, const std::vector<Tracker
     }
   }
   out.unsetf(std::ios::fixed);
+  if (std::any_of(reports.begin(), reports.end(),
+                  [](const TrackerReport& r) { return r.long_term.has_value(); }))
+    print_long_term(out, reports);
 }
 
 std::string to_json(Protocol protocol, const std::vector<TrackerReport>& reports) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eval/dataset.h"
+#include "eval/long_term.h"
 #include "eval/metrics.h"
 #include "eval/reset_metrics.h"
 #include "eval/results.h"
@@ -26,6 +27,14 @@ struct TrackerReport {
   };
   std::map<std::string, AttributeScore> attributes;
   std::optional<ResetScore> reset;  // from trajectories
+  // From no-reset results with confidences, on the sequences that have them.
+  struct LongTerm {
+    LongTermScore score;
+    std::size_t sequences = 0;
+    // Each sequence's returns of the target, at the threshold of the best F.
+    std::vector<std::pair<std::string, std::vector<Reacquisition>>> returns;
+  };
+  std::optional<LongTerm> long_term;
   std::vector<TrackerResults::Skipped> skipped;
 };
 
@@ -41,7 +50,9 @@ void print_table(std::ostream& out, Protocol protocol, const std::vector<Tracker
 std::string score_members_json(Protocol protocol, const Score& score);
 
 // {"protocol":…,"trackers":[{"name","sequences","frames", metric keys, "per_sequence",
-// "attributes", and with trajectories "accuracy","robustness","eao"}]}
+// "attributes", with trajectories "accuracy","robustness","eao", and with confidences
+// "long_term":{"precision","recall","f_score","threshold","precision_curve","recall_curve",
+// "returns":{SEQ:[{"frame","delay"}]}}}]} (frames 1-based, a delay never reached null)
 std::string to_json(Protocol protocol, const std::vector<TrackerReport>& reports);
 
 }  // namespace rgbt::eval

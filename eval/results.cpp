@@ -19,6 +19,16 @@ void check_length(const fs::path& file, std::size_t rows, std::size_t frames) {
   }
 }
 
+// A run's confidences, where it wrote them: one per box.
+std::vector<double> read_confidence(const fs::path& file, std::size_t rows) {
+  std::vector<double> confidence = read_confidences(file);
+  if (confidence.size() != rows)
+    throw base::InputError(file, 0,
+                           "has " + std::to_string(confidence.size()) + " confidences for " +
+                               std::to_string(rows) + " result rows");
+  return confidence;
+}
+
 }  // namespace
 
 fs::path find_result_file(const fs::path& directory, const std::string& sequence) {
@@ -63,7 +73,7 @@ std::pair<std::string, fs::path> parse_results_argument(const std::string& argum
 TrackerResults load_tracker_results(const std::string& name, const fs::path& directory,
                                     const Dataset& dataset, bool allow_missing) {
   if (!fs::is_directory(directory)) throw base::InputError(directory, 0, "result folder not found");
-  TrackerResults results{name, directory, {}, {}, {}};
+  TrackerResults results{name, directory, {}, {}, {}, {}};
   const fs::path reset = directory / "reset";
   for (const SequenceTruth& truth : dataset.sequences) {
     try {
@@ -85,6 +95,9 @@ TrackerResults load_tracker_results(const std::string& name, const fs::path& dir
         } else {
           std::vector<Box>& boxes = results.boxes[truth.name];
           for (const ResultRow& row : rows) boxes.push_back(row.box);
+          const fs::path confidence = directory / "confidence" / path.filename();
+          if (fs::exists(confidence))
+            results.confidence[truth.name] = read_confidence(confidence, boxes.size());
         }
       }
     } catch (const base::InputError& error) {

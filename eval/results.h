@@ -22,6 +22,8 @@ struct TrackerResults {
   std::filesystem::path directory;
   std::map<std::string, std::vector<Box>> boxes;               // no-reset runs
   std::map<std::string, std::vector<ResultRow>> trajectories;  // reset-protocol runs
+  // Per frame of a no-reset run, where the folder holds `confidence/<its result file's name>`.
+  std::map<std::string, std::vector<double>> confidence;
   struct Skipped {
     std::string sequence;
     std::string reason;
@@ -33,7 +35,8 @@ struct TrackerResults {
 std::pair<std::string, std::filesystem::path> parse_results_argument(const std::string& argument);
 
 // Reads every sequence's file. Trajectories come from files holding VOT codes, or from a
-// `reset/` subfolder. A missing file or one with too few rows is an error unless
+// `reset/` subfolder; confidences from a `confidence/` subfolder, one file per result file of the
+// same name and with as many rows. A missing file or one with too few rows is an error unless
 // `allow_missing`, which records the sequence as skipped instead.
 TrackerResults load_tracker_results(const std::string& name, const std::filesystem::path& directory,
                                     const Dataset& dataset, bool allow_missing);

@@ -38,6 +38,8 @@ SequenceRun run_without_resets(Tracker& tracker, const FrameSource& frames, std:
   SequenceRun run;
   run.rows.reserve(count);
   run.step_ms.reserve(count);
+  run.confidence.reserve(count);
+  run.states.reserve(count);
   if (tracker.learned_weights()) run.weights.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
     if (i == 0) {
@@ -46,9 +48,13 @@ SequenceRun run_without_resets(Tracker& tracker, const FrameSource& frames, std:
         return 0;
       });
       run.rows.push_back({Kind::box, start});
+      run.confidence.push_back(1.0);
+      run.states.push_back(TrackState::tracking);
     } else {
       const TrackResult result = timed(run.step_ms, [&] { return tracker.update(frames(i)); });
       run.rows.push_back({Kind::box, result.box});
+      run.confidence.push_back(result.confidence);
+      run.states.push_back(result.state);
     }
     if (const std::optional<LearnedWeights> learned = tracker.learned_weights())
       run.weights.push_back(*learned);

@@ -19,6 +19,10 @@ struct SequenceRun {
   std::vector<double> step_ms;  // one per init() or update()
   // One per frame from a tracker that learns weights (a run without resets), else empty.
   std::vector<LearnedWeights> weights;
+  // One per frame of a run without resets: the tracker's confidence and state (the given box of
+  // the first frame is certain).
+  std::vector<double> confidence;
+  std::vector<TrackState> states;
   int failures = 0;
 };
 

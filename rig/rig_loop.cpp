@@ -98,6 +98,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     if (!has_start_box_ && !v.truth.visible) return;  // nothing to start from yet
     result.box = has_start_box_ ? start_box_ : record.truth;
     result.confidence = 1.0;
+    result.state = TrackState::tracking;
     tracker_.init(pair, result.box);
     thermal_.lost_target();
     started_ = true;

@@ -20,6 +20,7 @@ set(core_test_sources unit/calibration/alignment_estimator_test.cpp unit/calibra
                       unit/calibration/thermal_registration_test.cpp
                       unit/tracker/rendered_scene.cpp unit/tracker/scale_filter_test.cpp unit/tracker/sgt_core_test.cpp
                       unit/tracker/sgt_exactness_test.cpp unit/tracker/sgt_weights_test.cpp
+                      unit/tracker/track_state_test.cpp
                       unit/drivers/servo_test.cpp unit/drivers/turntable_test.cpp unit/test_data.cpp)
 set(core_test_libraries rgbt_rt rgbt_calibration rgbt_sgt rgbt_control opencv_imgproc)
 if(TARGET opencv_imgcodecs)
@@ -53,6 +54,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/app/input_validation_test.cpp
   unit/drivers/file_camera_test.cpp
   unit/drivers/raw_container_test.cpp
+  unit/eval/long_term_test.cpp
   unit/eval/metrics_test.cpp
   unit/eval/reference_scores_test.cpp
   unit/eval/reset_metrics_test.cpp

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -34,9 +35,15 @@ struct LearnedWeights {
   PatchWeights patches{};
 };
 
+// Whether the box is on the target, as the tracker judges it over its last frames: tracking
+// (learn, follow), uncertain (do not learn, do not follow), lost (searching for it).
+enum class TrackState : std::uint8_t { tracking, uncertain, lost };
+
 struct TrackResult {
   Box box;
-  double confidence = 0.0;  // 0 when the tracker reports it lost the target
+  // How likely it is that the box is on the target, in [0, 1]: 0 for "not there".
+  double confidence = 0.0;
+  TrackState state = TrackState::lost;
 };
 
 class Tracker {

@@ -6,6 +6,8 @@
 #include <opencv2/tracking.hpp>
 #include <stdexcept>
 
+#include "tracker/track_state.h"
+
 namespace rgbt::baselines {
 namespace {
 
@@ -103,9 +105,10 @@ class OpenCvTracker final : public Tracker {
 
   TrackResult update(const FrameSet& frames) override {
     cv::Rect rect;
-    if (!tracker_->update(make_image_(frames), rect)) return {last_, 0.0};
+    // OpenCV's success flag is all these trackers report of themselves.
+    if (!tracker_->update(make_image_(frames), rect)) return {last_, 0.0, TrackState::lost};
     last_ = to_box(rect);
-    return {last_, 1.0};
+    return {last_, 1.0, TrackState::tracking};
   }
 
  private:
@@ -144,7 +147,9 @@ class TwoStream final : public Tracker {
     const TrackResult i = infrared_->update(frames);
     const Box mean{(v.box.x + i.box.x) / 2.0, (v.box.y + i.box.y) / 2.0, (v.box.w + i.box.w) / 2.0,
                    (v.box.h + i.box.h) / 2.0};
-    return {mean, (v.confidence + i.confidence) / 2.0};
+    // The share of the two that report success.
+    const double share = (v.confidence + i.confidence) / 2.0;
+    return {mean, share, state_of_success_share(share)};
   }
 
  private:

@@ -1,6 +1,7 @@
 # SGT, the rig's tracker: OpenCV's core and Eigen only, so it builds for the boards' core too.
 add_library(rgbt_sgt
   graph_model.cpp
+  kept_appearance.cpp
   modality_weights.cpp
   region_features.cpp
   scale_filter.cpp

@@ -6,6 +6,13 @@
 
 namespace rgbt::sgt {
 
+Real appearance_residual(const BoxPatches& patches, const BoxPatches& reference,
+                         const PatchWeights& patch_weights) {
+  const Eigen::Map<const Eigen::Matrix<float, 1, patch_count>> s_hat(patch_weights.data());
+  const Real weight_sum = std::max(Real{1e-6f}, s_hat.sum());
+  return (s_hat.array() * (patches - reference).colwise().squaredNorm().array()).sum() / weight_sum;
+}
+
 void ModalityWeights::reset(int modalities, const std::array<BoxPatches, max_modalities>& patches) {
   modalities_ = modalities;
   learned_ = 0;
@@ -21,17 +28,13 @@ void ModalityWeights::reset(int modalities, const std::array<BoxPatches, max_mod
 void ModalityWeights::learn(const std::array<BoxPatches, max_modalities>& patches,
                             const PatchWeights& patch_weights) {
   const auto nu = static_cast<Real>(params_.nu);
-  const Eigen::Map<const Eigen::Matrix<float, 1, patch_count>> s_hat(patch_weights.data());
-  const Real weight_sum = std::max(Real{1e-6f}, s_hat.sum());
   const bool calibrating = learned_ < params_.reliability_frames;
   ++learned_;
   for (int m = 0; m < modalities_; ++m) {
     const auto i = static_cast<std::size_t>(m);
     const BoxPatches reference = nu * last_[i] + (1 - nu) * first_[i];
     // Unit columns: a patch's squared distance lies in [0, 2] whatever its histograms' mass.
-    const Real residual =
-        (s_hat.array() * (patches[i] - reference).colwise().squaredNorm().array()).sum() /
-        weight_sum;
+    const Real residual = appearance_residual(patches[i], reference, patch_weights);
     // Γ_m is half the band's mean residual over its first learning frames, then fixed: each band
     // is judged against its own usual residual, because the bands' descriptors differ (three
     // colour histograms and gradients against grey and gradients) and so do their residuals on

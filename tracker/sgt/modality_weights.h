@@ -14,6 +14,11 @@ namespace rgbt::sgt {
 using BoxPatches = Eigen::Matrix<Real, Eigen::Dynamic, patch_count, Eigen::ColMajor,
                                  max_feature_rows, patch_count>;
 
+// The ŝ-weighted mean squared distance between a box's unit patches and a reference appearance's,
+// in [0, 2]: 0 where every patch matches, 2 where every patch is opposite.
+Real appearance_residual(const BoxPatches& patches, const BoxPatches& reference,
+                         const PatchWeights& patch_weights);
+
 class ModalityWeights {
  public:
   explicit ModalityWeights(const SgtParams& params) : params_(params) {}

@@ -1,6 +1,8 @@
 // SGT's parameters (the paper's § Parameter Settings) and the capacities its storage is sized from.
 #pragma once
 
+#include "tracker/track_state.h"
+
 namespace rgbt::sgt {
 
 inline constexpr int patches_per_side = 8;
@@ -58,6 +60,13 @@ struct SgtParams {
   double admm_mu = 0.5;   // initial ADMM penalty
   double admm_rho = 1.5;  // penalty growth per iteration
   double admm_mu_max = 1e4;
+
+  // Loss awareness (docs/sgt.md, "Confidence"). The kept appearance follows the tracking frames at
+  // this rate per frame (a memory of about 50 frames, two seconds at 25 Hz)…
+  double keep_rate = 0.02;
+  // …and the box's usual agreement with it, against which each frame's is judged, at this one.
+  double usual_agreement_rate = 0.05;
+  TrackStateRule state_rule;
 
   // Eqs. (7)-(8): structured SVM.
   double nu = 0.67;             // weight of h_{t-1} against h_0

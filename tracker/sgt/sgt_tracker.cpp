@@ -63,6 +63,8 @@ SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
                RegionFeatures(colour_channels[infrared], capacity.region_side)},
       graph_(std::make_unique<GraphModel>(params)),
       modality_(std::make_unique<ModalityWeights>(params)),
+      appearance_(params.keep_rate),
+      state_(params.state_rule),
       scale_filter_(params.scale_filter),
       raw_(),
       psi_(),
@@ -119,7 +121,12 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   separate_bands(box);
   separability_at_start_ = separability_;
   describe(box, raw_.data());
-  modality_->reset(active_count(), box_patches(raw_.data()));
+  const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
+  modality_->reset(active_count(), patches);
+  appearance_.reset(active_count(), patches);
+  state_.reset();
+  agreement_ = 1.0;
+  usual_agreement_ = 0.0;
   take_modality_weights();
   start_graph(box);
   graph_->advance(params_.admm_iterations);
@@ -145,27 +152,52 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   separate_bands(best.box);
   describe(best.box, raw_.data());
   weigh(raw_.data(), psi_.data());
-  const float confidence = svm_->confidence(psi_.data());
+  const float score_ratio = svm_->confidence(psi_.data());
   box_ = to_frame(best.box);
-  learned_last_frame_ = confidence > params_.theta || !params_.confidence_gate;
+  const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
+  const double confidence = judge(patches);
+  const TrackState state = state_.next(confidence);
+  // Learning only while tracking keeps the model that re-detects clean; a frame below the doubt
+  // line teaches nothing even before the state turns, nor one the SVM scores at θ or below.
+  learned_last_frame_ = !params_.confidence_gate ||
+                        (state == TrackState::tracking && confidence >= params_.state_rule.doubt &&
+                         score_ratio > params_.theta);
   // A displacement found on a frame the model did not trust is not the target's motion.
   const bool trusted = learned_last_frame_;
   velocity_x_ = trusted ? (box_.x + box_.w / 2.0) - (previous.x + previous.w / 2.0) : 0.0;
   velocity_y_ = trusted ? (box_.y + box_.h / 2.0) - (previous.y + previous.h / 2.0) : 0.0;
-  if (learned_last_frame_) {
-    const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
-    // The SVM learns from Ψs weighted as the search's were (the paper's r_{t−1}, ŝ_{t−1}), and
-    // then the bands are judged. Judged first, the SVM trained with this frame's r and a growing
-    // target's box lost its size under the scale filter (0.73× the target instead of 1×).
-    // Judged on every frame, not only learning ones, the tuning set's MSR fell from 0.825 to
-    // 0.801 (in-sample, docs/sgt.md).
-    train(best.box);
-    if (params_.discriminative_scale) scale_filter_.learn(grey_planes(), best.box);
-    modality_->learn(patches, patch_weight_);
-    take_modality_weights();
-    if (!graph_->solving()) start_graph(best.box);
-  }
-  return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence};
+  if (learned_last_frame_) learn(best.box, patches, agreement_);
+  return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence, state};
+}
+
+// The confidence: the box's agreement with the kept appearance as a share of its usual agreement
+// on tracking frames, which the first frame after the given box sets (docs/sgt.md, "Confidence").
+double SgtTracker::judge(const std::array<BoxPatches, max_modalities>& patches) {
+  std::array<double, max_modalities> bands{};
+  int k = 0;
+  for (std::size_t m = 0; m < max_modalities; ++m)
+    if (active_[m]) bands[static_cast<std::size_t>(k++)] = effective_weight_[m];
+  agreement_ = appearance_.agreement(patches, patch_weight_, bands);
+  if (usual_agreement_ <= 0.0) usual_agreement_ = agreement_;
+  return usual_agreement_ > 0.0 ? std::clamp(agreement_ / usual_agreement_, 0.0, 1.0) : 0.0;
+}
+
+// A trusted frame teaches every learned part: the SVM, the scale filter, the bands' weights, the
+// kept appearance and the usual agreement, and starts a graph solve unless one is under way.
+void SgtTracker::learn(const RegionBox& box, const std::array<BoxPatches, max_modalities>& patches,
+                       double agreement) {
+  // The SVM learns from Ψs weighted as the search's were (the paper's r_{t−1}, ŝ_{t−1}), and
+  // then the bands are judged. Judged first, the SVM trained with this frame's r and a growing
+  // target's box lost its size under the scale filter (0.73× the target instead of 1×).
+  // Judged on every frame, not only learning ones, the tuning set's MSR fell from 0.825 to
+  // 0.801 (in-sample, docs/sgt.md).
+  train(box);
+  if (params_.discriminative_scale) scale_filter_.learn(grey_planes(), box);
+  modality_->learn(patches, patch_weight_);
+  take_modality_weights();
+  appearance_.keep(patches);
+  usual_agreement_ += params_.usual_agreement_rate * (agreement - usual_agreement_);
+  if (!graph_->solving()) start_graph(box);
 }
 
 std::optional<LearnedWeights> SgtTracker::learned_weights() const {

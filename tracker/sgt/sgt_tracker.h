@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tracker/sgt/graph_model.h"
+#include "tracker/sgt/kept_appearance.h"
 #include "tracker/sgt/modality_weights.h"
 #include "tracker/sgt/region_features.h"
 #include "tracker/sgt/scale_filter.h"
@@ -34,6 +35,10 @@ class SgtTracker final : public Tracker {
   const PatchWeights& patch_weights() const { return patch_weight_; }
   // Whether the last update passed the confidence gate and learned.
   bool learned_last_frame() const { return learned_last_frame_; }
+  // The last box's agreement with the kept appearance, and its usual agreement on tracking frames.
+  double agreement() const { return agreement_; }
+  double usual_agreement() const { return usual_agreement_; }
+  TrackState state() const { return state_.state(); }
 
  private:
   struct Candidate {
@@ -59,6 +64,9 @@ class SgtTracker final : public Tracker {
   void take_modality_weights();
   void start_graph(const RegionBox& box);
   void take_patch_weights();
+  double judge(const std::array<BoxPatches, max_modalities>& patches);
+  void learn(const RegionBox& box, const std::array<BoxPatches, max_modalities>& patches,
+             double agreement);
   Box to_frame(const RegionBox& box) const;
   RegionBox to_region(const Box& box) const;
 
@@ -80,6 +88,10 @@ class SgtTracker final : public Tracker {
   std::unique_ptr<GraphModel> graph_;
   std::unique_ptr<ModalityWeights> modality_;
   std::unique_ptr<StructuredSvm> svm_;
+  KeptAppearance appearance_;
+  TrackStateFilter state_;
+  double agreement_ = 1.0;
+  double usual_agreement_ = 0.0;  // 0 until the first frame after the given box
   ScaleFilter scale_filter_;
   double largest_side_ = 0.0;  // frame pixels: the box grows no wider or taller than the frame
   NodeVector seeds_;

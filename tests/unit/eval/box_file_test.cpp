@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "base/input_error.h"
@@ -146,6 +147,38 @@ TEST(BoxFile, WrittenRowsReadBackExactlyAndNoTemporaryRemains) {
   EXPECT_EQ(back[1].box, rows[1].box);
   EXPECT_EQ(back[2].kind, ResultRow::Kind::failure);
   EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+}
+
+TEST(BoxFile, TruthWithoutTheTargetIsAbsentInTheBoxLayoutToo) {
+  // Zero sizes, a negative size and NaN all mean a frame without the target.
+  const auto file = write_text("v.txt", "1,2,3,4\n0,0,0,0\n5,6,-1,4\nNaN,NaN,NaN,NaN\n5,6,0,4\n");
+  const std::vector<Box> boxes = read_truth_boxes(file);
+  ASSERT_EQ(boxes.size(), 5u);
+  EXPECT_EQ(boxes[0], (Box{1, 2, 3, 4}));
+  for (std::size_t i = 1; i < boxes.size(); ++i) EXPECT_TRUE(std::isnan(boxes[i].w)) << i;
+}
+
+TEST(BoxFile, CornerTruthOfZerosIsAbsent) {
+  const auto file = write_text("gz.txt", "0 0 0 0\n209 155 309 218\n");
+  const std::vector<Box> boxes = read_corner_boxes(file);
+  EXPECT_TRUE(std::isnan(boxes[0].w));
+  EXPECT_EQ(boxes[1], (Box{209, 155, 100, 63}));
+}
+
+TEST(BoxFile, ConfidencesAreReadBackAndOutOfRangeOnesNamed) {
+  const auto file = test::scratch_folder() / "c.txt";
+  write_confidences(file, {1.0, 0.25, 0.0});
+  EXPECT_EQ(read_confidences(file), (std::vector<double>{1.0, 0.25, 0.0}));
+  for (const char* text : {"0.5\n1.5\n", "0.5\n-0.1\n", "0.5\n0.2,0.3\n", "0.5\nNaN\n"}) {
+    try {
+      read_confidences(write_text("bad.txt", text));
+      ADD_FAILURE() << text;
+    } catch (const base::InputError& error) {
+      EXPECT_NE(std::string(error.what()).find("bad.txt:2: expected one confidence in [0, 1]"),
+                std::string::npos)
+          << error.what();
+    }
+  }
 }
 
 }  // namespace

@@ -254,7 +254,14 @@ TEST(SgtWeights, AFullOcclusionClosesTheLearningGateAndTheTrackResumes) {
       f.infrared(wall).setTo(cv::Scalar(95));
     }
     const TrackResult r = tracker.update(f);
-    EXPECT_EQ(tracker.learned_last_frame(), !hidden) << "frame " << k;
+    // Trust comes back after `frames_to_trust` frames on the target again.
+    const bool trusted_again = k >= 20 + SgtParams{}.state_rule.frames_to_trust - 1;
+    if (hidden || trusted_again) {
+      EXPECT_EQ(tracker.learned_last_frame(), !hidden) << "frame " << k;
+    }
+    if (k >= 15 && k < 20) {
+      EXPECT_NE(r.state, TrackState::tracking) << "frame " << k;
+    }
     if (k >= 24) overlap_after += area_overlap(r.box, walker_at(k)) / 12.0;
   }
   EXPECT_GT(overlap_after, 0.6);

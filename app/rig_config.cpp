@@ -34,6 +34,7 @@ const Range counts16{0, 65535, "a 16-bit thermal count"};
 const Range smoothing{0, 1, "the weight of each new frame: 0 would never follow", true};
 const Range table_deg{-360, 360, "within a turn either way"};
 const Range rate_deg_s{0, 3600, "positive; ten turns a second is no turntable", true};
+const Range sweep_span_deg{0, 340, "within the soft limits' default span", true};
 const Range accel_deg_s2{0, 100'000, "positive", true};
 const Range servo_gain{
     0, 100, "deg/s per degree: negative turns away from the target, 0 never moves", true};
@@ -222,6 +223,11 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
                      {"camera_stall_ms", r.value(stall_ms, stall_window_ms)},
                      {"degrade_after_misses", r.value(c.loop.degrade_after, miss_count)},
                      {"stop_after_misses", r.value(c.loop.stop_after, miss_count)},
+                     {"on_lost", choice<rig::OnLost>(
+                                     r, c.loop.wait.on_lost,
+                                     {{"hold", rig::OnLost::hold}, {"sweep", rig::OnLost::sweep}})},
+                     {"sweep_rate_deg_s", r.value(c.loop.wait.sweep_rate_deg_s, rate_deg_s)},
+                     {"sweep_span_deg", r.value(c.loop.wait.sweep_span_deg, sweep_span_deg)},
                      {"rt", rt_section(r, "loop.rt", c.rt)},
                      {"capture_rt", rt_section(r, "loop.capture_rt", c.capture_rt)},
                      {"step_rt", rt_section(r, "loop.step_rt", c.step_rt)}});
@@ -311,7 +317,10 @@ void read_root(Reader& r, const YAML::Node& root, RigConfig& c) {
        {"sim",
         [&](const YAML::Node& n) {
           r.section(n, "sim",
-                    {{"width", r.value(c.sim.width, frame_side_px)},
+                    {{"scenario", choice<rig::SimScenario>(r, c.sim.scenario,
+                                                           {{"walk", rig::SimScenario::walk},
+                                                            {"leaves", rig::SimScenario::leaves}})},
+                     {"width", r.value(c.sim.width, frame_side_px)},
                      {"height", r.value(c.sim.height, frame_side_px)},
                      {"seed", r.value(c.sim.seed)},
                      {"pairs_folder", r.value(c.sim.pairs_folder)},

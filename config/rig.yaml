@@ -13,6 +13,9 @@ loop:
   period_ms: 33.333
   skew_ms: 20
   thermal_max_age_ms: 60  # a slower thermal camera's frame is reused, moved for the turn, this long
+  on_lost: hold          # the table while the tracker is unsure or has lost the target: hold, sweep
+  sweep_rate_deg_s: 10   # a sweep's rate…
+  sweep_span_deg: 30     # …and its span, centred where the target was last tracked
   rt:
     fifo_priority: 80   # needs LimitRTPRIO (config/rgbt-rig.service) or CAP_SYS_NICE
     lock_memory: true   # needs LimitMEMLOCK=infinity or CAP_IPC_LOCK

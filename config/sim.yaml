@@ -12,6 +12,9 @@ loop:
   camera_stall_ms: 1000  # no frame this long: the turntable is disabled
   degrade_after_misses: 3   # overruns within the last second: track every other cycle
   stop_after_misses: 10     # … and from this many, the turntable is stopped
+  on_lost: hold          # the table while the tracker is unsure or has lost the target: hold, sweep
+  sweep_rate_deg_s: 10   # a sweep's rate…
+  sweep_span_deg: 30     # …and its span, centred where the target was last tracked
   rt: {fifo_priority: 0, lock_memory: false, cpu: -1}  # the loop thread
   capture_rt: {fifo_priority: 0, cpu: -1}               # each capture thread
   step_rt: {fifo_priority: 0, cpu: -1}                  # the turntable's step thread

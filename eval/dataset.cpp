@@ -168,8 +168,7 @@ SequenceTruth load_rgbt234_sequence(const fs::path& directory, std::size_t first
   truth.directory = directory;
   truth.visible = read_truth_boxes(directory / "visible.txt", first_frames);
   const bool infrared = fs::is_regular_file(directory / "infrared.txt");
-  if (infrared)
-    truth.infrared = read_truth_boxes(directory / "infrared.txt", first_frames);
+  if (infrared) truth.infrared = read_truth_boxes(directory / "infrared.txt", first_frames);
   check_truth(truth, directory / "visible.txt", infrared ? directory / "infrared.txt" : fs::path());
   return truth;
 }

@@ -14,6 +14,7 @@ add_library(rgbt_rig STATIC
   rig_pipeline.cpp
   session_folder.cpp
   session_recorder.cpp
+  target_wait.cpp
   simulated_rig.cpp
   thermal_reuse.cpp
 )

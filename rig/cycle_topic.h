@@ -56,6 +56,7 @@ struct CycleRecord {
   bool idle = false;     // no target: waiting for one, or the operator drives the table
   Box box;
   double confidence = 0.0;
+  TrackState state = TrackState::lost;  // the tracker's, on a tracked cycle
   double visible_weight = 0.0;
   double infrared_weight = 0.0;
   PatchWeightSummary patch_weights;

@@ -6,6 +6,7 @@
 
 #include "base/atomic_file.h"
 #include "base/json.h"
+#include "tracker/track_state.h"
 
 namespace rgbt::rig {
 namespace {
@@ -55,16 +56,19 @@ std::string LoopReport::status_line(const RigLoop& loop) {
   return format(
       "%6.1f s  %5.1f fps  late p99 %6.0f us  compute p99 %6.2f ms  misses %llu  drops %llu"
       "  unpaired %llu  ir reused %llu age %3.0f ms"
-      "  conf %.2f  w %.2f/%.2f  bg %2d/%zu  table %7.2f deg%s%s%s",
+      "  %-9s conf %.2f  lost %llu back %llu  w %.2f/%.2f  bg %2d/%zu  table %7.2f deg%s%s%s",
       static_cast<double>(last_ns_ - first_ns_) / 1e9, fps, us(r, LoopFigure::lateness, 0.99),
       us(r, LoopFigure::compute, 0.99) / 1000.0,
       static_cast<unsigned long long>(r.count(LoopCount::misses)),
       static_cast<unsigned long long>(r.count(LoopCount::camera_drops)),
       static_cast<unsigned long long>(r.count(LoopCount::unpaired)),
       static_cast<unsigned long long>(r.count(LoopCount::thermal_reused)), age_ms,
-      latest_.confidence, latest_.visible_weight, latest_.infrared_weight,
-      latest_.patch_weights.suppressed, PatchWeights{}.size(), latest_.table_deg,
-      *latest_.safety ? "  HELD: " : "", latest_.safety, drift_text(latest_.drift).c_str());
+      latest_.tracked ? track_state_name(latest_.state) : "-", latest_.confidence,
+      static_cast<unsigned long long>(r.count(LoopCount::losses)),
+      static_cast<unsigned long long>(r.count(LoopCount::reacquisitions)), latest_.visible_weight,
+      latest_.infrared_weight, latest_.patch_weights.suppressed, PatchWeights{}.size(),
+      latest_.table_deg, *latest_.safety ? "  HELD: " : "", latest_.safety,
+      drift_text(latest_.drift).c_str());
 }
 
 LoopFigures figures_of(const rt::LoopRegistry& r) {
@@ -92,6 +96,8 @@ LoopFigures figures_of(const rt::LoopRegistry& r) {
   if (const std::uint64_t truth = r.count(LoopCount::truth_frames); truth > 0)
     f.tracking_success =
         static_cast<double>(r.count(LoopCount::successes)) / static_cast<double>(truth);
+  f.losses = r.count(LoopCount::losses);
+  f.reacquisitions = r.count(LoopCount::reacquisitions);
   f.drift_us[0] = us(r, LoopFigure::drift_stage, 0.5);
   f.drift_us[1] = max_us(r, LoopFigure::drift_stage);
   return f;
@@ -111,7 +117,8 @@ std::string summary_text(const LoopFigures& f) {
       "loop compute  p50 %.2f ms, p99 %.2f ms, max %.2f ms (the tracker: p50 %.2f ms, p99 %.2f "
       "ms)\n"
       "thermal frames reused %llu times, their age p50 %.0f ms, p95 %.0f ms, max %.0f ms\n"
-      "centring error p50 %.1f px, p95 %.1f px\n",
+      "centring error p50 %.1f px, p95 %.1f px\n"
+      "target lost %llu times, re-acquired %llu times\n",
       static_cast<unsigned long long>(f.cycles), f.seconds,
       static_cast<unsigned long long>(f.tracked), static_cast<unsigned long long>(f.unpaired),
       static_cast<unsigned long long>(f.drops), static_cast<unsigned long long>(f.misses),
@@ -119,10 +126,12 @@ std::string summary_text(const LoopFigures& f) {
       f.compute_us[1] / 1000.0, f.compute_us[2] / 1000.0, f.tracker_us[0] / 1000.0,
       f.tracker_us[1] / 1000.0, static_cast<unsigned long long>(f.thermal_reused),
       f.thermal_age_ms[0], f.thermal_age_ms[1], f.thermal_age_ms[2], f.centre_error_px[0],
-      f.centre_error_px[1]);
+      f.centre_error_px[1], static_cast<unsigned long long>(f.losses),
+      static_cast<unsigned long long>(f.reacquisitions));
   if (f.tracking_success >= 0.0)
-    text += format("tracking success %.1f%% of frames (overlap > 0.5 with the simulator's box)\n",
-                   100.0 * f.tracking_success);
+    text += format(
+        "tracking success %.1f%% of frames (tracked, overlap > 0.5 with the simulator's box)\n",
+        100.0 * f.tracking_success);
   if (f.drift.estimates > 0)
     text += format(
         "alignment residual dx %+.2f px, dy %+.2f px (%llu estimates, %llu not confident, %llu "
@@ -142,18 +151,19 @@ void write_stats_json(const std::filesystem::path& file, const LoopFigures& f) {
     return "{\"p50\":" + json_number(v[0]) + ",\"p99\":" + json_number(v[1]) +
            ",\"max\":" + json_number(v[2]) + "}";
   };
-  std::string json = "{\"cycles\":" + count(f.cycles) + ",\"misses\":" + count(f.misses) +
-                     ",\"lateness_us\":" + three(f.lateness_us) +
-                     ",\"compute_us\":" + three(f.compute_us) +
-                     ",\"tracker_us\":{\"p50\":" + json_number(f.tracker_us[0]) +
-                     ",\"p99\":" + json_number(f.tracker_us[1]) + "},\"drops\":" + count(f.drops) +
-                     ",\"unpaired\":" + count(f.unpaired) + ",\"tracked\":" + count(f.tracked) +
-                     ",\"thermal_reused\":" + count(f.thermal_reused) +
-                     ",\"thermal_age_ms\":{\"p50\":" + json_number(f.thermal_age_ms[0]) +
-                     ",\"p95\":" + json_number(f.thermal_age_ms[1]) +
-                     ",\"max\":" + json_number(f.thermal_age_ms[2]) + "}" +
-                     ",\"centre_error_px\":{\"p50\":" + json_number(f.centre_error_px[0]) +
-                     ",\"p95\":" + json_number(f.centre_error_px[1]) + "}";
+  std::string json =
+      "{\"cycles\":" + count(f.cycles) + ",\"misses\":" + count(f.misses) +
+      ",\"lateness_us\":" + three(f.lateness_us) + ",\"compute_us\":" + three(f.compute_us) +
+      ",\"tracker_us\":{\"p50\":" + json_number(f.tracker_us[0]) +
+      ",\"p99\":" + json_number(f.tracker_us[1]) + "},\"drops\":" + count(f.drops) +
+      ",\"unpaired\":" + count(f.unpaired) + ",\"tracked\":" + count(f.tracked) +
+      ",\"thermal_reused\":" + count(f.thermal_reused) +
+      ",\"thermal_age_ms\":{\"p50\":" + json_number(f.thermal_age_ms[0]) +
+      ",\"p95\":" + json_number(f.thermal_age_ms[1]) +
+      ",\"max\":" + json_number(f.thermal_age_ms[2]) + "}" +
+      ",\"centre_error_px\":{\"p50\":" + json_number(f.centre_error_px[0]) +
+      ",\"p95\":" + json_number(f.centre_error_px[1]) + "}" + ",\"losses\":" + count(f.losses) +
+      ",\"reacquisitions\":" + count(f.reacquisitions);
   if (f.tracking_success >= 0.0) json += ",\"tracking_success\":" + json_number(f.tracking_success);
   if (f.drift.estimates > 0)
     json += ",\"alignment_residual_px\":{\"dx\":" + json_number(f.drift.dx) +

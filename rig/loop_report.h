@@ -23,7 +23,9 @@ struct LoopFigures {
   double thermal_age_ms[3] = {0, 0, 0};  // p50, p95, max of how far apart a pair was exposed
   std::uint64_t tracked = 0;
   double centre_error_px[2] = {0, 0};  // p50, p95
-  double tracking_success = -1.0;      // frames with overlap > 0.5 against the truth; sim only
+  double tracking_success = -1.0;  // tracked frames with overlap > 0.5 against the truth; sim only
+  std::uint64_t losses = 0;        // times the tracker's state turned lost…
+  std::uint64_t reacquisitions = 0;  // …and came back to tracking
   double seconds = 0.0;
   calibration::DriftState drift;  // the alignment as last watched
   double drift_us[2] = {0, 0};    // p50, max of a drift estimate stage's cost

@@ -38,6 +38,7 @@ RigLoop::RigLoop(rt::Clock& clock, CaptureThread& visible, CaptureThread& infrar
       config_(config),
       thermal_(table, servo.config().focal_px, config.skew_ns, thermal_age_limit(config, infrared),
                infrared),
+      wait_(config.wait, table.mechanics(), static_cast<double>(config.period_ns) / 1e9),
       loop_(clock, config.period_ns, config.phase_ns, figures_) {
   topic_.subscribe(records_);
 }
@@ -101,6 +102,7 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     result.state = TrackState::tracking;
     tracker_.init(pair, result.box);
     thermal_.lost_target();
+    last_state_ = TrackState::tracking;  // a new target: nothing was lost yet
     started_ = true;
     record.started = true;
   } else {
@@ -116,8 +118,16 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
     record.infrared_weight = learned->modalities[1];
     record.patch_weights = summarise(learned->patches);
   }
+  follow(result, v, record);
+}
+
+// The servo chases the box only while the tracker trusts it; otherwise the table waits for the
+// target, holding or sweeping round where it was last tracked.
+void RigLoop::follow(const TrackResult& result, const CapturedFrame& v, CycleRecord& record) {
+  record.state = result.state;
+  note_state(result.state);
   drivers::ServoObservation seen;
-  seen.seen = result.confidence > 0.0;
+  seen.seen = result.state == TrackState::tracking;
   seen.confidence = result.confidence;
   seen.target_px = result.box.x - 1.0 + result.box.w / 2.0;
   seen.image_centre_px = v.image.cols / 2.0;
@@ -129,12 +139,23 @@ void RigLoop::track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord
         std::atan((seen.target_px - seen.image_centre_px) / servo_.config().focal_px) * 180.0 /
         std::numbers::pi;
     thermal_.saw_target(v.timestamp_ns, record.table_at_exposure_deg + off_axis_deg);
+    wait_.saw_target(record.table_at_exposure_deg + off_axis_deg);
   }
   if (v.truth.visible) record.overlap = overlap(result.box, record.truth);
   if (*record.safety == '\0') {
-    table_.set_rate(
-        servo_.update(seen, record.table_at_exposure_deg, table_.angle_deg(), clock_.now_ns()));
+    const double chase =
+        servo_.update(seen, record.table_at_exposure_deg, table_.angle_deg(), clock_.now_ns());
+    table_.set_rate(seen.seen ? chase : wait_.rate(table_.angle_deg()));
   }
+}
+
+// Losses and re-acquisitions, for the status line and --stats.
+void RigLoop::note_state(TrackState state) {
+  if (state == TrackState::lost && last_state_ != TrackState::lost)
+    figures_.tally(rt::LoopCount::losses);
+  if (state == TrackState::tracking && last_state_ == TrackState::lost)
+    figures_.tally(rt::LoopCount::reacquisitions);
+  last_state_ = state;
 }
 
 // A drift estimate under way runs one stage a cycle, and only then a due one starts on this pair
@@ -187,7 +208,7 @@ void RigLoop::count(const CycleRecord& r) {
   if (r.thermal == ThermalUse::reused) figures_.tally(LoopCount::thermal_reused);
   if (!r.truth_visible) return;
   figures_.tally(LoopCount::truth_frames);
-  if (r.overlap > 0.5) figures_.tally(LoopCount::successes);
+  if (r.overlap > 0.5 && r.state == TrackState::tracking) figures_.tally(LoopCount::successes);
 }
 
 std::uint64_t RigLoop::recent_misses() const {

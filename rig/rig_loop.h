@@ -65,6 +65,8 @@ class RigLoop {
  private:
   void track(const CapturedFrame& v, const CapturedFrame* ir, CycleRecord& record);
   void hold(const CycleRecord& record);
+  void follow(const TrackResult& result, const CapturedFrame& v, CycleRecord& record);
+  void note_state(TrackState state);
   void watch_drift(const CapturedFrame& v, const CapturedFrame& ir, CycleRecord& record);
   const char* safety_check(std::int64_t now_ns);
   void apply(const LoopCommand& command);
@@ -86,6 +88,8 @@ class RigLoop {
   drivers::AxisServo& servo_;
   RigLoopConfig config_;
   ThermalReuse thermal_;
+  TargetWait wait_;
+  TrackState last_state_ = TrackState::tracking;
   rt::LoopRegistry figures_;
   rt::PeriodicLoop loop_;
   bool pump_ = false;

@@ -16,6 +16,7 @@
 #include "drivers/gpio/gpio_lines.h"
 #include "drivers/turntable/turntable.h"
 #include "drivers/turntable/visual_servo.h"
+#include "rig/target_wait.h"
 #include "rt/rt_setup.h"
 #include "tracker/box.h"
 
@@ -36,9 +37,16 @@ struct RigLoopConfig {
   std::uint64_t degrade_after = 3;     // consecutive overruns before tracking every other cycle
   std::uint64_t stop_after = 10;       // … before the turntable is stopped
   std::int64_t camera_stall_ns = 1'000'000'000;  // no frame this long: the turntable is stopped
+  TargetWaitConfig wait;                         // the table while the target is uncertain or lost
 };
 
+// What happens in the simulated world: the target walks across, behind a pole and through a
+// thermal crossover (walk), or it also goes behind a wall, leaves the field of view and comes
+// back elsewhere (leaves: the scene the table's wait for a lost target is tested on).
+enum class SimScenario { walk, leaves };
+
 struct SimSettings {
+  SimScenario scenario = SimScenario::walk;
   int width = 640;
   int height = 480;
   std::uint64_t seed = 1;

@@ -22,6 +22,7 @@
 #include "base/atomic_file.h"
 #include "base/input_error.h"
 #include "drivers/camera/recorded_frames.h"
+#include "tracker/track_state.h"
 
 namespace rgbt::rig {
 namespace fs = std::filesystem;
@@ -48,15 +49,17 @@ bool parses_as(std::string_view line) {
   return error == std::errc{} && stop == line.data() + line.size();
 }
 
-// Three numbers apart by commas, as tracker.txt's lines are.
+// Three numbers apart by commas, as tracker.txt's lines are, then the tracker's state where the
+// capture recorded one (sessions from before the states have none).
 bool holds_tracker_line(std::string_view line) {
   for (int field = 0; field < 3; ++field) {
     const std::size_t comma = line.find(',');
-    if ((comma == std::string_view::npos) != (field == 2)) return false;
+    if (comma == std::string_view::npos && field < 2) return false;
     if (!parses_as<double>(line.substr(0, comma))) return false;
     line.remove_prefix(comma == std::string_view::npos ? line.size() : comma + 1);
+    if (field == 2 && comma == std::string_view::npos) return true;
   }
-  return true;
+  return track_state_from_name(line).has_value();
 }
 
 // Whether a whole line of text file `index` (session_text_files) is what a capture writes there:
@@ -71,7 +74,7 @@ bool holds_value(std::size_t index, std::string_view line) {
 const char* what_is_written(std::size_t index) {
   return index <= 1   ? "(nanoseconds)"
          : index == 2 ? "(degrees)"
-                      : "(confidence,r_visible,r_infrared)";
+                      : "(confidence,r_visible,r_infrared[,state])";
 }
 
 // A capture writes LF-terminated, non-empty lines; only the last may lack its newline (a write

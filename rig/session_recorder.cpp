@@ -20,6 +20,7 @@
 #include "base/utc_time.h"
 #include "drivers/camera/recorded_frames.h"
 #include "rt/monotonic_clock.h"
+#include "tracker/track_state.h"
 
 namespace rgbt::rig {
 namespace fs = std::filesystem;
@@ -171,6 +172,7 @@ void SessionRecorder::on_cycle(const CycleSample& sample) {
   s.box = record.box;
   s.table_deg = record.table_at_exposure_deg;
   s.confidence = record.confidence;
+  s.state = record.state;
   s.visible_weight = record.visible_weight;
   s.infrared_weight = record.infrared_weight;
   ready_.push(k);
@@ -214,9 +216,9 @@ void SessionRecorder::write(const Slot& slot) {
   append_line(files_[3], box);
   append_line(files_[4], box);
   if (tracker_record_) {
-    char tracker[96];
-    std::snprintf(tracker, sizeof tracker, "%.4f,%.4f,%.4f\n", slot.confidence, slot.visible_weight,
-                  slot.infrared_weight);
+    char tracker[128];
+    std::snprintf(tracker, sizeof tracker, "%.4f,%.4f,%.4f,%s\n", slot.confidence,
+                  slot.visible_weight, slot.infrared_weight, track_state_name(slot.state));
     append_line(files_[tracker_record], tracker);
   }
   if (options_.fsync_every > 0 && n % static_cast<std::uint64_t>(options_.fsync_every) == 0) {

@@ -8,7 +8,8 @@
 //   SESSION/turntable.txt           the table's angle (degrees) at each CCD frame's exposure
 //   SESSION/visible.txt             the tracker's boxes, x,y,w,h: first-stage annotations
 //   SESSION/infrared.txt            the same boxes (the pair is registered)
-//   SESSION/tracker.txt             the tracker's confidence and modality weights, c,r_v,r_i
+//   SESSION/tracker.txt             the tracker's confidence, modality weights and state,
+//                                   c,r_v,r_i,state (sessions from before the states: c,r_v,r_i)
 //   SESSION/session.yaml            software version, start time, configuration, counts
 //
 // Crash safety: each image is written to a temporary name and renamed, then one line is
@@ -78,6 +79,7 @@ class SessionRecorder final : public CycleSubscriber {
     Box box;
     double table_deg = 0.0;
     double confidence = 0.0;
+    TrackState state = TrackState::lost;
     double visible_weight = 0.0;
     double infrared_weight = 0.0;
   };

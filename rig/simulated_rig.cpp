@@ -16,7 +16,7 @@ drivers::sim::PlantConfig plant_for(const RigSettings& config) {
 }
 
 drivers::sim::SceneConfig scene_for(const RigSettings& config) {
-  drivers::sim::SceneConfig scene = default_scene();
+  drivers::sim::SceneConfig scene = scene_of(config.sim.scenario);
   scene.height = config.sim.height;
   scene.seed = config.sim.seed;
   scene.pairs_folder = config.sim.pairs_folder;
@@ -75,16 +75,24 @@ calibration::AlignmentModel simulated_lens_alignment(const SimSettings& sim) {
 }
 
 // Scene time starts when the rig powers on; homing takes the first second or two.
-drivers::sim::SceneConfig default_scene() {
+drivers::sim::SceneConfig scene_of(SimScenario scenario) {
   drivers::sim::SceneConfig scene;
   scene.seed = 1;
   drivers::sim::SimTarget walker;
-  walker.path = {{0.0, 0.0},    {3.0, 0.0},    {7.0, 30.0}, {9.0, 30.0},
-                 {15.0, -25.0}, {17.0, -25.0}, {21.0, 0.0}};
   walker.width_deg = 4.0;
-  walker.crossovers = {{10.0, 11.5}};
+  if (scenario == SimScenario::walk) {
+    walker.path = {{0.0, 0.0},    {3.0, 0.0},    {7.0, 30.0}, {9.0, 30.0},
+                   {15.0, -25.0}, {17.0, -25.0}, {21.0, 0.0}};
+    walker.crossovers = {{10.0, 11.5}};
+    scene.occluders.push_back({12.0, 1.0});
+  } else {
+    // Behind a wall 8° wide at 6° a second (hidden whole for 2/3 s, about 20 cycles), then out of
+    // the field of view at once for 3 s (round a corner), back 3° from where it went.
+    walker.path = {{0.0, 0.0},    {3.0, 0.0},   {5.0, 12.0},   {7.0, 24.0},  {10.0, 24.0},
+                   {10.05, 80.0}, {13.0, 80.0}, {13.05, 27.0}, {16.0, 27.0}, {19.0, 10.0}};
+    scene.occluders.push_back({18.0, 8.0});
+  }
   scene.targets.push_back(walker);
-  scene.occluders.push_back({12.0, 1.0});
   return scene;
 }
 

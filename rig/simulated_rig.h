@@ -1,5 +1,6 @@
-// The simulated rig (`rig: sim`, the default): the embedded scenario (a target walking across
-// the scene, behind a pole, through a thermal crossover), the stepper plant, the real turntable
+// The simulated rig (`rig: sim`, the default): the embedded scenarios (a target walking across
+// the scene, behind a pole, through a thermal crossover; and one that also loses it), the stepper
+// plant, the real turntable
 // driver on the fake GPIO, and the two simulated cameras, set up from the configuration.
 #pragma once
 
@@ -9,7 +10,8 @@
 
 namespace rgbt::rig {
 
-drivers::sim::SceneConfig default_scene();
+// The scenario's world; its times start when the rig powers on.
+drivers::sim::SceneConfig scene_of(SimScenario scenario);
 
 // The simulated thermal camera's frame: sim.thermal_width × sim.thermal_height, or the CCD's.
 int simulated_thermal_width(const SimSettings& sim);

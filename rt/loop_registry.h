@@ -32,7 +32,9 @@ enum class LoopCount : std::uint8_t {
   tracked,          // cycles that ran the tracker
   thermal_reused,   // tracked with a thermal frame from beyond the pairing skew
   truth_frames,     // simulation: tracked frames with a true box
-  successes,        // … whose track overlapped it by more than 0.5
+  successes,        // … tracked by the tracker's own state, overlapping it by more than 0.5
+  losses,           // times the tracker's state turned lost
+  reacquisitions,   // times it came back from lost to tracking
   count_
 };
 

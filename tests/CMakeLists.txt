@@ -61,6 +61,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/rig/frame_pairing_test.cpp
   unit/rig/rig_loop_test.cpp
   unit/rig/session_folder_test.cpp
+  unit/rig/target_wait_test.cpp
   unit/tracker/sgt_test.cpp
   unit/drivers/sim_camera_test.cpp
   unit/rig/thermal_reuse_test.cpp

@@ -2,6 +2,9 @@
 // states of trackers that report only success or failure.
 #pragma once
 
+#include <optional>
+#include <string_view>
+
 #include "tracker/tracker.h"
 
 namespace rgbt {
@@ -19,10 +22,18 @@ constexpr const char* track_state_name(TrackState state) {
   return "lost";
 }
 
+// The state a word names, as track_state_name() writes it; none for any other word.
+constexpr std::optional<TrackState> track_state_from_name(std::string_view name) {
+  for (const TrackState s : {TrackState::tracking, TrackState::uncertain, TrackState::lost})
+    if (name == track_state_name(s)) return s;
+  return std::nullopt;
+}
+
 // Where a confidence moves the state. The state leaves tracking only after `frames_to_doubt`
-// frames in a row below `doubt`, turns lost after `frames_to_lose` below `lose`, and comes back
-// to tracking after `frames_to_trust` in a row at or above `trust` (above `doubt`: a confidence
-// that wavers at the threshold does not flip the state every frame).
+// frames in a row below `doubt`, turns lost after `frames_to_lose` below `lose` or
+// `frames_untrusted_to_lose` below `trust` (a target long in doubt is as good as lost), and comes
+// back to tracking after `frames_to_trust` in a row at or above `trust` (above `doubt`: a
+// confidence that wavers at the threshold does not flip the state every frame).
 struct TrackStateRule {
   double doubt = 0.5;
   double lose = 0.25;
@@ -30,6 +41,7 @@ struct TrackStateRule {
   int frames_to_doubt = 2;
   int frames_to_lose = 3;
   int frames_to_trust = 2;
+  int frames_untrusted_to_lose = 15;
 };
 
 class TrackStateFilter {
@@ -43,7 +55,8 @@ class TrackStateFilter {
     below_doubt_ = confidence < rule_.doubt ? below_doubt_ + 1 : 0;
     below_lose_ = confidence < rule_.lose ? below_lose_ + 1 : 0;
     above_trust_ = confidence >= rule_.trust ? above_trust_ + 1 : 0;
-    if (below_lose_ >= rule_.frames_to_lose) {
+    below_trust_ = confidence < rule_.trust ? below_trust_ + 1 : 0;
+    if (below_lose_ >= rule_.frames_to_lose || below_trust_ >= rule_.frames_untrusted_to_lose) {
       state_ = TrackState::lost;
     } else if (state_ == TrackState::tracking && below_doubt_ >= rule_.frames_to_doubt) {
       state_ = TrackState::uncertain;
@@ -61,6 +74,7 @@ class TrackStateFilter {
   int below_doubt_ = 0;
   int below_lose_ = 0;
   int above_trust_ = 0;
+  int below_trust_ = 0;
 };
 
 // A tracker that reports only whether it succeeded: all its parts (1), some (uncertain), none

@@ -234,6 +234,12 @@ TruthBox SimCamera::truth_at(double t_s, double pointing_deg) const {
   const double left = centre - target.width_deg / 2.0;
   const double right = centre + target.width_deg / 2.0;
   if (left <= -89.0 || right >= 89.0) return {};
+  // Behind an occluder from edge to edge, the target is out of view.
+  for (const SimOccluder& occluder : sc.occluders) {
+    const double middle = bearing_difference(occluder.bearing_deg, pointing_deg);
+    if (left >= middle - occluder.width_deg / 2.0 && right <= middle + occluder.width_deg / 2.0)
+      return {};
+  }
   const double shift = c_.band == Band::thermal ? c_.misalign_x_px : 0.0;
   const int w = granted_.width;
   const double x0 = std::max(0.0, w / 2.0 + shift + focal_px_ * std::tan(left / degrees));

@@ -16,6 +16,7 @@
 #include "eval/sequence_images.h"
 #include "operator/annotation/attribute_suggestions.h"
 #include "rig/session_folder.h"
+#include "tracker/track_state.h"
 
 namespace rgbt::op {
 
@@ -96,8 +97,9 @@ std::vector<double> read_table_record(const fs::path& file, std::size_t frames) 
   return degrees;
 }
 
-// tracker.txt's first `frames` lines (confidence, visible weight, infrared weight), into
-// `source`; read_session has checked every line is three numbers.
+// tracker.txt's first `frames` lines (confidence, visible weight, infrared weight and, from
+// captures that record it, the tracker's state), into `source`; read_session has checked every
+// line is three numbers and perhaps a state.
 void read_tracker_record(const fs::path& file, std::size_t frames, AnnotationSource& source) {
   std::ifstream in(file);
   std::string line;
@@ -111,6 +113,7 @@ void read_tracker_record(const fs::path& file, std::size_t frames, AnnotationSou
     }
     source.confidence.push_back(numbers[0]);
     source.modality_weights.push_back({numbers[1], numbers[2]});
+    if (at < line.size()) source.states.push_back(track_state_from_name(line.substr(at)).value());
   }
 }
 

@@ -3,6 +3,8 @@
 
 #include <utility>
 
+#include "tracker/track_state.h"
+
 namespace rgbt::op {
 
 using rig::CycleRecord;
@@ -24,8 +26,9 @@ nlohmann::json start_json(const CycleRecord& r) {
 }
 
 nlohmann::json tracker_json(const CycleRecord& r, const CycleRecord& started) {
-  nlohmann::json tracker = {{"state", r.idle ? "idle" : (r.tracked ? "tracking" : "waiting")},
-                            {"cycle", r.cycle}};
+  // A tracked cycle's state is the tracker's own: tracking, uncertain or lost.
+  const char* state = r.idle ? "idle" : (r.tracked ? track_state_name(r.state) : "waiting");
+  nlohmann::json tracker = {{"state", state}, {"cycle", r.cycle}};
   if (started.started) tracker["started"] = start_json(started);
   if (r.truth_visible) tracker["truth_box"] = {r.truth.x, r.truth.y, r.truth.w, r.truth.h};
   if (!r.tracked) return tracker;

@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tracker/track_state.h"
+
 namespace rgbt::op {
 
 using rig::CycleRecord;
@@ -33,10 +35,14 @@ void draw_overlay(cv::Mat& picture, const ViewFrame& frame, double scale) {
   if (r.truth_visible) cv::rectangle(picture, on_view(r.truth, scale), truth_colour, 1);
   char text[128];
   if (r.tracked) {
-    cv::rectangle(picture, on_view(r.box, scale), track_colour, 2);
-    std::snprintf(text, sizeof text, "conf %.2f  weights V %.2f T %.2f", r.confidence,
+    // A box the tracker does not trust is drawn thin and in the warning colour, named by its state.
+    const bool trusted = r.state == TrackState::tracking;
+    const cv::Scalar& colour = trusted ? track_colour : warning_colour;
+    cv::rectangle(picture, on_view(r.box, scale), colour, trusted ? 2 : 1);
+    std::snprintf(text, sizeof text, "%s%sconf %.2f  weights V %.2f T %.2f",
+                  trusted ? "" : track_state_name(r.state), trusted ? "" : "  ", r.confidence,
                   r.visible_weight, r.infrared_weight);
-    label(picture, text, 0, track_colour);
+    label(picture, text, 0, colour);
   } else {
     label(picture, r.idle ? "no target: drag a box" : "waiting", 0, {255, 255, 255});
   }

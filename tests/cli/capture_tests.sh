@@ -12,12 +12,13 @@ case "$case_name" in
     for f in visible/timestamps.txt infrared/timestamps.txt turntable.txt visible.txt infrared.txt tracker.txt; do
       [ "$(wc -l <"$work/s/$f")" -eq 90 ] || fail "$f does not have 90 lines"
     done
-    # SGT's confidence (a number) and its two modality weights (each in [0, 1], not both 0 on
-    # 80 or more of the 90 frames). END runs after `exit` too, so a bad line is carried there.
-    awk -F, 'NF != 3 || $1 !~ /^-?[0-9]+\.[0-9]+$/ || $2 < 0 || $2 > 1 || $3 < 0 || $3 > 1 {
-        bad = 1; exit } $2 + $3 > 0 { w++ }
+    # SGT's confidence (in [0, 1]), its two modality weights (each in [0, 1], not both 0 on 80
+    # or more of the 90 frames) and its state. END runs after `exit` too, so a bad line is
+    # carried there.
+    awk -F, 'NF != 4 || $1 !~ /^[01]\.[0-9]+$/ || $1 > 1 || $2 < 0 || $2 > 1 || $3 < 0 || $3 > 1 ||
+        $4 !~ /^(tracking|uncertain|lost)$/ { bad = 1; exit } $2 + $3 > 0 { w++ }
       END { exit bad || w < 80 }' "$work/s/tracker.txt" ||
-      fail "tracker.txt is not c,r_visible,r_infrared"
+      fail "tracker.txt is not c,r_visible,r_infrared,state"
     [ -f "$work/s/visible/00090v.png" ] && [ -f "$work/s/infrared/00090i.png" ] || fail "images"
     expect_in "annotations: tracker output" "$work/s/session.yaml"
     expect_in "software_version:" "$work/s/session.yaml"

@@ -24,21 +24,18 @@ void KeptAppearance::keep(const std::array<BoxPatches, max_modalities>& patches)
   }
 }
 
-double KeptAppearance::agreement(const std::array<BoxPatches, max_modalities>& patches,
-                                 const PatchWeights& patch_weights,
-                                 const std::array<double, max_modalities>& bands) const {
-  double weight_sum = 0.0;
-  for (int m = 0; m < modalities_; ++m) weight_sum += bands[static_cast<std::size_t>(m)];
-  double sum = 0.0;
+std::array<double, max_modalities> KeptAppearance::agreement(
+    const std::array<BoxPatches, max_modalities>& patches,
+    const PatchWeights& patch_weights) const {
+  std::array<double, max_modalities> agreement{};
   for (int m = 0; m < modalities_; ++m) {
     const auto i = static_cast<std::size_t>(m);
     // ‖a − b‖² = 2 − 2 cos for unit columns: the smaller residual is the higher mean cosine.
     const Real residual = std::min(appearance_residual(patches[i], first_[i], patch_weights),
                                    appearance_residual(patches[i], running_[i], patch_weights));
-    const double weight = weight_sum > 0.0 ? bands[i] / weight_sum : 1.0 / modalities_;
-    sum += weight * (1.0 - residual / 2.0);
+    agreement[i] = 1.0 - residual / 2.0;
   }
-  return sum;
+  return agreement;
 }
 
 }  // namespace rgbt::sgt

@@ -19,12 +19,12 @@ class KeptAppearance {
   // A frame the tracker trusts: its patches move the running appearance by the keep rate.
   void keep(const std::array<BoxPatches, max_modalities>& patches);
 
-  // Per band, the ŝ-weighted mean cosine between the box's unit patches and the kept appearance
-  // (the better of the first frame's and the running one's), weighted over the bands by `bands`
-  // (each active band's weight; equal where they are all 0). 1 for the first frame's box itself.
-  double agreement(const std::array<BoxPatches, max_modalities>& patches,
-                   const PatchWeights& patch_weights,
-                   const std::array<double, max_modalities>& bands) const;
+  // Per band (as packed), the ŝ-weighted mean cosine between the box's unit patches and the kept
+  // appearance: the better of the first frame's and the running one's. 1 for the first frame's
+  // box itself.
+  std::array<double, max_modalities> agreement(
+      const std::array<BoxPatches, max_modalities>& patches,
+      const PatchWeights& patch_weights) const;
 
  private:
   Real keep_rate_;

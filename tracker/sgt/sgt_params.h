@@ -64,9 +64,18 @@ struct SgtParams {
   // Loss awareness (docs/sgt.md, "Confidence"). The kept appearance follows the tracking frames at
   // this rate per frame (a memory of about 50 frames, two seconds at 25 Hz)…
   double keep_rate = 0.02;
-  // …and the box's usual agreement with it, against which each frame's is judged, at this one.
+  // What is usual for the box's agreement with it and for how far it stands out, against which
+  // each frame is judged: the mean over the first frames after the given box (a third of a
+  // second at 30 Hz), then followed at this rate on each learning frame.
+  int usual_frames = 10;
   double usual_agreement_rate = 0.05;
-  TrackStateRule state_rule;
+  TrackStateRule state_rule{0.2, 0.1, 0.3};
+  // A tracked frame moves the kept appearance only at this confidence or above.
+  double keep_confidence = 0.5;
+  // Lost, every other frame searches one tile of the frame instead of the last position, the
+  // tiles in turn, so a frame's work stays a search's; a box found there is taken only at the
+  // state rule's trust or above (docs/sgt.md, "Re-detection").
+  bool redetect = true;
 
   // Eqs. (7)-(8): structured SVM.
   double nu = 0.67;             // weight of h_{t-1} against h_0

@@ -125,8 +125,10 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   modality_->reset(active_count(), patches);
   appearance_.reset(active_count(), patches);
   state_.reset();
-  agreement_ = 1.0;
-  usual_agreement_ = 0.0;
+  agreement_.fill(1.0);
+  usual_agreement_.fill(0.0);
+  usual_separability_.fill(0.0);
+  judged_ = 0;
   take_modality_weights();
   start_graph(box);
   graph_->advance(params_.admm_iterations);
@@ -136,6 +138,11 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   svm_->freeze_initial();
   const cv::Mat& frame = active_[visible] ? frames.visible : frames.infrared;
   largest_side_ = std::max(frame.cols, frame.rows);
+  frame_width_ = frame.cols;
+  frame_height_ = frame.rows;
+  searched_tile_ = false;
+  tile_ = 0;
+  last_ = {target, 1.0, TrackState::tracking};
   if (params_.discriminative_scale) scale_filter_.start(grey_planes(), box);
 }
 
@@ -143,8 +150,11 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   // A graph solve started on an earlier frame goes on by a fixed share of its iterations.
   if (graph_->solving() && graph_->advance(params_.admm_iterations_per_frame)) take_patch_weights();
   const Box previous = box_;
-  const Box predicted{box_.x + params_.motion_prediction * velocity_x_,
-                      box_.y + params_.motion_prediction * velocity_y_, box_.w, box_.h};
+  const bool tile = searches_a_tile();
+  const Box predicted = tile
+                            ? next_tile()
+                            : Box{box_.x + params_.motion_prediction * velocity_x_,
+                                  box_.y + params_.motion_prediction * velocity_y_, box_.w, box_.h};
   build_regions(frames, predicted.x + predicted.w / 2.0, predicted.y + predicted.h / 2.0);
   fold_classifier();
   const Candidate found = search_translation(to_region(predicted));
@@ -156,36 +166,94 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   box_ = to_frame(best.box);
   const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
   const double confidence = judge(patches);
+  // A tile that shows nothing like the target leaves the box and the state where they were.
+  if (tile && confidence < params_.state_rule.trust) {
+    box_ = previous;
+    learned_last_frame_ = false;
+    return last_;
+  }
   const TrackState state = state_.next(confidence);
-  // Learning only while tracking keeps the model that re-detects clean; a frame below the doubt
-  // line teaches nothing even before the state turns, nor one the SVM scores at θ or below.
+  // A frame teaches the search's model only above the doubt line and the paper's θ, and never
+  // once the target is lost, so that the model that re-detects it stays clean; the appearance
+  // that judges it learns only from tracked frames it trusts more (docs/sgt.md, "Confidence").
   learned_last_frame_ = !params_.confidence_gate ||
-                        (state == TrackState::tracking && confidence >= params_.state_rule.doubt &&
+                        (state != TrackState::lost && confidence >= params_.state_rule.doubt &&
                          score_ratio > params_.theta);
-  // A displacement found on a frame the model did not trust is not the target's motion.
-  const bool trusted = learned_last_frame_;
+  // A displacement found on a frame the model did not trust is not the target's motion; one on a
+  // frame only doubted still is (uav_wakeboard3's rider outran the window at frame 74 without it).
+  const bool trusted = state != TrackState::lost && score_ratio > params_.theta;
   velocity_x_ = trusted ? (box_.x + box_.w / 2.0) - (previous.x + previous.w / 2.0) : 0.0;
   velocity_y_ = trusted ? (box_.y + box_.h / 2.0) - (previous.y + previous.h / 2.0) : 0.0;
-  if (learned_last_frame_) learn(best.box, patches, agreement_);
-  return {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence, state};
+  if (learned_last_frame_) learn(best.box, patches);
+  if (state == TrackState::tracking && confidence >= params_.keep_confidence) keep(patches);
+  last_ = {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence, state};
+  return last_;
 }
 
-// The confidence: the box's agreement with the kept appearance as a share of its usual agreement
-// on tracking frames, which the first frame after the given box sets (docs/sgt.md, "Confidence").
+// Lost, every other frame is a tile's.
+bool SgtTracker::searches_a_tile() {
+  searched_tile_ = params_.redetect && state_.state() == TrackState::lost && !searched_tile_;
+  return searched_tile_;
+}
+
+// The frame cut into tiles one search window wide, row by row; the box's size, centred on the
+// next tile.
+Box SgtTracker::next_tile() {
+  const double window = 2.0 * std::sqrt(box_.w * box_.h);
+  const int across = std::max(1, static_cast<int>(std::ceil(frame_width_ / window)));
+  const int down = std::max(1, static_cast<int>(std::ceil(frame_height_ / window)));
+  tile_ %= across * down;
+  const double cx = (tile_ % across + 0.5) * frame_width_ / across;
+  const double cy = (tile_ / across + 0.5) * frame_height_ / down;
+  ++tile_;
+  return {cx - box_.w / 2.0, cy - box_.h / 2.0, box_.w, box_.h};
+}
+
+namespace {
+
+double share(double value, double usual) {
+  return usual > 0.0 ? std::clamp(value / usual, 0.0, 1.0) : 0.0;
+}
+
+}  // namespace
+
+// The confidence, from two pieces of evidence, each as a share of what is usual for it in each
+// band on tracking frames (the mean over the first `usual_frames` after the given box, then
+// followed slowly by trusted ones): the box's agreement with the kept appearance, averaged over
+// the bands as the search weighs them, and how far it stands out from its surround (the band's
+// separability: the distance between the box's patches and the ring round it), in the band where
+// it stands out best. A box drifted onto the background fails the first; one on a flat stretch
+// that happens to match a textureless band (a thermal target of one temperature) fails the
+// second, while a band that loses the target for a while (a thermal crossover) or has no picture
+// this frame is made up for by the other (docs/sgt.md, "Confidence").
 double SgtTracker::judge(const std::array<BoxPatches, max_modalities>& patches) {
-  std::array<double, max_modalities> bands{};
+  const std::array<double, max_modalities> packed = appearance_.agreement(patches, patch_weight_);
   int k = 0;
   for (std::size_t m = 0; m < max_modalities; ++m)
-    if (active_[m]) bands[static_cast<std::size_t>(k++)] = effective_weight_[m];
-  agreement_ = appearance_.agreement(patches, patch_weight_, bands);
-  if (usual_agreement_ <= 0.0) usual_agreement_ = agreement_;
-  return usual_agreement_ > 0.0 ? std::clamp(agreement_ / usual_agreement_, 0.0, 1.0) : 0.0;
+    agreement_[m] = active_[m] ? packed[static_cast<std::size_t>(k++)] : 0.0;
+  if (judged_ < params_.usual_frames) {
+    ++judged_;
+    for (std::size_t m = 0; m < max_modalities; ++m) {
+      usual_agreement_[m] += (agreement_[m] - usual_agreement_[m]) / judged_;
+      usual_separability_[m] += (separability_[m] - usual_separability_[m]) / judged_;
+    }
+  }
+  double agreeing = 0.0;
+  double weight_sum = 0.0;
+  double standing_out = 0.0;
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    if (!active_[m] || contrast_[m] <= 0.0) continue;  // no picture in this band this frame
+    agreeing += effective_weight_[m] * share(agreement_[m], usual_agreement_[m]);
+    weight_sum += effective_weight_[m];
+    standing_out = std::max(standing_out, share(separability_[m], usual_separability_[m]));
+  }
+  return weight_sum > 0.0 ? agreeing / weight_sum * standing_out : 0.0;
 }
 
-// A trusted frame teaches every learned part: the SVM, the scale filter, the bands' weights, the
-// kept appearance and the usual agreement, and starts a graph solve unless one is under way.
-void SgtTracker::learn(const RegionBox& box, const std::array<BoxPatches, max_modalities>& patches,
-                       double agreement) {
+// A learning frame teaches the search's model: the SVM, the scale filter and the bands' weights,
+// and starts a graph solve unless one is under way.
+void SgtTracker::learn(const RegionBox& box,
+                       const std::array<BoxPatches, max_modalities>& patches) {
   // The SVM learns from Ψs weighted as the search's were (the paper's r_{t−1}, ŝ_{t−1}), and
   // then the bands are judged. Judged first, the SVM trained with this frame's r and a growing
   // target's box lost its size under the scale filter (0.73× the target instead of 1×).
@@ -195,9 +263,20 @@ void SgtTracker::learn(const RegionBox& box, const std::array<BoxPatches, max_mo
   if (params_.discriminative_scale) scale_filter_.learn(grey_planes(), box);
   modality_->learn(patches, patch_weight_);
   take_modality_weights();
-  appearance_.keep(patches);
-  usual_agreement_ += params_.usual_agreement_rate * (agreement - usual_agreement_);
   if (!graph_->solving()) start_graph(box);
+}
+
+// A trusted frame moves the kept appearance and what is usual for the evidence in each band that
+// has a picture.
+void SgtTracker::keep(const std::array<BoxPatches, max_modalities>& patches) {
+  appearance_.keep(patches);
+  if (judged_ < params_.usual_frames) return;
+  const double rate = params_.usual_agreement_rate;
+  for (std::size_t m = 0; m < max_modalities; ++m) {
+    if (contrast_[m] <= 0.0) continue;
+    usual_agreement_[m] += rate * (agreement_[m] - usual_agreement_[m]);
+    usual_separability_[m] += rate * (separability_[m] - usual_separability_[m]);
+  }
 }
 
 std::optional<LearnedWeights> SgtTracker::learned_weights() const {

@@ -35,9 +35,6 @@ class SgtTracker final : public Tracker {
   const PatchWeights& patch_weights() const { return patch_weight_; }
   // Whether the last update passed the confidence gate and learned.
   bool learned_last_frame() const { return learned_last_frame_; }
-  // The last box's agreement with the kept appearance, and its usual agreement on tracking frames.
-  double agreement() const { return agreement_; }
-  double usual_agreement() const { return usual_agreement_; }
   TrackState state() const { return state_.state(); }
 
  private:
@@ -65,8 +62,10 @@ class SgtTracker final : public Tracker {
   void start_graph(const RegionBox& box);
   void take_patch_weights();
   double judge(const std::array<BoxPatches, max_modalities>& patches);
-  void learn(const RegionBox& box, const std::array<BoxPatches, max_modalities>& patches,
-             double agreement);
+  bool searches_a_tile();
+  Box next_tile();
+  void learn(const RegionBox& box, const std::array<BoxPatches, max_modalities>& patches);
+  void keep(const std::array<BoxPatches, max_modalities>& patches);
   Box to_frame(const RegionBox& box) const;
   RegionBox to_region(const Box& box) const;
 
@@ -90,8 +89,15 @@ class SgtTracker final : public Tracker {
   std::unique_ptr<StructuredSvm> svm_;
   KeptAppearance appearance_;
   TrackStateFilter state_;
-  double agreement_ = 1.0;
-  double usual_agreement_ = 0.0;  // 0 until the first frame after the given box
+  std::array<double, max_modalities> agreement_{};  // with the kept appearance, per band
+  std::array<double, max_modalities> usual_agreement_{};
+  std::array<double, max_modalities> usual_separability_{};  // each band's usual separability
+  int judged_ = 0;  // frames judged since the given box, up to usual_frames
+  int frame_width_ = 0;
+  int frame_height_ = 0;
+  bool searched_tile_ = false;  // the last frame searched a tile, not where the box was
+  int tile_ = 0;                // the next tile re-detection searches
+  TrackResult last_;            // the result of the last frame that searched where the box was
   ScaleFilter scale_filter_;
   double largest_side_ = 0.0;  // frame pixels: the box grows no wider or taller than the frame
   NodeVector seeds_;

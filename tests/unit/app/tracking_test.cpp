@@ -39,7 +39,9 @@ class ScriptedTracker final : public Tracker {
   explicit ScriptedTracker(std::vector<Box> boxes) : boxes_(std::move(boxes)) {}
   Modalities uses() const override { return {true, false}; }
   void init(const FrameSet&, const Box&) override { ++inits; }
-  TrackResult update(const FrameSet&) override { return {boxes_[next_++ % boxes_.size()], 1.0}; }
+  TrackResult update(const FrameSet&) override {
+    return {boxes_[next_++ % boxes_.size()], 1.0, TrackState::tracking};
+  }
   int inits = 0;
 
  private:

@@ -144,6 +144,28 @@ TEST(SgtAllocations, NoneInUpdateOnVot15Car1) {
   EXPECT_EQ(allocations_over_updates(car, 150), 0);
 }
 
+// The target gone behind a flat grey frame: SGT turns lost and searches the frame's tiles for it,
+// still without an allocation.
+TEST(SgtAllocations, NoneWhileLostAndSearchingTheFrame) {
+  RGBT_REQUIRE_SHARED_DATA(car, "sequences/vot15_car1");
+  const std::vector<FrameSet> frames = decode(car);
+  eval::Protocol protocol = eval::Protocol::rgbt234;
+  const Box start = eval::initial_box(car, eval::load_sequence_truth(car, protocol));
+  SgtTracker tracker;
+  tracker.init(frames[0], start);
+  for (std::size_t k = 1; k <= 20; ++k) tracker.update(frames[k]);
+  const FrameSet blank{cv::Mat(frames[0].visible.size(), CV_8UC3, cv::Scalar(128, 128, 128)), {}};
+  allocations = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  counting = true;
+  TrackResult last;
+  for (int k = 0; k < 40; ++k) last = tracker.update(blank);
+  counting = false;
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(last.state, TrackState::lost);
+  EXPECT_EQ(allocations.load(), 0);
+}
+
 TEST(SgtAllocations, NoneInUpdateOnTnoRgbt) {
   RGBT_REQUIRE_SHARED_DATA(tno, "tno");
   EXPECT_EQ(allocations_over_updates(tno / "tno_duine", 120), 0);

@@ -22,7 +22,7 @@ class SlowTracker final : public Tracker {
   void init(const FrameSet&, const Box& box) override { box_ = box; }
   TrackResult update(const FrameSet&) override {
     clock_.sleep_until_ns(clock_.now_ns() + cost_ns);
-    return {box_, 1.0};
+    return {box_, 1.0, TrackState::tracking};
   }
   std::int64_t cost_ns = 0;
 

@@ -77,7 +77,12 @@ TEST(SessionFolder, TheTrackerRecordCountsLikeTheOtherLinesAndMayPredateTheSessi
   EXPECT_FALSE(contents.has_tracker_record);
   EXPECT_EQ(contents.complete, 3u);
   EXPECT_FALSE(contents.interrupted());
-  for (const char* line : {"0.9,0.6", "0.9;0.6;0.4", "0.9,0.6,0.4,1", "0.9,,0.4", "high,0.6,0.4"}) {
+  // Lines with the tracker's state after the three numbers (captures since the states) read too,
+  // beside the older lines of three.
+  write_text(folder / "tracker.txt", "0.9,0.6,0.4,tracking\n0.9,0.6,0.4\n0.1,0.6,0.4,lost\n");
+  EXPECT_EQ(read_session(folder).complete, 3u);
+  for (const char* line : {"0.9,0.6", "0.9;0.6;0.4", "0.9,0.6,0.4,1", "0.9,,0.4", "high,0.6,0.4",
+                           "0.9,0.6,0.4,tracking,", "0.9,0.6,0.4,Lost"}) {
     write_text(folder / "tracker.txt", std::string("0.9,0.6,0.4\n") + line + "\n0.9,0.6,0.4\n");
     try {
       read_session(folder);
@@ -85,7 +90,7 @@ TEST(SessionFolder, TheTrackerRecordCountsLikeTheOtherLinesAndMayPredateTheSessi
     } catch (const std::runtime_error& refused) {
       EXPECT_NE(std::string(refused.what()).find("tracker.txt:2"), std::string::npos)
           << refused.what();
-      EXPECT_NE(std::string(refused.what()).find("(confidence,r_visible,r_infrared)"),
+      EXPECT_NE(std::string(refused.what()).find("(confidence,r_visible,r_infrared[,state])"),
                 std::string::npos)
           << refused.what();
     }

@@ -254,8 +254,9 @@ TEST(SgtWeights, AFullOcclusionClosesTheLearningGateAndTheTrackResumes) {
       f.infrared(wall).setTo(cv::Scalar(95));
     }
     const TrackResult r = tracker.update(f);
-    // Trust comes back after `frames_to_trust` frames on the target again.
-    const bool trusted_again = k >= 20 + SgtParams{}.state_rule.frames_to_trust - 1;
+    // Trust comes back after `frames_to_trust` frames on the target again, one of which may be
+    // spent searching a tile of the frame for it.
+    const bool trusted_again = k >= 20 + SgtParams{}.state_rule.frames_to_trust;
     if (hidden || trusted_again) {
       EXPECT_EQ(tracker.learned_last_frame(), !hidden) << "frame " << k;
     }

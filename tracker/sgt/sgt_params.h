@@ -61,20 +61,24 @@ struct SgtParams {
   double admm_rho = 1.5;  // penalty growth per iteration
   double admm_mu_max = 1e4;
 
-  // Loss awareness (docs/sgt.md, "Confidence"). The kept appearance follows the tracking frames at
-  // this rate per frame (a memory of about 50 frames, two seconds at 25 Hz)…
+  // Loss awareness (docs/sgt.md, "Confidence, states and re-detection"). The kept appearance
+  // follows the trusted frames at this rate per frame (a memory of about 50 frames, two seconds
+  // at 25 Hz)…
   double keep_rate = 0.02;
-  // What is usual for the box's agreement with it and for how far it stands out, against which
-  // each frame is judged: the mean over the first frames after the given box (a third of a
-  // second at 30 Hz), then followed at this rate on each learning frame.
+  // …and what is usual for the box's agreement with it and for how far it stands out, against
+  // which each frame is judged: the mean over the first frames after the given box (a third of a
+  // second at 30 Hz), then followed at this rate on each trusted frame.
   int usual_frames = 10;
   double usual_agreement_rate = 0.05;
+  // Doubt below 0.2, lost below 0.1, trusted from 0.3: chosen on the shared sequences and the
+  // simulated rig's scenes (in-sample), where 99% of the frames with the box on the target stay
+  // tracking with them.
   TrackStateRule state_rule{0.2, 0.1, 0.3};
   // A tracked frame moves the kept appearance only at this confidence or above.
   double keep_confidence = 0.5;
   // Lost, every other frame searches one tile of the frame instead of the last position, the
   // tiles in turn, so a frame's work stays a search's; a box found there is taken only at the
-  // state rule's trust or above (docs/sgt.md, "Re-detection").
+  // state rule's trust or above.
   bool redetect = true;
 
   // Eqs. (7)-(8): structured SVM.

@@ -40,6 +40,11 @@ int node_of_patch(int i) {
   return (i / patches_per_side + 1) * surround_per_side + i % patches_per_side + 1;
 }
 
+// What share of its usual value a piece of evidence has, at most all of it.
+double share(double value, double usual) {
+  return usual > 0.0 ? std::clamp(value / usual, 0.0, 1.0) : 0.0;
+}
+
 // The mean patch score s of the background ring, the nodes outside the box.
 double ring_mean(const NodeVector& s) {
   double sum = 0.0;
@@ -175,7 +180,8 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   const TrackState state = state_.next(confidence);
   // A frame teaches the search's model only above the doubt line and the paper's θ, and never
   // once the target is lost, so that the model that re-detects it stays clean; the appearance
-  // that judges it learns only from tracked frames it trusts more (docs/sgt.md, "Confidence").
+  // that judges it learns only from tracked frames it trusts more (docs/sgt.md,
+  // "Confidence, states and re-detection").
   learned_last_frame_ = !params_.confidence_gate ||
                         (state != TrackState::lost && confidence >= params_.state_rule.doubt &&
                          score_ratio > params_.theta);
@@ -209,14 +215,6 @@ Box SgtTracker::next_tile() {
   return {cx - box_.w / 2.0, cy - box_.h / 2.0, box_.w, box_.h};
 }
 
-namespace {
-
-double share(double value, double usual) {
-  return usual > 0.0 ? std::clamp(value / usual, 0.0, 1.0) : 0.0;
-}
-
-}  // namespace
-
 // The confidence, from two pieces of evidence, each as a share of what is usual for it in each
 // band on tracking frames (the mean over the first `usual_frames` after the given box, then
 // followed slowly by trusted ones): the box's agreement with the kept appearance, averaged over
@@ -225,7 +223,7 @@ double share(double value, double usual) {
 // it stands out best. A box drifted onto the background fails the first; one on a flat stretch
 // that happens to match a textureless band (a thermal target of one temperature) fails the
 // second, while a band that loses the target for a while (a thermal crossover) or has no picture
-// this frame is made up for by the other (docs/sgt.md, "Confidence").
+// this frame is made up for by the other (docs/sgt.md, "Confidence, states and re-detection").
 double SgtTracker::judge(const std::array<BoxPatches, max_modalities>& patches) {
   const std::array<double, max_modalities> packed = appearance_.agreement(patches, patch_weight_);
   int k = 0;

@@ -35,7 +35,6 @@ class SgtTracker final : public Tracker {
   const PatchWeights& patch_weights() const { return patch_weight_; }
   // Whether the last update passed the confidence gate and learned.
   bool learned_last_frame() const { return learned_last_frame_; }
-  TrackState state() const { return state_.state(); }
 
  private:
   struct Candidate {

@@ -151,21 +151,17 @@ std::string format_row(const ResultRow& row) {
          format_number(b.h);
 }
 
-}  // namespace
-
-void drop_byte_order_mark(std::string& first_line) {
-  if (first_line.starts_with("\xEF\xBB\xBF")) first_line.erase(0, 3);
-}
-
-std::vector<ResultRow> read_result_rows(const std::filesystem::path& file, Sizes sizes,
-                                        std::size_t first_rows) {
+// Each row of a text file, in order, to `take(line_number, line)`: a leading byte-order mark
+// skipped, blank lines allowed only at the end, no line past `first_rows` rows (0: all of them).
+template <typename Take>
+void for_each_row(const std::filesystem::path& file, std::size_t first_rows, Take take) {
   std::ifstream in(file);
   if (!in) throw base::InputError(file, 0, "cannot open file");
-  std::vector<ResultRow> rows;
+  std::size_t rows = 0;
   std::string line;
   int line_number = 0;
   int first_blank = 0;
-  while ((first_rows == 0 || rows.size() < first_rows) && std::getline(in, line)) {
+  while ((first_rows == 0 || rows < first_rows) && std::getline(in, line)) {
     if (++line_number == 1) drop_byte_order_mark(line);
     if (is_blank(line)) {
       if (first_blank == 0) first_blank = line_number;
@@ -174,9 +170,24 @@ std::vector<ResultRow> read_result_rows(const std::filesystem::path& file, Sizes
     if (first_blank != 0) {
       throw base::InputError(file, first_blank, "blank row before the end of the file");
     }
+    take(line_number, line);
+    ++rows;
+  }
+}
+
+}  // namespace
+
+void drop_byte_order_mark(std::string& first_line) {
+  if (first_line.starts_with("\xEF\xBB\xBF")) first_line.erase(0, 3);
+}
+
+std::vector<ResultRow> read_result_rows(const std::filesystem::path& file, Sizes sizes,
+                                        std::size_t first_rows) {
+  std::vector<ResultRow> rows;
+  for_each_row(file, first_rows, [&](int line_number, const std::string& line) {
     rows.push_back(
         row_from_numbers(file, line_number, parse_numbers(file, line_number, line), sizes));
-  }
+  });
   return rows;
 }
 
@@ -203,26 +214,15 @@ std::vector<Box> read_truth_boxes(const std::filesystem::path& file, std::size_t
 }
 
 std::vector<double> read_confidences(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw base::InputError(file, 0, "cannot open file");
   std::vector<double> values;
-  std::string line;
-  int line_number = 0;
-  int first_blank = 0;
-  while (std::getline(in, line)) {
-    if (++line_number == 1) drop_byte_order_mark(line);
-    if (is_blank(line)) {
-      if (first_blank == 0) first_blank = line_number;
-      continue;
-    }
-    if (first_blank != 0) throw base::InputError(file, first_blank, "blank row before the end");
+  for_each_row(file, 0, [&](int line_number, const std::string& line) {
     const std::vector<double> n = parse_numbers(file, line_number, line);
     if (n.size() != 1 || !(n[0] >= 0.0 && n[0] <= 1.0))
       throw base::InputError(
           file, line_number,
           "expected one confidence in [0, 1], got \"" + visible_text(line) + "\"");
     values.push_back(n[0]);
-  }
+  });
   return values;
 }
 

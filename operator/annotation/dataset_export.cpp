@@ -16,7 +16,6 @@
 #include "eval/sequence_images.h"
 #include "operator/annotation/attribute_suggestions.h"
 #include "rig/session_folder.h"
-#include "tracker/track_state.h"
 
 namespace rgbt::op {
 
@@ -97,9 +96,9 @@ std::vector<double> read_table_record(const fs::path& file, std::size_t frames) 
   return degrees;
 }
 
-// tracker.txt's first `frames` lines (confidence, visible weight, infrared weight and, from
-// captures that record it, the tracker's state), into `source`; read_session has checked every
-// line is three numbers and perhaps a state.
+// tracker.txt's first `frames` lines (confidence, visible weight, infrared weight; the tracker's
+// state after them, where a capture recorded it, is not used here), into `source`; read_session
+// has checked every line is three numbers and perhaps a state.
 void read_tracker_record(const fs::path& file, std::size_t frames, AnnotationSource& source) {
   std::ifstream in(file);
   std::string line;
@@ -113,7 +112,6 @@ void read_tracker_record(const fs::path& file, std::size_t frames, AnnotationSou
     }
     source.confidence.push_back(numbers[0]);
     source.modality_weights.push_back({numbers[1], numbers[2]});
-    if (at < line.size()) source.states.push_back(track_state_from_name(line.substr(at)).value());
   }
 }
 

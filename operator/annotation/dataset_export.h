@@ -12,7 +12,6 @@
 
 #include "eval/dataset.h"
 #include "tracker/box.h"
-#include "tracker/tracker.h"
 
 namespace rgbt::op {
 
@@ -38,7 +37,6 @@ struct AnnotationSource {
   // The tracker's own record per frame (a session's tracker.txt); empty without one.
   std::vector<double> confidence;
   std::vector<std::array<double, 2>> modality_weights;  // (visible, infrared)
-  std::vector<TrackState> states;  // empty for a session recorded before the states
 
   std::size_t frames() const { return visible.size(); }
 };

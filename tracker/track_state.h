@@ -33,11 +33,14 @@ constexpr std::optional<TrackState> track_state_from_name(std::string_view name)
 // frames in a row below `doubt`, turns lost after `frames_to_lose` below `lose` or
 // `frames_untrusted_to_lose` below `trust` (a target long in doubt is as good as lost), and comes
 // back to tracking after `frames_to_trust` in a row at or above `trust` (above `doubt`: a
-// confidence that wavers at the threshold does not flip the state every frame).
+// confidence that wavers at the threshold does not flip the state every frame), or from lost at or
+// above `reacquire` (a lost target is taken back only on stronger evidence than a doubted one is
+// kept on, or the background the box was left on is taken for it).
 struct TrackStateRule {
   double doubt = 0.5;
   double lose = 0.25;
   double trust = 0.6;
+  double reacquire = 0.8;
   int frames_to_doubt = 2;
   int frames_to_lose = 3;
   int frames_to_trust = 2;
@@ -54,7 +57,8 @@ class TrackStateFilter {
   TrackState next(double confidence) {
     below_doubt_ = confidence < rule_.doubt ? below_doubt_ + 1 : 0;
     below_lose_ = confidence < rule_.lose ? below_lose_ + 1 : 0;
-    above_trust_ = confidence >= rule_.trust ? above_trust_ + 1 : 0;
+    const double return_line = state_ == TrackState::lost ? rule_.reacquire : rule_.trust;
+    above_trust_ = confidence >= return_line ? above_trust_ + 1 : 0;
     below_trust_ = confidence < rule_.trust ? below_trust_ + 1 : 0;
     if (below_lose_ >= rule_.frames_to_lose || below_trust_ >= rule_.frames_untrusted_to_lose) {
       state_ = TrackState::lost;

@@ -71,14 +71,22 @@ struct SgtParams {
   int usual_frames = 10;
   double usual_agreement_rate = 0.05;
   // Doubt below 0.2, lost below 0.1, trusted from 0.3: chosen on the shared sequences and the
-  // simulated rig's scenes (in-sample), where 99% of the frames with the box on the target stay
-  // tracking with them.
-  TrackStateRule state_rule{0.2, 0.1, 0.3};
-  // A tracked frame moves the kept appearance only at this confidence or above.
+  // simulated rig's scenes (in-sample), where 95% of the frames with the box on the target stay
+  // tracking with them. A lost target is taken back from 0.8: at 0.6 and 0.7 otb_human3's box
+  // took back the background it had drifted onto (in-sample, docs/sgt.md).
+  TrackStateRule state_rule{0.2, 0.1, 0.3, 0.8};
+  // A band whose box stands out at half its usual separability or more sees the box: the least
+  // agreement among such bands is the box's, so that a band that sees something else (the CCD on
+  // a warm window the thermal band takes for the walker) is not outvoted.
+  double band_sees_box = 0.5;
+  // A tracked frame moves the kept appearance only at this confidence or above, and only after
+  // this many tracked in a row (a third of a second at 30 Hz): taken in at once, a window on the
+  // simulated leaves scene became the target within 12 frames.
   double keep_confidence = 0.5;
+  int keep_after_frames = 10;
   // Lost, every other frame searches one tile of the frame instead of the last position, the
-  // tiles in turn, so a frame's work stays a search's; a box found there is taken only at the
-  // state rule's trust or above.
+  // tiles in rings round where the target was lost, so a frame's work stays a search's; a box
+  // found there is taken only at the state rule's reacquire line or above.
   bool redetect = true;
 
   // Eqs. (7)-(8): structured SVM.

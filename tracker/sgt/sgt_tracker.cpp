@@ -59,6 +59,27 @@ double ring_mean(const NodeVector& s) {
   return sum / count;
 }
 
+// The offset of the i-th cell of square rings round a centre: 0 the centre, then ring 1's 8 cells,
+// ring 2's 16, and so on, each ring clockwise from its top left corner.
+std::pair<int, int> ring_cell(int i) {
+  if (i == 0) return {0, 0};
+  int r = 1;
+  while ((2 * r + 1) * (2 * r + 1) <= i) ++r;
+  const int j = i - (2 * r - 1) * (2 * r - 1);
+  const int side = j / (2 * r);
+  const int t = j % (2 * r);
+  switch (side) {
+    case 0:
+      return {-r + t, -r};
+    case 1:
+      return {r, -r + t};
+    case 2:
+      return {r - t, r};
+    default:
+      return {-r, r - t};
+  }
+}
+
 }  // namespace
 
 SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
@@ -138,6 +159,7 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   start_graph(box);
   graph_->advance(params_.admm_iterations);
   take_patch_weights();
+  measure_background_agreement(box);
   svm_->reset();
   train(box);
   svm_->freeze_initial();
@@ -147,6 +169,8 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   frame_height_ = frame.rows;
   searched_tile_ = false;
   tile_ = 0;
+  tracked_for_ = 0;
+  tracked_size_ = {box_.w, box_.h};
   last_ = {target, 1.0, TrackState::tracking};
   if (params_.discriminative_scale) scale_filter_.start(grey_planes(), box);
 }
@@ -163,7 +187,12 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   build_regions(frames, predicted.x + predicted.w / 2.0, predicted.y + predicted.h / 2.0);
   fold_classifier();
   const Candidate found = search_translation(to_region(predicted));
-  const Candidate best = params_.discriminative_scale ? resize(found) : search_scale(found);
+  // Lost, the box keeps the target's last size: a scale searched on the background shrank it to a
+  // few pixels, and the tiles with it.
+  const bool lost = state_.state() == TrackState::lost;
+  const Candidate best = lost                           ? found
+                         : params_.discriminative_scale ? resize(found)
+                                                        : search_scale(found);
   separate_bands(best.box);
   describe(best.box, raw_.data());
   weigh(raw_.data(), psi_.data());
@@ -171,13 +200,16 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   box_ = to_frame(best.box);
   const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
   const double confidence = judge(patches);
-  // A tile that shows nothing like the target leaves the box and the state where they were.
-  if (tile && confidence < params_.state_rule.trust) {
+  // A tile that shows nothing as like the target as a re-acquisition needs leaves the box and the
+  // state where they were.
+  if (tile && confidence < params_.state_rule.reacquire) {
     box_ = previous;
     learned_last_frame_ = false;
     return last_;
   }
   const TrackState state = state_.next(confidence);
+  if (state == TrackState::lost && last_.state != TrackState::lost) start_search();
+  if (state == TrackState::tracking) tracked_size_ = {box_.w, box_.h};
   // A frame teaches the search's model only above the doubt line and the paper's θ, and never
   // once the target is lost, so that the model that re-detects it stays clean; the appearance
   // that judges it learns only from tracked frames it trusts more (docs/sgt.md,
@@ -191,7 +223,8 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   velocity_x_ = trusted ? (box_.x + box_.w / 2.0) - (previous.x + previous.w / 2.0) : 0.0;
   velocity_y_ = trusted ? (box_.y + box_.h / 2.0) - (previous.y + previous.h / 2.0) : 0.0;
   if (learned_last_frame_) learn(best.box, patches);
-  if (state == TrackState::tracking && confidence >= params_.keep_confidence) keep(patches);
+  tracked_for_ = state == TrackState::tracking ? tracked_for_ + 1 : 0;
+  if (keeps(confidence)) keep(patches);
   last_ = {Box{box_.x + 1.0, box_.y + 1.0, box_.w, box_.h}, confidence, state};
   return last_;
 }
@@ -202,27 +235,61 @@ bool SgtTracker::searches_a_tile() {
   return searched_tile_;
 }
 
-// The frame cut into tiles one search window wide, row by row; the box's size, centred on the
-// next tile.
+// The target just lost: the search of the tiles starts round where the box is, and the box takes
+// back the size the target had when last tracked (a doubted box's scale is the background's: on
+// the simulated rig's leaves scene a box grown on a window then lay half over the walker when it
+// came back, below the re-acquisition line).
+void SgtTracker::start_search() {
+  lost_at_x_ = box_.x + box_.w / 2.0;
+  lost_at_y_ = box_.y + box_.h / 2.0;
+  tile_ = 0;
+  const auto [w, h] = tracked_size_;
+  box_ = Box{lost_at_x_ - w / 2.0, lost_at_y_ - h / 2.0, w, h};
+}
+
+// Whether a frame moves the kept appearance: only after `keep_after_frames` tracked in a row (a
+// target just taken back is not yet trusted with it), and at `keep_confidence`, or with the box
+// standing out at least as usual in some band (a target whose look changes, which the appearance
+// has to follow: dtb70_surfing06's surfer turning).
+bool SgtTracker::keeps(double confidence) const {
+  return tracked_for_ >= params_.keep_after_frames &&
+         (confidence >= params_.keep_confidence || standing_out_ >= 1.0);
+}
+
+// The frame cut into tiles one search window wide; the box's size, centred on the next tile, in
+// rings round the tile where the target was lost (where it most often comes back: from behind
+// the occluder it went behind, or at the edge it left by), the nearest ring first.
 Box SgtTracker::next_tile() {
   const double window = 2.0 * std::sqrt(box_.w * box_.h);
   const int across = std::max(1, static_cast<int>(std::ceil(frame_width_ / window)));
   const int down = std::max(1, static_cast<int>(std::ceil(frame_height_ / window)));
-  tile_ %= across * down;
-  const double cx = (tile_ % across + 0.5) * frame_width_ / across;
-  const double cy = (tile_ / across + 0.5) * frame_height_ / down;
-  ++tile_;
-  return {cx - box_.w / 2.0, cy - box_.h / 2.0, box_.w, box_.h};
+  const int origin_x =
+      std::clamp(static_cast<int>(lost_at_x_ / frame_width_ * across), 0, across - 1);
+  const int origin_y = std::clamp(static_cast<int>(lost_at_y_ / frame_height_ * down), 0, down - 1);
+  const int rings = std::max(across, down);
+  const int cells = (2 * rings + 1) * (2 * rings + 1);
+  for (;;) {
+    tile_ %= cells;
+    const auto [dx, dy] = ring_cell(tile_++);
+    const int x = origin_x + dx;
+    const int y = origin_y + dy;
+    if (x < 0 || y < 0 || x >= across || y >= down) continue;
+    const double cx = (x + 0.5) * frame_width_ / across;
+    const double cy = (y + 0.5) * frame_height_ / down;
+    return {cx - box_.w / 2.0, cy - box_.h / 2.0, box_.w, box_.h};
+  }
 }
 
 // The confidence, from two pieces of evidence, each as a share of what is usual for it in each
 // band on tracking frames (the mean over the first `usual_frames` after the given box, then
-// followed slowly by trusted ones): the box's agreement with the kept appearance, averaged over
-// the bands as the search weighs them, and how far it stands out from its surround (the band's
-// separability: the distance between the box's patches and the ring round it), in the band where
-// it stands out best. A box drifted onto the background fails the first; one on a flat stretch
-// that happens to match a textureless band (a thermal target of one temperature) fails the
-// second, while a band that loses the target for a while (a thermal crossover) or has no picture
+// followed slowly by trusted ones): the box's agreement with the kept appearance, counted from the
+// agreement the background next to the given box had (0 there, 1 at the usual), and how far it
+// stands out from its surround (the band's separability: the distance between the box's patches
+// and the ring round it), in the band where it stands out best. The agreement is the least of the
+// bands in which the box stands out (`band_sees_box`), or, where it stands out in none, their mean
+// as the search weighs them. A box drifted onto the background fails the first; one on a flat
+// stretch that happens to match a textureless band (a thermal target of one temperature) fails
+// the second; a band that loses the target for a while (a thermal crossover) or has no picture
 // this frame is made up for by the other (docs/sgt.md, "Confidence, states and re-detection").
 double SgtTracker::judge(const std::array<BoxPatches, max_modalities>& patches) {
   const std::array<double, max_modalities> packed = appearance_.agreement(patches, patch_weight_);
@@ -239,13 +306,41 @@ double SgtTracker::judge(const std::array<BoxPatches, max_modalities>& patches) 
   double agreeing = 0.0;
   double weight_sum = 0.0;
   double standing_out = 0.0;
+  double least_where_apart = 1.0;
+  bool apart_somewhere = false;
   for (std::size_t m = 0; m < max_modalities; ++m) {
     if (!active_[m] || contrast_[m] <= 0.0) continue;  // no picture in this band this frame
-    agreeing += effective_weight_[m] * share(agreement_[m], usual_agreement_[m]);
+    const double agrees = share(agreement_[m] - background_agreement_[m],
+                                usual_agreement_[m] - background_agreement_[m]);
+    const double apart = share(separability_[m], usual_separability_[m]);
+    agreeing += effective_weight_[m] * agrees;
     weight_sum += effective_weight_[m];
-    standing_out = std::max(standing_out, share(separability_[m], usual_separability_[m]));
+    standing_out = std::max(standing_out, apart);
+    if (apart >= params_.band_sees_box) {
+      least_where_apart = std::min(least_where_apart, agrees);
+      apart_somewhere = true;
+    }
   }
-  return weight_sum > 0.0 ? agreeing / weight_sum * standing_out : 0.0;
+  standing_out_ = standing_out;
+  if (weight_sum <= 0.0) return 0.0;
+  return (apart_somewhere ? least_where_apart : agreeing / weight_sum) * standing_out;
+}
+
+// Per band, the mean agreement with the first frame's appearance of the 8 boxes one box away from
+// the given one: what agreement the background next to the target has.
+void SgtTracker::measure_background_agreement(const RegionBox& box) {
+  background_agreement_.fill(0.0);
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx == 0 && dy == 0) continue;
+      describe({box.x + dx * box.w, box.y + dy * box.h, box.w, box.h}, raw_.data());
+      const std::array<double, max_modalities> packed =
+          appearance_.agreement(box_patches(raw_.data()), patch_weight_);
+      int k = 0;
+      for (std::size_t m = 0; m < max_modalities; ++m)
+        if (active_[m]) background_agreement_[m] += packed[static_cast<std::size_t>(k++)] / 8.0;
+    }
+  }
 }
 
 // A learning frame teaches the search's model: the SVM, the scale filter and the bands' weights,

@@ -65,6 +65,9 @@ class SgtTracker final : public Tracker {
   Box next_tile();
   void learn(const RegionBox& box, const std::array<BoxPatches, max_modalities>& patches);
   void keep(const std::array<BoxPatches, max_modalities>& patches);
+  void measure_background_agreement(const RegionBox& box);
+  void start_search();
+  bool keeps(double confidence) const;
   Box to_frame(const RegionBox& box) const;
   RegionBox to_region(const Box& box) const;
 
@@ -90,13 +93,19 @@ class SgtTracker final : public Tracker {
   TrackStateFilter state_;
   std::array<double, max_modalities> agreement_{};  // with the kept appearance, per band
   std::array<double, max_modalities> usual_agreement_{};
-  std::array<double, max_modalities> usual_separability_{};  // each band's usual separability
-  int judged_ = 0;  // frames judged since the given box, up to usual_frames
+  std::array<double, max_modalities> background_agreement_{};  // one box away, on the first frame
+  std::array<double, max_modalities> usual_separability_{};    // each band's usual separability
+  double standing_out_ = 0.0;  // the best band's separability share at the last box judged
+  int tracked_for_ = 0;        // frames tracked in a row
+  std::pair<double, double> tracked_size_;  // the box's width and height on the last tracked frame
+  int judged_ = 0;                          // frames judged since the given box, up to usual_frames
   int frame_width_ = 0;
   int frame_height_ = 0;
   bool searched_tile_ = false;  // the last frame searched a tile, not where the box was
-  int tile_ = 0;                // the next tile re-detection searches
-  TrackResult last_;            // the result of the last frame that searched where the box was
+  int tile_ = 0;                // the next tile re-detection searches, in rings round…
+  double lost_at_x_ = 0.0;      // …where the box's centre was when the target was lost
+  double lost_at_y_ = 0.0;
+  TrackResult last_;  // the result of the last frame that searched where the box was
   ScaleFilter scale_filter_;
   double largest_side_ = 0.0;  // frame pixels: the box grows no wider or taller than the frame
   NodeVector seeds_;

@@ -1,6 +1,7 @@
 // The table while the tracker is unsure of the target or has lost it: the hold and the sweep on
-// their own, and in the simulated rig's loop with a tracker that doubts for five seconds: the
-// table keeps to its hold or its sweep, and follows the box again once it is trusted.
+// their own; in the simulated rig's loop with a tracker that doubts for five seconds, the table
+// keeps to its hold or its sweep and follows the box again once it is trusted; and SGT in the loop
+// on the leaves scene, where the walker goes behind a wall and out of view and comes back.
 #include "rig/target_wait.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 
 #include "rig/rig_loop.h"
 #include "tests/unit/rig/rig_bench.h"
+#include "tracker/sgt/sgt_tracker.h"
 
 namespace rgbt::app {
 
@@ -107,6 +109,107 @@ TEST(TargetWaitLoop, WhileTheTrackerIsUnsureTheTableSweepsItsSpan) {
   // braking).
   EXPECT_GT(high - low, span - 1.0);
   EXPECT_LE(high - low, span);
+}
+
+// SGT in the simulated rig's loop on the leaves scene (docs/rig.md), 20 s from power-on.
+std::vector<CycleRecord> leaves_with_sgt(OnLost on_lost) {
+  RigConfig rig = Bench::small();
+  rig.sim.width = 320;
+  rig.sim.height = 240;
+  rig.sim.scenario = SimScenario::leaves;
+  RigLoopConfig config;
+  config.wait.on_lost = on_lost;
+  Bench b(rig, config);
+  sgt::SgtTracker sgt;
+  b.loop = std::make_unique<RigLoop>(b.sim.simulator(), b.visible, b.thermal, sgt, b.sim.table(),
+                                     b.servo, config);
+  b.loop->pump_cameras_in_loop(true);
+  return b.cycles(600);
+}
+
+// The most cycles in a row the loop said it tracked the target while the truth had it hidden.
+int longest_tracked_while_absent(const std::vector<CycleRecord>& records) {
+  int run = 0;
+  int longest = 0;
+  for (const CycleRecord& r : records) {
+    run = !r.truth_visible && r.state == TrackState::tracking ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return longest;
+}
+
+// After each return of the target from an absence of a third of a second or more, the cycles
+// until the loop tracks it again with the box on it (overlap > 0.5); -1 for one never re-acquired.
+std::vector<int> reacquisition_delays(const std::vector<CycleRecord>& records) {
+  std::vector<int> delays;
+  int absent = 0;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (!records[k].truth_visible) {
+      ++absent;
+      continue;
+    }
+    if (absent >= 10) {
+      int delay = -1;
+      for (std::size_t j = k; j < records.size() && delay < 0; ++j)
+        if (records[j].state == TrackState::tracking && records[j].overlap > 0.5)
+          delay = static_cast<int>(j - k);
+      delays.push_back(delay);
+    }
+    absent = 0;
+  }
+  return delays;
+}
+
+// The widest the table's angle ranged over any stretch the tracker did not track, from a third of
+// a second into the stretch (the brake from the servo's rate).
+double widest_wait(const std::vector<CycleRecord>& records) {
+  double widest = 0.0;
+  int untracked = 0;
+  double low = 0.0;
+  double high = 0.0;
+  for (const CycleRecord& r : records) {
+    untracked = r.state == TrackState::tracking ? 0 : untracked + 1;
+    if (untracked == 10) low = high = r.table_deg;
+    if (untracked < 10) continue;
+    low = std::min(low, r.table_deg);
+    high = std::max(high, r.table_deg);
+    widest = std::max(widest, high - low);
+  }
+  return widest;
+}
+
+// Three returns: from behind the wall, from out of view, from behind the wall again.
+TEST(TargetWaitLoop, SgtHoldsForAHiddenWalkerAndTakesItBackWithin30Cycles) {
+  const std::vector<CycleRecord> records = leaves_with_sgt(OnLost::hold);
+  EXPECT_LE(longest_tracked_while_absent(records), 5);
+  const std::vector<int> delays = reacquisition_delays(records);
+  ASSERT_EQ(delays.size(), 3u);
+  for (const int d : delays) {
+    EXPECT_GE(d, 0);
+    EXPECT_LE(d, 30);
+  }
+  EXPECT_LT(widest_wait(records), 0.05) << "the table moved while it held";
+}
+
+// The sweep turns the table while the walker is away, so it is out of view for longer, and once
+// more when the sweep takes it out of the frame.
+TEST(TargetWaitLoop, SgtSweepsForAHiddenWalkerAndTakesItBack) {
+  const std::vector<CycleRecord> records = leaves_with_sgt(OnLost::sweep);
+  EXPECT_LE(longest_tracked_while_absent(records), 5);
+  const std::vector<int> delays = reacquisition_delays(records);
+  ASSERT_EQ(delays.size(), 4u);
+  // From behind the wall, both times, within 30 cycles.
+  EXPECT_LE(delays[0], 30);
+  EXPECT_LE(delays[3], 30);
+  EXPECT_GE(delays[0], 0);
+  EXPECT_GE(delays[3], 0);
+  // Back from out of view while the table sweeps: 45 cycles today, not yet the 30 the rig aims at
+  // (docs/sgt.md); the sweep's own exit is short.
+  for (const int d : {delays[1], delays[2]}) {
+    EXPECT_GE(d, 0);
+    EXPECT_LE(d, 50);
+  }
+  EXPECT_LE(widest_wait(records), TargetWaitConfig{}.sweep_span_deg);
 }
 
 }  // namespace

@@ -25,13 +25,14 @@ TEST(TrackState, LostNeedsThreeFramesBelowTheLossLine) {
   EXPECT_EQ(states_of({0.1, 0.1, 0.1, 0.1}), "tull");
 }
 
-TEST(TrackState, TrustComesBackOnlyAboveTheTrustLineAndAfterTwoFrames) {
-  // 0.55 is above `doubt` (0.5) but below `trust` (0.6): it does not bring tracking back.
-  EXPECT_EQ(states_of({0.1, 0.1, 0.1, 0.55, 0.55, 0.7, 0.7}), "tullllt");
+TEST(TrackState, ALostTargetComesBackOnlyAboveTheReacquisitionLineAndAfterTwoFrames) {
+  // 0.7 is above `trust` (0.6) but below `reacquire` (0.8): it does not take a lost target back.
+  EXPECT_EQ(states_of({0.1, 0.1, 0.1, 0.7, 0.7, 0.7, 0.85, 0.85}), "tulllllt");
 }
 
-TEST(TrackState, UncertainComesBackWithoutPassingLost) {
-  EXPECT_EQ(states_of({0.4, 0.4, 0.4, 0.8, 0.8}), "tuuut");
+TEST(TrackState, UncertainComesBackAboveTheTrustLineWithoutPassingLost) {
+  // 0.55 is above `doubt` (0.5) but below `trust` (0.6): it does not bring tracking back.
+  EXPECT_EQ(states_of({0.4, 0.4, 0.55, 0.55, 0.7, 0.7}), "tuuuut");
 }
 
 TEST(TrackState, SuccessSharesMapToStates) {

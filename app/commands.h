@@ -21,6 +21,7 @@ void add_eval_command(CLI::App& app);
 void add_track_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_make_sequence_command(CLI::App& app);
+void add_cut_sequence_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_session_command(CLI::App& app);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   rgbt::app::add_track_command(app);
   rgbt::app::add_eval_command(app);
   rgbt::app::add_make_sequence_command(app);
+  rgbt::app::add_cut_sequence_command(app);
   rgbt::app::add_camera_commands(app);
   rgbt::app::add_calibration_commands(app);
   rgbt::app::add_convert_command(app);

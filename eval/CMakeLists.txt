@@ -5,6 +5,7 @@ add_library(rgbt_eval
   box_file.cpp
   dataset.cpp
   long_term.cpp
+  long_term_cut.cpp
   metrics.cpp
   plots.cpp
   report.cpp

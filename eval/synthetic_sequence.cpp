@@ -4,11 +4,9 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <random>
@@ -17,6 +15,7 @@
 #include <vector>
 
 #include "eval/box_file.h"
+#include "eval/sequence_images.h"
 
 namespace rgbt::eval {
 namespace fs = std::filesystem;
@@ -339,18 +338,6 @@ void expose(cv::Mat& image, double gain, double noise, Random& random) {
   }
 }
 
-std::string frame_name(int frame, char band) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%05d%c.png", frame + 1, band);
-  return name;
-}
-
-void write_png(const fs::path& file, const cv::Mat& image) {
-  if (!cv::imwrite(file.string(), image)) {
-    throw std::runtime_error("cannot write image " + file.string());
-  }
-}
-
 }  // namespace
 
 void write_synthetic_sequence(const fs::path& directory, const SyntheticSequenceSpec& spec) {
@@ -376,8 +363,8 @@ void write_synthetic_sequence(const fs::path& directory, const SyntheticSequence
     expose(visible, 1.0 - (1.0 - low_light_gain) * dark,
            sensor_noise + low_light_extra_noise * dark, random);
     expose(infrared, 1.0, thermal_noise, random);
-    write_png(directory / "visible" / frame_name(frame, 'v'), visible);
-    write_png(directory / "infrared" / frame_name(frame, 'i'), infrared);
+    write_png(directory / "visible" / image_name(frame, 'v'), visible);
+    write_png(directory / "infrared" / image_name(frame, 'i'), infrared);
     visible_boxes.push_back(box);
     infrared_boxes.push_back(shifted(box, spec.infrared_dx, spec.infrared_dy));
   }

@@ -6,6 +6,11 @@
 
 namespace rgbt::rig {
 
+void TargetWait::saw_target(double bearing_deg) {
+  if (bearing_deg != bearing_deg_) direction_ = bearing_deg > bearing_deg_ ? 1.0 : -1.0;
+  bearing_deg_ = bearing_deg;
+}
+
 double TargetWait::low_deg() const {
   const double low = std::max(bearing_deg_ - config_.sweep_span_deg / 2.0, mechanics_.soft_min_deg);
   return std::min(low, mechanics_.soft_max_deg - config_.sweep_span_deg);

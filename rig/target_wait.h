@@ -22,8 +22,10 @@ class TargetWait {
              double period_s)
       : config_(config), mechanics_(mechanics), period_s_(period_s) {}
 
-  // A tracked frame: where the target was, for a sweep to centre on.
-  void saw_target(double bearing_deg) { bearing_deg_ = bearing_deg; }
+  // A tracked frame: where the target was, for a sweep to centre on, and which way it was going,
+  // for the sweep to start that way (further along its path is where a target that went behind
+  // something or out of view most often is).
+  void saw_target(double bearing_deg);
   // The rate to command on a cycle without a trusted box, with the table at `angle_deg`.
   double rate(double angle_deg);
   // The ends of the sweep: the span round the last bearing, moved inside the soft limits.

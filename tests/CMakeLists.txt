@@ -54,6 +54,7 @@ rgbt_test_program(rgbt_unit_tests GTest::gtest_main "rgbt_app;PkgConfig::HTTPLIB
   unit/app/input_validation_test.cpp
   unit/drivers/file_camera_test.cpp
   unit/drivers/raw_container_test.cpp
+  unit/eval/long_term_cut_test.cpp
   unit/eval/long_term_test.cpp
   unit/eval/metrics_test.cpp
   unit/eval/reference_scores_test.cpp
@@ -111,7 +112,7 @@ function(rgbt_cli_tests script)
   endforeach()
 endfunction()
 rgbt_cli_tests(eval eval-rgbt234 eval-named-trackers-ranked eval-bad-row eval-missing-dataset
-               eval-ambiguous-input)
+               eval-ambiguous-input eval-long-term-set)
 rgbt_cli_tests(track track-sequence track-sgt-weights track-unknown-tracker
                track-dataset-shards-and-resume track-reset-protocol)
 rgbt_cli_tests(camera cameras-none camera-test-fake camera-test-recording)

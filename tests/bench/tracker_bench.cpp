@@ -1,4 +1,5 @@
-// Per-frame cost of SGT and the baselines on a generated 640×480 RGB-T sequence, in one run.
+// Per-frame cost of SGT and the baselines on a generated 640×480 RGB-T sequence, and of SGT while
+// it has lost the target and searches the frame's tiles, in one run.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -53,7 +54,28 @@ void BM_TrackerUpdate(benchmark::State& state, const std::string& name) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// SGT tracking the sequence's first 20 frames (its usual evidence set by the first 10), then shown
+// frames of noise the size of them: lost within 20, then every other frame one tile of the
+// frame's search (docs/sgt.md, re-detection).
+void BM_SgtUpdateWhileLost(benchmark::State& state) {
+  const DecodedSequence& sequence = generated_sequence();
+  std::unique_ptr<Tracker> tracker = make_tracker("sgt");
+  tracker->init(sequence.frames[0], sequence.start);
+  FrameSet noise{cv::Mat(sequence.frames[0].visible.size(), CV_8UC3),
+                 cv::Mat(sequence.frames[0].infrared.size(), CV_8UC1)};
+  cv::randu(noise.visible, 0, 256);
+  cv::randu(noise.infrared, 0, 256);
+  TrackResult last;
+  for (std::size_t i = 1; i < 20; ++i) tracker->update(sequence.frames[i]);
+  for (int i = 0; i < 20; ++i) last = tracker->update(noise);
+  if (last.state != TrackState::lost) state.SkipWithError("SGT did not lose the target on noise");
+  for (auto _ : state) benchmark::DoNotOptimize(tracker->update(noise));
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 BENCHMARK_CAPTURE(BM_TrackerUpdate, sgt, std::string("sgt"))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SgtUpdateWhileLost)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrackerUpdate, sgt_pyramid, std::string("sgt-pyramid"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrackerUpdate, kcf, std::string("kcf"))->Unit(benchmark::kMillisecond);

@@ -47,6 +47,24 @@ case "$case_name" in
     "$rig" eval --dataset "$data/gtot" --results "$work/CAT" 2>"$work/err.txt" && fail "took 1e309"
     expect_in "CAT_BlackCar.txt:7: row \"1e309 155.0 100 63\": 1e309 is not a finite number" "$work/err.txt"
     ;;
+  eval-long-term-set)
+    need_data sequences
+    need_data tno
+    RGBT_RIG="$rig" RGBT_DATA="$data" "$(dirname "$0")/../../scripts/long-term-set.sh" "$work/lt" \
+      >"$work/out.txt" 2>&1 || { cat "$work/out.txt" >&2; fail "the set's script exited"; }
+    # bird2 covered on frames 40-69: the truth absent there, the target there before and after.
+    [ "$(sed -n '40,69p' "$work/lt/ccd/otb_bird2-occlusion/init.txt" | sort -u)" = "0,0,0,0" ] ||
+      fail "bird2's covered frames are not all absent"
+    sed -n '39p;70p' "$work/lt/ccd/otb_bird2-occlusion/init.txt" | grep -q '^0,0,0,0$' &&
+      fail "bird2's frames beside the cover are absent"
+    expect_in "long-term, over confidence thresholds" "$work/out.txt"
+    expect_in '"long_term":' "$work/lt/rgbt.json"
+    [ -s "$work/lt/results/thermal/sgt/confidence/tir_crowd-exit.txt" ] || fail "no confidences"
+    "$rig" cut-sequence --sequence "$work/lt/ccd/otb_bird2-occlusion" \
+      --out "$work/lt/ccd/otb_bird2-occlusion" --cut exit --from 10 --frames 5 2>"$work/err.txt" &&
+      fail "cut a sequence over itself"
+    expect_in "otb_bird2-occlusion: not empty" "$work/err.txt"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -72,9 +72,11 @@ struct SgtParams {
   double usual_agreement_rate = 0.05;
   // Doubt below 0.2, lost below 0.1, trusted from 0.3: chosen on the shared sequences and the
   // simulated rig's scenes (in-sample), where 95% of the frames with the box on the target stay
-  // tracking with them. A lost target is taken back from 0.8: at 0.6 and 0.7 otb_human3's box
-  // took back the background it had drifted onto (in-sample, docs/sgt.md).
-  TrackStateRule state_rule{0.2, 0.1, 0.3, 0.8};
+  // tracking with them. A lost target is taken back from 0.7: the frames with the box off the
+  // target there reach 0.71 once and 0.61 twice; at 0.3 dtb70_surfing06's box was taken back off
+  // the surfer, at 0.8 otb_human3's walker, found again at 0.59–0.79, waited 32 frames
+  // (in-sample, docs/sgt.md).
+  TrackStateRule state_rule{0.2, 0.1, 0.3, 0.7};
   // A band whose box stands out at half its usual separability or more sees the box: the least
   // agreement among such bands is the box's, so that a band that sees something else (the CCD on
   // a warm window the thermal band takes for the walker) is not outvoted.

@@ -103,6 +103,7 @@ SgtTracker::SgtTracker(const SgtParams& params, const SgtCapacity& capacity)
   raw_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   entry_weight_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   folded_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
+  kept_classifier_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   psi_.assign(static_cast<std::size_t>(dimensions_), 0.0f);
   samples_.assign(static_cast<std::size_t>(dimensions_) * capacity.training_samples, 0.0f);
   svm_ = std::make_unique<StructuredSvm>(dimensions_, capacity, params);
@@ -163,6 +164,7 @@ void SgtTracker::init(const FrameSet& frames, const Box& target) {
   svm_->reset();
   train(box);
   svm_->freeze_initial();
+  std::copy_n(svm_->classifier(), dimensions_, kept_classifier_.begin());
   const cv::Mat& frame = active_[visible] ? frames.visible : frames.infrared;
   largest_side_ = std::max(frame.cols, frame.rows);
   frame_width_ = frame.cols;
@@ -180,19 +182,26 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   if (graph_->solving() && graph_->advance(params_.admm_iterations_per_frame)) take_patch_weights();
   const Box previous = box_;
   const bool tile = searches_a_tile();
-  const Box predicted = tile
-                            ? next_tile()
+  const bool lost = state_.state() == TrackState::lost;
+  // Lost, the search between tiles stays over the frame: on nothing, it wandered off it.
+  const Box predicted = tile ? next_tile()
+                        : lost
+                            ? inside_frame(box_)
                             : Box{box_.x + params_.motion_prediction * velocity_x_,
                                   box_.y + params_.motion_prediction * velocity_y_, box_.w, box_.h};
   build_regions(frames, predicted.x + predicted.w / 2.0, predicted.y + predicted.h / 2.0);
-  fold_classifier();
+  // Lost, the search uses the classifier of the last frame the appearance was kept from: the SVM
+  // goes on learning while the target is only doubted, and on the leaves scene it learned the
+  // wall the walker went behind, scoring the walker's box 0.03–0.13 against 0.35–0.50 elsewhere
+  // in the tile, where the kept appearance judged it 1.00.
+  fold_classifier(lost ? kept_classifier_.data() : svm_->classifier());
   const Candidate found = search_translation(to_region(predicted));
   // Lost, the box keeps the target's last size: a scale searched on the background shrank it to a
   // few pixels, and the tiles with it.
-  const bool lost = state_.state() == TrackState::lost;
   const Candidate best = lost                           ? found
                          : params_.discriminative_scale ? resize(found)
                                                         : search_scale(found);
+  const std::array<double, max_modalities> kept_separability = separability_;
   separate_bands(best.box);
   describe(best.box, raw_.data());
   weigh(raw_.data(), psi_.data());
@@ -200,10 +209,13 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   box_ = to_frame(best.box);
   const std::array<BoxPatches, max_modalities> patches = box_patches(raw_.data());
   const double confidence = judge(patches);
-  // A tile that shows nothing as like the target as a re-acquisition needs leaves the box and the
-  // state where they were.
+  // A tile that shows nothing as like the target as a re-acquisition needs leaves the box, the
+  // state and the bands' weighting where they were. Moving the search to any tile better than the
+  // box, to be confirmed there, took otb_human3's search to backgrounds of up to 0.72 while lost,
+  // and the AUC of its confidence fell from 0.98 to 0.77 (in-sample).
   if (tile && confidence < params_.state_rule.reacquire) {
     box_ = previous;
+    separability_ = kept_separability;
     learned_last_frame_ = false;
     return last_;
   }
@@ -219,7 +231,8 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
                          score_ratio > params_.theta);
   // A displacement found on a frame the model did not trust is not the target's motion; one on a
   // frame only doubted still is (uav_wakeboard3's rider outran the window at frame 74 without it).
-  const bool trusted = state != TrackState::lost && score_ratio > params_.theta;
+  // A tile's jump is not the target's motion either.
+  const bool trusted = !tile && state != TrackState::lost && score_ratio > params_.theta;
   velocity_x_ = trusted ? (box_.x + box_.w / 2.0) - (previous.x + previous.w / 2.0) : 0.0;
   velocity_y_ = trusted ? (box_.y + box_.h / 2.0) - (previous.y + previous.h / 2.0) : 0.0;
   if (learned_last_frame_) learn(best.box, patches);
@@ -233,6 +246,13 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
 bool SgtTracker::searches_a_tile() {
   searched_tile_ = params_.redetect && state_.state() == TrackState::lost && !searched_tile_;
   return searched_tile_;
+}
+
+// The box moved so that its centre is over the frame.
+Box SgtTracker::inside_frame(const Box& box) const {
+  const double cx = std::clamp(box.x + box.w / 2.0, 0.0, static_cast<double>(frame_width_));
+  const double cy = std::clamp(box.y + box.h / 2.0, 0.0, static_cast<double>(frame_height_));
+  return {cx - box.w / 2.0, cy - box.h / 2.0, box.w, box.h};
 }
 
 // The target just lost: the search of the tiles starts round where the box is, and the box takes
@@ -363,6 +383,7 @@ void SgtTracker::learn(const RegionBox& box,
 // has a picture.
 void SgtTracker::keep(const std::array<BoxPatches, max_modalities>& patches) {
   appearance_.keep(patches);
+  std::copy_n(svm_->classifier(), dimensions_, kept_classifier_.begin());
   if (judged_ < params_.usual_frames) return;
   const double rate = params_.usual_agreement_rate;
   for (std::size_t m = 0; m < max_modalities; ++m) {
@@ -475,8 +496,7 @@ void SgtTracker::weigh(const float* raw, float* psi) const {
 }
 
 // Eq. (7)'s classifier folded with Ψ's weights, so a candidate costs one pass over its patches.
-void SgtTracker::fold_classifier() {
-  const float* h = svm_->classifier();
+void SgtTracker::fold_classifier(const float* h) {
   for (std::size_t d = 0; d < entry_weight_.size(); ++d) folded_[d] = h[d] * entry_weight_[d];
 }
 

@@ -48,7 +48,7 @@ class SgtTracker final : public Tracker {
   void weigh_modalities();
   void describe(const RegionBox& box, float* raw) const;
   void weigh(const float* raw, float* psi) const;
-  void fold_classifier();
+  void fold_classifier(const float* h);
   float score(const RegionBox& box);
   Candidate search_translation(const RegionBox& previous);
   Candidate search_scale(const Candidate& centre);
@@ -67,6 +67,7 @@ class SgtTracker final : public Tracker {
   void keep(const std::array<BoxPatches, max_modalities>& patches);
   void measure_background_agreement(const RegionBox& box);
   void start_search();
+  Box inside_frame(const Box& box) const;
   bool keeps(double confidence) const;
   Box to_frame(const RegionBox& box) const;
   RegionBox to_region(const Box& box) const;
@@ -109,12 +110,13 @@ class SgtTracker final : public Tracker {
   ScaleFilter scale_filter_;
   double largest_side_ = 0.0;  // frame pixels: the box grows no wider or taller than the frame
   NodeVector seeds_;
-  std::vector<float> raw_;           // one box's patch histograms, all modalities
-  std::vector<float> surround_raw_;  // the graph's nodes' histograms, all modalities
-  std::vector<float> psi_;           // one box's weighted descriptor Ψ
-  std::vector<float> entry_weight_;  // r^m ŝ_i for every entry of Ψ
-  std::vector<float> folded_;        // the classifier times entry_weight_
-  std::vector<float> samples_;       // training Ψs
+  std::vector<float> raw_;              // one box's patch histograms, all modalities
+  std::vector<float> surround_raw_;     // the graph's nodes' histograms, all modalities
+  std::vector<float> psi_;              // one box's weighted descriptor Ψ
+  std::vector<float> entry_weight_;     // r^m ŝ_i for every entry of Ψ
+  std::vector<float> folded_;           // the classifier times entry_weight_
+  std::vector<float> kept_classifier_;  // the SVM's classifier when the appearance was last kept
+  std::vector<float> samples_;          // training Ψs
   std::vector<float> losses_;
   std::vector<Candidate> candidates_;
   double velocity_x_ = 0.0;  // the box centre's last displacement on a learning frame, frame px

@@ -9,8 +9,9 @@
 #include <algorithm>
 
 #include "rig/rig_loop.h"
+#include "rig/rig_pipeline.h"
 #include "tests/unit/rig/rig_bench.h"
-#include "tracker/sgt/sgt_tracker.h"
+#include "tracker/track_state.h"
 
 namespace rgbt::app {
 
@@ -32,6 +33,15 @@ TEST(TargetWait, ASweepTurnsBackAtTheEndsOfItsSpanRoundTheLastBearing) {
   EXPECT_LT(wait.rate(35.0), 0.0);  // at the top: back down
   EXPECT_LT(wait.rate(20.0), 0.0);  // and it keeps going down…
   EXPECT_GT(wait.rate(5.0), 0.0);   // …until the bottom
+}
+
+TEST(TargetWait, ASweepStartsTheWayTheTargetWasGoing) {
+  TargetWait wait({OnLost::sweep, 10.0, 30.0}, drivers::TurntableMechanics{}, 0.0);
+  wait.saw_target(21.0);
+  wait.saw_target(20.0);
+  EXPECT_LT(wait.rate(20.0), 0.0);
+  wait.saw_target(20.5);
+  EXPECT_GT(wait.rate(20.5), 0.0);
 }
 
 TEST(TargetWait, ASweepStaysInsideTheSoftLimits) {
@@ -111,20 +121,23 @@ TEST(TargetWaitLoop, WhileTheTrackerIsUnsureTheTableSweepsItsSpan) {
   EXPECT_LE(high - low, span);
 }
 
-// SGT in the simulated rig's loop on the leaves scene (docs/rig.md), 20 s from power-on.
+// SGT in the simulated rig's loop on the leaves scene (docs/rig.md), assembled as `rgbt-rig run`
+// assembles it, 20 s from power-on at the default 640 × 480.
 std::vector<CycleRecord> leaves_with_sgt(OnLost on_lost) {
-  RigConfig rig = Bench::small();
-  rig.sim.width = 320;
-  rig.sim.height = 240;
-  rig.sim.scenario = SimScenario::leaves;
-  RigLoopConfig config;
-  config.wait.on_lost = on_lost;
-  Bench b(rig, config);
-  sgt::SgtTracker sgt;
-  b.loop = std::make_unique<RigLoop>(b.sim.simulator(), b.visible, b.thermal, sgt, b.sim.table(),
-                                     b.servo, config);
-  b.loop->pump_cameras_in_loop(true);
-  return b.cycles(600);
+  RigConfig config = default_rig_config();
+  config.sim.scenario = SimScenario::leaves;
+  config.loop.wait.on_lost = on_lost;
+  rt::VirtualClock clock(1'000'000'000);
+  SimulatedRig sim(clock, config);
+  const StartupCheck check;
+  RigPipeline pipeline(sim, config, config.loop, &check);
+  std::vector<CycleRecord> records;
+  LoopRun run;
+  run.virtual_clock = true;
+  run.cycles = 600;
+  run.on_record = [&records](const CycleRecord& r) { records.push_back(r); };
+  pipeline.drive(run);
+  return records;
 }
 
 // The most cycles in a row the loop said it tracked the target while the truth had it hidden.
@@ -191,23 +204,16 @@ TEST(TargetWaitLoop, SgtHoldsForAHiddenWalkerAndTakesItBackWithin30Cycles) {
   EXPECT_LT(widest_wait(records), 0.05) << "the table moved while it held";
 }
 
-// The sweep turns the table while the walker is away, so it is out of view for longer, and once
-// more when the sweep takes it out of the frame.
-TEST(TargetWaitLoop, SgtSweepsForAHiddenWalkerAndTakesItBack) {
+// The same three returns with the table sweeping while the walker is away, starting the way the
+// walker went.
+TEST(TargetWaitLoop, SgtSweepsForAHiddenWalkerAndTakesItBackWithin30Cycles) {
   const std::vector<CycleRecord> records = leaves_with_sgt(OnLost::sweep);
   EXPECT_LE(longest_tracked_while_absent(records), 5);
   const std::vector<int> delays = reacquisition_delays(records);
-  ASSERT_EQ(delays.size(), 4u);
-  // From behind the wall, both times, within 30 cycles.
-  EXPECT_LE(delays[0], 30);
-  EXPECT_LE(delays[3], 30);
-  EXPECT_GE(delays[0], 0);
-  EXPECT_GE(delays[3], 0);
-  // Back from out of view while the table sweeps: 45 cycles today, not yet the 30 the rig aims at
-  // (docs/sgt.md); the sweep's own exit is short.
-  for (const int d : {delays[1], delays[2]}) {
+  ASSERT_EQ(delays.size(), 3u);
+  for (const int d : delays) {
     EXPECT_GE(d, 0);
-    EXPECT_LE(d, 50);
+    EXPECT_LE(d, 30);
   }
   EXPECT_LE(widest_wait(records), TargetWaitConfig{}.sweep_span_deg);
 }

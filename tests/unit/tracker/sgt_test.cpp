@@ -324,6 +324,53 @@ TEST(Sgt, TracksBoxesAtTheEdgeTinyAndLarge) {
   }
 }
 
+// SGT's states along a real sequence, with each frame's overlap with the truth.
+struct StatesAlong {
+  std::vector<TrackState> states;
+  std::vector<double> overlaps;
+};
+
+StatesAlong states_along(const Sequence& s) {
+  SgtTracker tracker;
+  tracker.init(s.frames[0], s.truth.visible[0]);
+  StatesAlong along{{TrackState::tracking}, {1.0}};
+  for (std::size_t i = 1; i < s.frames.size(); ++i) {
+    const TrackResult r = tracker.update(s.frames[i]);
+    along.states.push_back(r.state);
+    along.overlaps.push_back(overlap(r.box, s.truth.visible[i]));
+  }
+  return along;
+}
+
+// The box leaves the walker at frame 56 (overlap < 0.1 from frame 57): lost within 10 frames, and
+// the walker tracked again (re-detected) before the end. In-sample: the loss awareness's
+// thresholds were chosen on this sequence among others (docs/sgt.md).
+TEST(SgtLossAwareness, OtbHuman3sDriftTurnsLostWithin10FramesAndTheWalkerIsFoundAgain) {
+  RGBT_REQUIRE_SHARED_DATA(human3, "sequences/otb_human3");
+  const StatesAlong along = states_along(load(human3));
+  std::size_t lost_at = 0;
+  for (std::size_t i = 56; i < along.states.size() && lost_at == 0; ++i)
+    if (along.states[i] == TrackState::lost) lost_at = i;
+  EXPECT_GT(lost_at, 0u);
+  EXPECT_LE(lost_at, 55u + 10u);
+  std::size_t back_on_it = 0;
+  for (std::size_t i = lost_at; i < along.states.size(); ++i)
+    back_on_it += along.states[i] == TrackState::tracking && along.overlaps[i] > 0.5;
+  EXPECT_GT(back_on_it, 100u) << "of " << along.states.size() - lost_at << " frames after the loss";
+}
+
+// The surfer's look changes until SGT loses him (frames 36 on); a lost target is taken back only
+// at the reacquire line, so no box off the surfer (overlap < 0.1) is ever called tracked. With
+// the line at the trust line, frame 61 was.
+TEST(SgtLossAwareness, OnDtb70Surfing06NoBoxOffTheSurferIsCalledTracked) {
+  RGBT_REQUIRE_SHARED_DATA(surfing, "sequences/dtb70_surfing06");
+  const StatesAlong along = states_along(load(surfing));
+  for (std::size_t i = 1; i < along.states.size(); ++i)
+    if (along.overlaps[i] < 0.1) {
+      EXPECT_NE(along.states[i], TrackState::tracking) << "frame " << i + 1;
+    }
+}
+
 TEST(Sgt, RefusesFramesOfTheWrongTypeAndEmptyBoxes) {
   SgtTracker tracker;
   FrameSet wrong{cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), cv::Mat()};

@@ -211,8 +211,9 @@ TrackResult SgtTracker::update(const FrameSet& frames) {
   const double confidence = judge(patches);
   // A tile that shows nothing as like the target as a re-acquisition needs leaves the box, the
   // state and the bands' weighting where they were. Moving the search to any tile better than the
-  // box, to be confirmed there, took otb_human3's search to backgrounds of up to 0.72 while lost,
-  // and the AUC of its confidence fell from 0.98 to 0.77 (in-sample).
+  // box, to be confirmed there, took otb_human3's search to backgrounds of up to 0.72 while lost
+  // (with the classifier that had learned them), and the AUC of its confidence fell from 0.98 to
+  // 0.77 (in-sample).
   if (tile && confidence < params_.state_rule.reacquire) {
     box_ = previous;
     separability_ = kept_separability;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cstdio>
 #include <string>
 
 #include "base/input_error.h"
@@ -34,6 +35,12 @@ std::vector<fs::path> image_files_in(const fs::path& folder) {
   }
   std::sort(images.begin(), images.end());
   return images;
+}
+
+std::string rgbt234_image_name(std::uint64_t number, std::string_view suffix) {
+  char digits[24];
+  std::snprintf(digits, sizeof digits, "%05llu", static_cast<unsigned long long>(number));
+  return std::string(digits) + std::string(suffix) + ".png";
 }
 
 }  // namespace rgbt::base

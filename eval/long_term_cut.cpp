@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "base/image_folder.h"
 #include "eval/box_file.h"
 #include "eval/sequence_images.h"
 #include "tracker/box.h"
@@ -21,11 +22,11 @@ namespace {
 // The bands as the RGBT234 layout names them.
 struct BandLayout {
   const char* folder;
-  char letter;
+  const char* suffix;
   const char* truth;
 };
-constexpr std::array<BandLayout, 2> bands = {BandLayout{"visible", 'v', "visible.txt"},
-                                             BandLayout{"infrared", 'i', "infrared.txt"}};
+constexpr std::array<BandLayout, 2> bands = {BandLayout{"visible", "v", "visible.txt"},
+                                             BandLayout{"infrared", "i", "infrared.txt"}};
 
 constexpr double cover_margin = 0.25;  // the occluder is the box grown by this share each side
 constexpr double in_view = 0.25;       // a target with less of its area in view is absent
@@ -113,8 +114,15 @@ cv::Rect view_of(const Box& target, const cv::Size& frame, int side, double shar
           view.height};
 }
 
-// The side the view can leave the target by on every hidden frame, with the most room to spare;
-// none when there is no such side.
+// The part of a box (1-based) a view of the frame (0-based pixels) sees, in frame pixels.
+cv::Rect2d seen_part(const Box& box, const cv::Rect& view) {
+  return cv::Rect2d(box.x - 1.0, box.y - 1.0, box.w, box.h) &
+         cv::Rect2d(view.x, view.y, view.width, view.height);
+}
+
+// The side the view can leave the target by on every hidden frame, along the frame's longer
+// direction where both directions have one (right before left, down before up); none when there
+// is no such side.
 std::optional<int> side_to_leave(const std::vector<Box>& followed, const cv::Size& frame,
                                  const LongTermCut& cut) {
   std::optional<int> best;
@@ -124,9 +132,7 @@ std::optional<int> side_to_leave(const std::vector<Box>& followed, const cv::Siz
     for (int f = cut.first; f < cut.first + cut.frames && leaves; ++f) {
       const Box& target = followed[static_cast<std::size_t>(f)];
       const cv::Rect view = view_of(target, frame, side, 1.0);
-      leaves = (cv::Rect2d(target.x - 1.0, target.y - 1.0, target.w, target.h) &
-                cv::Rect2d(view.x, view.y, view.width, view.height))
-                   .area() <= 0.0;
+      leaves = seen_part(target, view).area() <= 0.0;
     }
     const double room = side < 2 ? frame.width : frame.height;
     if (leaves && (!best || room > most)) {
@@ -154,8 +160,7 @@ std::vector<Box> followed_boxes(const std::array<std::vector<Box>, 2>& truth, st
 // than a quarter of it is in view.
 Box through(const Box& box, const cv::Rect& view) {
   if (!is_valid(box)) return absent_target();
-  const cv::Rect2d seen = cv::Rect2d(box.x - 1.0, box.y - 1.0, box.w, box.h) &
-                          cv::Rect2d(view.x, view.y, view.width, view.height);
+  const cv::Rect2d seen = seen_part(box, view);
   if (seen.area() < in_view * box.w * box.h) return absent_target();
   return {seen.x - view.x + 1.0, seen.y - view.y + 1.0, seen.width, seen.height};
 }
@@ -205,7 +210,8 @@ void write_long_term_cut(const fs::path& source, const fs::path& out, const Long
       const Box seen =
           cut.kind == CutKind::occlusion && hidden ? absent_target() : through(truth[b][i], view);
       written[b].push_back(as_written(seen));
-      write_png(out / bands[b].folder / image_name(f, bands[b].letter), (*images[b])(view));
+      write_png(out / bands[b].folder / base::rgbt234_image_name(i + 1, bands[b].suffix),
+                (*images[b])(view));
     }
   }
   for (std::size_t b = 0; b < bands.size(); ++b)

@@ -2,7 +2,6 @@
 #include "eval/sequence_images.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -72,12 +71,6 @@ FrameSet decode_frame(const SequenceFiles& files, std::size_t index) {
         "infrared frame size differs from the visible frame " + files.visible[index].string());
   }
   return frames;
-}
-
-std::string image_name(int index, char band) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%05d%c.png", index + 1, band);
-  return name;
 }
 
 void write_png(const fs::path& file, const cv::Mat& image) {

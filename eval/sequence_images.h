@@ -1,8 +1,8 @@
-// A benchmark sequence's image files per modality, decoded into the frames trackers read.
+// A benchmark sequence's image files per modality, decoded into the frames trackers read, and
+// written.
 #pragma once
 
 #include <filesystem>
-#include <string>
 #include <vector>
 
 #include "tracker/tracker.h"
@@ -24,9 +24,6 @@ SequenceFiles find_sequence_files(const std::filesystem::path& directory);
 // Decodes frame `index`: visible as 8-bit BGR, infrared as 8-bit grey (16-bit thermal is
 // stretched over its own range). Throws naming the file when it cannot be decoded.
 FrameSet decode_frame(const SequenceFiles& files, std::size_t index);
-
-// The RGBT234 name of frame `index` (0-based) of a band, `v` or `i`: 00001v.png, 00001i.png….
-std::string image_name(int index, char band);
 
 // Writes a lossless PNG; throws naming the file when it cannot.
 void write_png(const std::filesystem::path& file, const cv::Mat& image);

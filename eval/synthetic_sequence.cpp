@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "base/image_folder.h"
 #include "eval/box_file.h"
 #include "eval/sequence_images.h"
 
@@ -363,8 +364,8 @@ void write_synthetic_sequence(const fs::path& directory, const SyntheticSequence
     expose(visible, 1.0 - (1.0 - low_light_gain) * dark,
            sensor_noise + low_light_extra_noise * dark, random);
     expose(infrared, 1.0, thermal_noise, random);
-    write_png(directory / "visible" / image_name(frame, 'v'), visible);
-    write_png(directory / "infrared" / image_name(frame, 'i'), infrared);
+    write_png(directory / "visible" / base::rgbt234_image_name(frame + 1, "v"), visible);
+    write_png(directory / "infrared" / base::rgbt234_image_name(frame + 1, "i"), infrared);
     visible_boxes.push_back(box);
     infrared_boxes.push_back(shifted(box, spec.infrared_dx, spec.infrared_dy));
   }

@@ -20,6 +20,7 @@
 #include <string_view>
 
 #include "base/atomic_file.h"
+#include "base/image_folder.h"
 #include "base/input_error.h"
 #include "drivers/camera/recorded_frames.h"
 #include "tracker/track_state.h"
@@ -107,7 +108,7 @@ std::uint64_t frame_number(const std::string& name, const char* suffix) {
   const std::size_t digits = name.find_first_not_of("0123456789");
   if (digits == 0 || digits > 18 || digits == std::string::npos) return 0;
   const std::uint64_t number = std::stoull(name.substr(0, digits));
-  return number > 0 && drivers::rgbt234_image_name(number, suffix) == name ? number : 0;
+  return number > 0 && base::rgbt234_image_name(number, suffix) == name ? number : 0;
 }
 
 struct BandImages {
@@ -187,11 +188,11 @@ SessionContents read_session(const fs::path& folder) {
     for (std::uint64_t k = 1; k <= contents.complete; ++k) {
       if (!images.numbers.contains(k))
         throw base::InputError(
-            folder / band / drivers::rgbt234_image_name(k, suffix), 0,
+            folder / band / base::rgbt234_image_name(k, suffix), 0,
             "missing, though frame " + std::to_string(k) + " has its lines; nothing was changed");
     }
     for (auto n = images.numbers.upper_bound(contents.complete); n != images.numbers.end(); ++n)
-      contents.past_images.push_back(folder / band / drivers::rgbt234_image_name(*n, suffix));
+      contents.past_images.push_back(folder / band / base::rgbt234_image_name(*n, suffix));
     contents.past_images.insert(contents.past_images.end(), images.temporaries.begin(),
                                 images.temporaries.end());
   }

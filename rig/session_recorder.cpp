@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "base/atomic_file.h"
+#include "base/image_folder.h"
 #include "base/image_header.h"
 #include "base/input_error.h"
 #include "base/json.h"
@@ -128,9 +129,8 @@ void SessionRecorder::continue_session() {
                              " complete frames; `rgbt-rig session repair " + folder.string() +
                              "` removes them; nothing was written");
   if (contents.complete > 0) {
-    check_same_frames(folder / "visible" / drivers::rgbt234_image_name(1, "v"), slots_[0].visible);
-    check_same_frames(folder / "infrared" / drivers::rgbt234_image_name(1, "i"),
-                      slots_[0].infrared);
+    check_same_frames(folder / "visible" / base::rgbt234_image_name(1, "v"), slots_[0].visible);
+    check_same_frames(folder / "infrared" / base::rgbt234_image_name(1, "i"), slots_[0].infrared);
   }
   // A session recorded before tracker.txt goes on without it: its lines would not be its frames'.
   tracker_record_ = contents.has_tracker_record;
@@ -191,9 +191,9 @@ void SessionRecorder::write(const Slot& slot) {
     stamp_shift_ns_ = last_stamp_ns_ - std::min(slot.visible_ns, slot.infrared_ns) + 33'333'333;
   for (const auto& [folder, band, image] :
        {std::tuple{"visible", "v", &slot.visible}, std::tuple{"infrared", "i", &slot.infrared}}) {
-    const fs::path final_name = options_.folder / folder / drivers::rgbt234_image_name(n, band);
+    const fs::path final_name = options_.folder / folder / base::rgbt234_image_name(n, band);
     const fs::path temporary =
-        options_.folder / folder / (".partial-" + drivers::rgbt234_image_name(n, band));
+        options_.folder / folder / (".partial-" + base::rgbt234_image_name(n, band));
     errno = 0;
     if (!cv::imwrite(temporary.string(), *image)) {
       const int error = errno;

@@ -3,7 +3,6 @@
 #include "drivers/camera/recorded_frames.h"
 
 #include <charconv>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -125,12 +124,6 @@ CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k) {
   frame.sequence = k;
   frame.slot = static_cast<int>(k);
   return frame;
-}
-
-std::string rgbt234_image_name(std::uint64_t number, std::string_view suffix) {
-  char digits[24];
-  std::snprintf(digits, sizeof digits, "%05llu", static_cast<unsigned long long>(number));
-  return std::string(digits) + std::string(suffix) + ".png";
 }
 
 std::unique_ptr<RecordedFrames> open_recording(const fs::path& path, std::size_t first_frames) {

@@ -6,7 +6,6 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "drivers/camera/camera.h"
@@ -102,9 +101,6 @@ CameraFrame recorded_frame(const RecordedFrames& recording, std::size_t k);
 // container.
 std::unique_ptr<RecordedFrames> open_recording(const std::filesystem::path& path,
                                                std::size_t first_frames = 0);
-
-// A frame's image name in the RGBT234 layout: 00001v.png for frame 1 with suffix "v".
-std::string rgbt234_image_name(std::uint64_t number, std::string_view suffix);
 
 // The name of the timestamps file inside an image folder.
 inline constexpr const char* timestamps_file_name = "timestamps.txt";

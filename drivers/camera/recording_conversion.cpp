@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "base/image_folder.h"
 #include "drivers/camera/frame_conversion.h"
 #include "drivers/camera/recorded_frames.h"
 
@@ -30,7 +31,7 @@ ConversionSummary folder_to_container(const fs::path& from, const fs::path& to, 
 
 std::string image_name(const fs::path& folder, std::size_t k) {
   const std::string name = folder.filename().string();
-  return rgbt234_image_name(k + 1, name == "visible" ? "v" : name == "infrared" ? "i" : "");
+  return base::rgbt234_image_name(k + 1, name == "visible" ? "v" : name == "infrared" ? "i" : "");
 }
 
 // The frame as an image PNG can hold: BGR, 8-bit grey or 16-bit grey; `bgr` is the buffer for

@@ -8,8 +8,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "base/image_folder.h"
 #include "eval/box_file.h"
-#include "eval/sequence_images.h"
 #include "eval/synthetic_sequence.h"
 #include "tests/unit/test_data.h"
 
@@ -56,8 +56,9 @@ TEST(LongTermCut, AnOcclusionHidesTheTargetUnderTheBackgroundBesideIt) {
   expect_hidden_from_21_to_30(out, 0);
   // Frame 25: the box grown by a quarter each side holds the pixels of the frame beside it.
   const Box target = read_truth_boxes(generated() / "visible.txt")[24];
-  const cv::Mat source = cv::imread((generated() / "visible" / image_name(24, 'v')).string());
-  const cv::Mat cut = cv::imread((out / "visible" / image_name(24, 'v')).string());
+  const cv::Mat source =
+      cv::imread((generated() / "visible" / base::rgbt234_image_name(25, "v")).string());
+  const cv::Mat cut = cv::imread((out / "visible" / base::rgbt234_image_name(25, "v")).string());
   ASSERT_EQ(cut.size(), source.size());
   const cv::Rect hidden(static_cast<int>(std::lround(target.x - 1 - target.w / 4)),
                         static_cast<int>(std::lround(target.y - 1 - target.h / 4)),
@@ -74,17 +75,19 @@ TEST(LongTermCut, AnOcclusionHidesTheTargetUnderTheBackgroundBesideIt) {
   }
   EXPECT_TRUE(beside);
   // A frame outside the cut is the source's.
-  const cv::Mat before = cv::imread((out / "visible" / image_name(10, 'v')).string());
-  EXPECT_EQ(cv::norm(before, cv::imread((generated() / "visible" / image_name(10, 'v')).string()),
-                     cv::NORM_L1),
-            0.0);
+  const cv::Mat before = cv::imread((out / "visible" / base::rgbt234_image_name(11, "v")).string());
+  EXPECT_EQ(
+      cv::norm(before,
+               cv::imread((generated() / "visible" / base::rgbt234_image_name(11, "v")).string()),
+               cv::NORM_L1),
+      0.0);
 }
 
 TEST(LongTermCut, AnExitPansTheViewAwayFromTheTargetAndBack) {
   const fs::path out = cut_of("cut-exit", {CutKind::exit, 20, 10});
   // On the pan the target may leave the view before the hidden frames and come back after them.
   expect_hidden_from_21_to_30(out, pan_frames);
-  const cv::Mat frame = cv::imread((out / "infrared" / image_name(0, 'i')).string());
+  const cv::Mat frame = cv::imread((out / "infrared" / base::rgbt234_image_name(1, "i")).string());
   EXPECT_EQ(frame.cols, 128);
   EXPECT_EQ(frame.rows, 96);
   // Followed before and after: the box is in the view, whole.

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "base/image_folder.h"
 #include "drivers/camera/recorded_frames.h"
 #include "tests/unit/test_data.h"
 
@@ -29,9 +30,9 @@ fs::path session(int frames) {
   fs::create_directories(folder / "infrared");
   std::string lines;
   for (int k = 1; k <= frames; ++k) {
-    cv::imwrite((folder / "visible" / drivers::rgbt234_image_name(k, "v")).string(),
+    cv::imwrite((folder / "visible" / base::rgbt234_image_name(k, "v")).string(),
                 cv::Mat(2, 4, CV_8UC3, cv::Scalar(k, k, k)));
-    cv::imwrite((folder / "infrared" / drivers::rgbt234_image_name(k, "i")).string(),
+    cv::imwrite((folder / "infrared" / base::rgbt234_image_name(k, "i")).string(),
                 cv::Mat(2, 4, CV_8UC1, cv::Scalar(k)));
     lines += std::to_string(k * 1000) + "\n";
   }

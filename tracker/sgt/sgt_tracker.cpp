@@ -251,8 +251,8 @@ bool SgtTracker::searches_a_tile() {
 
 // The box moved so that its centre is over the frame.
 Box SgtTracker::inside_frame(const Box& box) const {
-  const double cx = std::clamp(box.x + box.w / 2.0, 0.0, static_cast<double>(frame_width_));
-  const double cy = std::clamp(box.y + box.h / 2.0, 0.0, static_cast<double>(frame_height_));
+  const double cx = std::clamp(centre_x(box), 0.0, static_cast<double>(frame_width_));
+  const double cy = std::clamp(centre_y(box), 0.0, static_cast<double>(frame_height_));
   return {cx - box.w / 2.0, cy - box.h / 2.0, box.w, box.h};
 }
 
@@ -261,8 +261,8 @@ Box SgtTracker::inside_frame(const Box& box) const {
 // the simulated rig's leaves scene a box grown on a window then lay half over the walker when it
 // came back, below the re-acquisition line).
 void SgtTracker::start_search() {
-  lost_at_x_ = box_.x + box_.w / 2.0;
-  lost_at_y_ = box_.y + box_.h / 2.0;
+  lost_at_x_ = centre_x(box_);
+  lost_at_y_ = centre_y(box_);
   tile_ = 0;
   const auto [w, h] = tracked_size_;
   box_ = Box{lost_at_x_ - w / 2.0, lost_at_y_ - h / 2.0, w, h};
@@ -313,10 +313,7 @@ Box SgtTracker::next_tile() {
 // the second; a band that loses the target for a while (a thermal crossover) or has no picture
 // this frame is made up for by the other (docs/sgt.md, "Confidence, states and re-detection").
 double SgtTracker::judge(const std::array<BoxPatches, max_modalities>& patches) {
-  const std::array<double, max_modalities> packed = appearance_.agreement(patches, patch_weight_);
-  int k = 0;
-  for (std::size_t m = 0; m < max_modalities; ++m)
-    agreement_[m] = active_[m] ? packed[static_cast<std::size_t>(k++)] : 0.0;
+  agreement_ = agreement_by_band(patches);
   if (judged_ < params_.usual_frames) {
     ++judged_;
     for (std::size_t m = 0; m < max_modalities; ++m) {
@@ -347,6 +344,18 @@ double SgtTracker::judge(const std::array<BoxPatches, max_modalities>& patches) 
   return (apart_somewhere ? least_where_apart : agreeing / weight_sum) * standing_out;
 }
 
+// The kept appearance's agreement with a box's patches (packed as box_patches() packs the active
+// bands), per band; 0 for a band the sequence does not have.
+std::array<double, max_modalities> SgtTracker::agreement_by_band(
+    const std::array<BoxPatches, max_modalities>& patches) const {
+  const std::array<double, max_modalities> packed = appearance_.agreement(patches, patch_weight_);
+  std::array<double, max_modalities> by_band{};
+  int k = 0;
+  for (std::size_t m = 0; m < max_modalities; ++m)
+    if (active_[m]) by_band[m] = packed[static_cast<std::size_t>(k++)];
+  return by_band;
+}
+
 // Per band, the mean agreement with the first frame's appearance of the 8 boxes one box away from
 // the given one: what agreement the background next to the target has.
 void SgtTracker::measure_background_agreement(const RegionBox& box) {
@@ -355,11 +364,10 @@ void SgtTracker::measure_background_agreement(const RegionBox& box) {
     for (int dx = -1; dx <= 1; ++dx) {
       if (dx == 0 && dy == 0) continue;
       describe({box.x + dx * box.w, box.y + dy * box.h, box.w, box.h}, raw_.data());
-      const std::array<double, max_modalities> packed =
-          appearance_.agreement(box_patches(raw_.data()), patch_weight_);
-      int k = 0;
+      const std::array<double, max_modalities> agreement =
+          agreement_by_band(box_patches(raw_.data()));
       for (std::size_t m = 0; m < max_modalities; ++m)
-        if (active_[m]) background_agreement_[m] += packed[static_cast<std::size_t>(k++)] / 8.0;
+        background_agreement_[m] += agreement[m] / 8.0;
     }
   }
 }

@@ -65,6 +65,8 @@ class SgtTracker final : public Tracker {
   Box next_tile();
   void learn(const RegionBox& box, const std::array<BoxPatches, max_modalities>& patches);
   void keep(const std::array<BoxPatches, max_modalities>& patches);
+  std::array<double, max_modalities> agreement_by_band(
+      const std::array<BoxPatches, max_modalities>& patches) const;
   void measure_background_agreement(const RegionBox& box);
   void start_search();
   Box inside_frame(const Box& box) const;

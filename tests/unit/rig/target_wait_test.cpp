@@ -191,30 +191,30 @@ double widest_wait(const std::vector<CycleRecord>& records) {
   return widest;
 }
 
-// Three returns: from behind the wall, from out of view, from behind the wall again.
-TEST(TargetWaitLoop, SgtHoldsForAHiddenWalkerAndTakesItBackWithin30Cycles) {
-  const std::vector<CycleRecord> records = leaves_with_sgt(OnLost::hold);
+// The checks of SGT in the loop on the leaves scene, whatever the table does meanwhile:
+// never "tracked" on the hidden walker for more than 5 cycles in a row, and its three returns
+// (from behind the wall, from out of view, from behind the wall again) each re-acquired within
+// 30 cycles. The records, for the table's own check.
+std::vector<CycleRecord> expect_walker_waited_for(OnLost on_lost) {
+  std::vector<CycleRecord> records = leaves_with_sgt(on_lost);
   EXPECT_LE(longest_tracked_while_absent(records), 5);
   const std::vector<int> delays = reacquisition_delays(records);
-  ASSERT_EQ(delays.size(), 3u);
+  EXPECT_EQ(delays.size(), 3u);
   for (const int d : delays) {
     EXPECT_GE(d, 0);
     EXPECT_LE(d, 30);
   }
+  return records;
+}
+
+TEST(TargetWaitLoop, SgtHoldsForAHiddenWalkerAndTakesItBackWithin30Cycles) {
+  const std::vector<CycleRecord> records = expect_walker_waited_for(OnLost::hold);
   EXPECT_LT(widest_wait(records), 0.05) << "the table moved while it held";
 }
 
-// The same three returns with the table sweeping while the walker is away, starting the way the
-// walker went.
+// The table sweeps while the walker is away, starting the way the walker went.
 TEST(TargetWaitLoop, SgtSweepsForAHiddenWalkerAndTakesItBackWithin30Cycles) {
-  const std::vector<CycleRecord> records = leaves_with_sgt(OnLost::sweep);
-  EXPECT_LE(longest_tracked_while_absent(records), 5);
-  const std::vector<int> delays = reacquisition_delays(records);
-  ASSERT_EQ(delays.size(), 3u);
-  for (const int d : delays) {
-    EXPECT_GE(d, 0);
-    EXPECT_LE(d, 30);
-  }
+  const std::vector<CycleRecord> records = expect_walker_waited_for(OnLost::sweep);
   EXPECT_LE(widest_wait(records), TargetWaitConfig{}.sweep_span_deg);
 }
 
